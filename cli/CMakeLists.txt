@@ -1,0 +1,8 @@
+add_executable(csgen
+  main.cpp
+  common.cpp
+  cmd_classify.cpp
+  cmd_hypothesize.cpp
+)
+target_link_libraries(csgen PRIVATE csgen_topology CLI11::CLI11 nlohmann_json::nlohmann_json)
+set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

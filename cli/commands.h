@@ -1,0 +1,27 @@
+#pragma once
+// The csgen subcommands. Each registers its options on a CLI11 subcommand and
+// returns the function that runs it (exit code 0, or throws on bad input).
+
+#include <CLI/CLI.hpp>
+
+#include <functional>
+#include <string>
+
+#include "csgen/kernel/scene.h"
+
+namespace csgen::cli {
+
+using Runner = std::function<int()>;
+
+Runner add_classify(CLI::App& app);
+Runner add_hypothesize(CLI::App& app);
+
+// Reads a scene file, or the built-in paper example for "" or "paper".
+Scene load_scene(const std::string& path);
+
+// Thrown for a bad command-line argument; printed as one line, exit code 2.
+struct ArgumentError : std::runtime_error {
+  ArgumentError(const std::string& option, const std::string& problem) : std::runtime_error(option + ": " + problem) {}
+};
+
+}  // namespace csgen::cli

@@ -1,0 +1,53 @@
+// csgen: certified contact state graphs between a polygon and a planar chain.
+//
+// Exit codes: 0 success, 1 a check failed (verify) or an internal error,
+// 2 bad input (file or argument), printed as one line naming the place.
+
+#include <CLI/CLI.hpp>
+
+#include <iostream>
+
+#include "commands.h"
+#include "csgen/kernel/input_error.h"
+
+int main(int argc, char** argv) {
+  using namespace csgen;
+  CLI::App app{"csgen - certified contact state graphs between a polygon and a planar kinematic chain"};
+  app.require_subcommand(1);
+  app.set_version_flag("--version", "csgen 0.1.0");
+  std::vector<std::pair<CLI::App*, cli::Runner>> commands;
+  auto add = [&](cli::Runner (*adder)(CLI::App&), const char* name, const char* help) {
+    CLI::App* sub = app.add_subcommand(name, help);
+    commands.emplace_back(sub, adder(*sub));
+  };
+  add(cli::add_classify, "classify", "exact CF, joint states and labels of one configuration");
+  add(cli::add_hypothesize, "hypothesize", "hypothesised LN CFs of a CF after the ten pruning rules");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::Success& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::cerr << "csgen: error: " << e.what() << " (see csgen --help)\n";
+    return 2;
+  }
+  try {
+    for (auto& [sub, run] : commands) {
+      if (sub->parsed()) return run();
+    }
+  } catch (const InputError& e) {
+    std::cerr << "csgen: error: " << e.what() << "\n";
+    return 2;
+  } catch (const cli::ArgumentError& e) {
+    std::cerr << "csgen: error: " << e.what() << "\n";
+    return 2;
+  } catch (const std::exception& e) {
+    std::cerr << "csgen: internal error: " << e.what() << "\n";
+    return 1;
+  }
+  return 0;
+}

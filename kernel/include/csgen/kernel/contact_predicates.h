@@ -1,0 +1,212 @@
+#pragma once
+// Composite predicates of contact geometry, written once over a sign source S
+// (ExactSigns, or motion/'s certified box source). They combine primitive
+// signs only, so they are exact on rational configurations and certified-or-
+// Unknown on boxes; the filter lives in the source, not here.
+//
+// Requirements on S (see exact_signs.h):
+//   const Polygon& polygon() const;
+//   Sign orientation(PointRef, PointRef, PointRef) const;
+//   Sign dot(PointRef apex, PointRef, PointRef) const;
+//   Sign ray_side(PointRef p, int dx, int dy, PointRef a) const;
+//   Tri  coincide(PointRef, PointRef) const;
+
+#include <cstddef>
+
+#include "csgen/kernel/exact_signs.h"
+#include "csgen/kernel/sign.h"
+
+namespace csgen {
+
+inline PointRef vertex_a(std::size_t i) { return PointRef::a(i); }
+inline PointRef vertex_b(std::size_t j) { return PointRef::b(j); }
+
+// x lies in the open segment (a, b).
+template <class S>
+Tri in_open_segment(const S& s, PointRef x, PointRef a, PointRef b) {
+  Tri on_line = sign_is(s.orientation(a, b, x), Sign::Zero);
+  return tri_and_then(on_line, [&] { return sign_is(s.dot(x, a, b), Sign::Negative); });
+}
+
+// Given that x lies on the line through a and b: x lies in the closed segment [a, b].
+template <class S>
+Tri in_closed_segment_of_line(const S& s, PointRef x, PointRef a, PointRef b) {
+  return sign_is_not(s.dot(x, a, b), Sign::Positive);
+}
+
+// Segments [a, b] and [p, q] are collinear and overlap with positive length.
+template <class S>
+Tri collinear_overlap(const S& s, PointRef a, PointRef b, PointRef p, PointRef q) {
+  Tri collinear = tri_and_then(sign_is(s.orientation(a, b, p), Sign::Zero),
+                               [&] { return sign_is(s.orientation(a, b, q), Sign::Zero); });
+  return tri_and_then(collinear, [&] {
+    // Parameters t = (x - a).(b - a): overlap iff max(t_p, t_q) > 0 and min(t_p, t_q) < |b - a|^2.
+    Tri beyond_a = tri_or_else(sign_is(s.dot(a, b, p), Sign::Positive),
+                               [&] { return sign_is(s.dot(a, b, q), Sign::Positive); });
+    return tri_and_then(beyond_a, [&] {
+      return tri_or_else(sign_is(s.dot(b, a, p), Sign::Positive), [&] { return sign_is(s.dot(b, a, q), Sign::Positive); });
+    });
+  });
+}
+
+// Signs o1, o2 are certainly non-zero and opposite.
+inline Tri strictly_opposite(Sign o1, Sign o2) {
+  if (o1 == Sign::Zero || o2 == Sign::Zero) return Tri::False;
+  if (o1 == Sign::Uncertain || o2 == Sign::Uncertain) return Tri::Unknown;
+  return tri(o1 != o2);
+}
+
+// Signs o1, o2 are certainly non-zero and equal (both points strictly on one side).
+inline Tri strictly_same_side(Sign o1, Sign o2) {
+  if (o1 == Sign::Zero || o2 == Sign::Zero) return Tri::False;
+  if (o1 == Sign::Uncertain || o2 == Sign::Uncertain) return Tri::Unknown;
+  return tri(o1 == o2);
+}
+
+// The closed segments [p, q] and [r, t] share a point.
+template <class S>
+Tri segments_intersect(const S& s, PointRef p, PointRef q, PointRef r, PointRef t) {
+  Sign o1 = s.orientation(p, q, r), o2 = s.orientation(p, q, t);
+  if (strictly_same_side(o1, o2) == Tri::True) return Tri::False;
+  Sign o3 = s.orientation(r, t, p), o4 = s.orientation(r, t, q);
+  if (strictly_same_side(o3, o4) == Tri::True) return Tri::False;
+  if (!is_certain(o1) || !is_certain(o2) || !is_certain(o3) || !is_certain(o4)) return Tri::Unknown;
+  if (o1 == Sign::Zero && o2 == Sign::Zero) {  // collinear: an endpoint lies in the other segment
+    Tri any = in_closed_segment_of_line(s, r, p, q);
+    any = tri_or_else(any, [&] { return in_closed_segment_of_line(s, t, p, q); });
+    any = tri_or_else(any, [&] { return in_closed_segment_of_line(s, p, r, t); });
+    return tri_or_else(any, [&] { return in_closed_segment_of_line(s, q, r, t); });
+  }
+  return Tri::True;  // o1*o2 <= 0 and o3*o4 <= 0, not all collinear
+}
+
+// x lies strictly on A's interior side of the line of edge ei.
+template <class S>
+Tri interior_side_of_edge(const S& s, std::size_t i, PointRef x) {
+  const Polygon& poly = s.polygon();
+  return sign_is(s.orientation(vertex_a(i), vertex_a(poly.next(i)), x), poly.orientation() > 0 ? Sign::Positive : Sign::Negative);
+}
+
+// The direction from A's vertex ai towards x (x != ai) points strictly into
+// A's interior locally at ai: inside both edge half-planes at a convex
+// vertex, inside either one at a reflex vertex.
+template <class S>
+Tri points_into_interior_at_vertex(const S& s, std::size_t i, PointRef x) {
+  const Polygon& poly = s.polygon();
+  const Sign inward = poly.orientation() > 0 ? Sign::Positive : Sign::Negative;
+  Tri left_of_next = sign_is(s.orientation(vertex_a(i), vertex_a(poly.next(i)), x), inward);
+  if (poly.vertex_convex(i)) {
+    return tri_and_then(left_of_next, [&] { return sign_is(s.orientation(vertex_a(poly.prev(i)), vertex_a(i), x), inward); });
+  }
+  return tri_or_else(left_of_next, [&] { return sign_is(s.orientation(vertex_a(poly.prev(i)), vertex_a(i), x), inward); });
+}
+
+// x (known not to lie on A's boundary) lies strictly inside A. Ray casting
+// along directions (1, k), k = 0..m: a direction is used only when no vertex
+// of A lies on the ray's line (certified), so no tie-breaking is needed; m+1
+// pairwise non-parallel directions guarantee one works for an exact point.
+template <class S>
+Tri strictly_inside(const S& s, PointRef x) {
+  const Polygon& poly = s.polygon();
+  const std::size_t m = poly.size();
+  for (int k = 0; k <= static_cast<int>(m); ++k) {
+    bool usable = true;
+    bool inside = false;
+    Sign side_a = s.ray_side(x, 1, k, vertex_a(0));
+    for (std::size_t i = 0; i < m && usable; ++i) {
+      Sign side_b = s.ray_side(x, 1, k, vertex_a(poly.next(i)));
+      if (side_a == Sign::Zero || side_a == Sign::Uncertain || side_b == Sign::Zero || side_b == Sign::Uncertain) {
+        usable = false;
+        break;
+      }
+      if (side_a != side_b) {
+        // The edge crosses the ray's line; it crosses the ray itself iff
+        // orientation(ai, a(i+1), x) has the sign opposite to side(ai).
+        Sign o = s.orientation(vertex_a(i), vertex_a(poly.next(i)), x);
+        if (!is_certain(o) || o == Sign::Zero) {
+          usable = false;
+          break;
+        }
+        if (o == negate(side_a)) inside = !inside;
+      }
+      side_a = side_b;
+    }
+    if (usable) return tri(inside);
+  }
+  return Tri::Unknown;
+}
+
+// How a link meets A's interior (the first witness found).
+struct Penetration {
+  enum class Kind {
+    None,
+    CrossesEdge,        // the link properly crosses edge `a_element`
+    ThroughVertex,      // the link passes through vertex `a_element` into A
+    EndOnEdgeInward,    // endpoint `b_vertex` on edge `a_element`, link points inward
+    EndAtVertexInward,  // endpoint `b_vertex` at vertex `a_element`, link points inward
+    EndInside,          // endpoint `b_vertex` strictly inside A
+  };
+  Tri result = Tri::False;
+  Kind kind = Kind::None;
+  int a_element = -1;
+  int b_vertex = -1;
+};
+
+// Link [p, q] (B's vertices jp, jq) meets the interior of A. Complete and
+// sound: a component of link ∩ int(A) either contains an endpoint strictly
+// inside A, or ends at a boundary point where the link enters A: a proper
+// crossing of an edge, a vertex of A inside the link, or an endpoint on A's
+// boundary; at each such point the local direction test decides.
+template <class S>
+Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
+  const Polygon& poly = s.polygon();
+  const std::size_t m = poly.size();
+  const PointRef p = vertex_b(jp), q = vertex_b(jq);
+  Penetration out;
+  auto consider = [&](Tri t, Penetration::Kind kind, int a_element, int b_vertex) {
+    if (t == Tri::True) out = {Tri::True, kind, a_element, b_vertex};
+    else out.result = tri_or(out.result, t);
+    return out.result == Tri::True;
+  };
+  for (std::size_t i = 0; i < m; ++i) {
+    Tri crosses = strictly_opposite(s.orientation(vertex_a(i), vertex_a(poly.next(i)), p), s.orientation(vertex_a(i), vertex_a(poly.next(i)), q));
+    crosses = tri_and_then(crosses, [&] {
+      return strictly_opposite(s.orientation(p, q, vertex_a(i)), s.orientation(p, q, vertex_a(poly.next(i))));
+    });
+    if (consider(crosses, Penetration::Kind::CrossesEdge, static_cast<int>(i), -1)) return out;
+  }
+  for (std::size_t i = 0; i < m; ++i) {
+    Tri enters = tri_and_then(in_open_segment(s, vertex_a(i), p, q), [&] {
+      return tri_or_else(points_into_interior_at_vertex(s, i, p), [&] { return points_into_interior_at_vertex(s, i, q); });
+    });
+    if (consider(enters, Penetration::Kind::ThroughVertex, static_cast<int>(i), -1)) return out;
+  }
+  for (int end = 0; end < 2; ++end) {
+    const std::size_t jx = end == 0 ? jp : jq;
+    const PointRef x = end == 0 ? p : q, y = end == 0 ? q : p;
+    Tri on_boundary = Tri::False;
+    for (std::size_t i = 0; i < m; ++i) {
+      Tri on_edge = in_open_segment(s, x, vertex_a(i), vertex_a(poly.next(i)));
+      on_boundary = tri_or(on_boundary, on_edge);
+      Tri inward = tri_and_then(on_edge, [&] { return interior_side_of_edge(s, i, y); });
+      if (consider(inward, Penetration::Kind::EndOnEdgeInward, static_cast<int>(i), static_cast<int>(jx))) return out;
+      Tri at_vertex = s.coincide(x, vertex_a(i));
+      on_boundary = tri_or(on_boundary, at_vertex);
+      inward = tri_and_then(at_vertex, [&] { return points_into_interior_at_vertex(s, i, y); });
+      if (consider(inward, Penetration::Kind::EndAtVertexInward, static_cast<int>(i), static_cast<int>(jx))) return out;
+    }
+    Tri inside = tri_and_then(tri_not(on_boundary), [&] { return strictly_inside(s, x); });
+    if (consider(inside, Penetration::Kind::EndInside, -1, static_cast<int>(jx))) return out;
+  }
+  return out;
+}
+
+// Adjacent links ek and e(k+1) fold onto each other at joint v(k+1)
+// (turn of exactly +-180 degrees: they overlap with positive length).
+template <class S>
+Tri links_fold(const S& s, std::size_t k) {
+  Tri back = sign_is(s.dot(vertex_b(k + 1), vertex_b(k), vertex_b(k + 2)), Sign::Positive);
+  return tri_and_then(back, [&] { return sign_is(s.orientation(vertex_b(k), vertex_b(k + 1), vertex_b(k + 2)), Sign::Zero); });
+}
+
+}  // namespace csgen

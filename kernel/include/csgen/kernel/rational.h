@@ -1,0 +1,54 @@
+#pragma once
+// Exact rational numbers (GMP) and their exact decimal text form.
+//
+// Every number csgen reads from a file goes through parse_exact_number: the
+// decimal text "4.24" becomes exactly 106/25, never a binary double.
+
+#include <gmpxx.h>
+
+#include <cstddef>
+#include <optional>
+#include <string>
+#include <string_view>
+
+namespace csgen {
+
+using Rational = mpq_class;
+
+struct NumberLimits {
+  std::size_t max_chars = 1000;  // longest accepted text (hostile-input cap)
+  long max_exponent = 1000;      // largest |e| in 1.5e-e (hostile-input cap)
+};
+
+// Either a value or the reason the text is not an exact number.
+struct ParsedNumber {
+  std::optional<Rational> value;
+  std::string error;
+};
+
+// Parses decimal and fraction text exactly: "4.24", "-0.5", ".5", "1e-3",
+// "1.5E+2", "7", "-3/4". Rejects empty text, nan/inf, hex, a zero denominator,
+// and text beyond the limits.
+ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limits = {});
+
+// Exact text: a terminating decimal ("4.24", "-0.5", "3") when the reduced
+// denominator is 2^a 5^b, otherwise "p/q". parse_exact_number reads it back.
+std::string to_exact_string(const Rational& q);
+
+// Rounded decimal with `digits` digits after the point, for people to read.
+std::string to_decimal_string(const Rational& q, int digits);
+
+// The canonical rational numerator/denominator (gmpxx's two-argument
+// constructor does not reduce, and GMP arithmetic needs reduced operands).
+Rational ratio(long numerator, long denominator);
+
+// Nearest double (for drawing and numeric guesses only, never for decisions).
+double to_double(const Rational& q);
+
+// Exact rational value of a finite double (every double is a dyadic rational).
+Rational rational_from_double(double d);
+
+// True when q is the square of a rational; then *root receives the root >= 0.
+bool is_rational_square(const Rational& q, Rational* root = nullptr);
+
+}  // namespace csgen

@@ -1,0 +1,48 @@
+#pragma once
+// Reading and writing scene files (DESIGN.md §6) exactly.
+//
+// JSON is read through nlohmann's SAX interface so that every number keeps its
+// decimal text: floats become their text, which parse_exact_number reads
+// exactly. Numbers may also be given as strings ("4.24", "106/25").
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <cstddef>
+#include <string>
+#include <string_view>
+
+#include "csgen/kernel/rational.h"
+#include "csgen/kernel/scene.h"
+
+namespace csgen {
+
+struct JsonLimits {
+  std::size_t max_bytes = std::size_t(512) << 20;  // whole file
+  std::size_t max_depth = 64;                      // nesting of arrays/objects
+  NumberLimits number;
+};
+
+// Parses JSON text; float literals are stored as JSON strings holding their
+// exact text. Errors (InputError) name `file` and the line and column.
+nlohmann::json parse_json_exact(std::string_view text, const std::string& file, const JsonLimits& limits = {});
+nlohmann::json read_json_file_exact(const std::string& path, const JsonLimits& limits = {});
+
+// An exact number from a JSON value (number or numeric string).
+Rational json_exact_number(const nlohmann::json& v, const std::string& file, const std::string& place,
+                           const NumberLimits& limits = {});
+
+// Builds and validates a scene from its JSON form; `place` prefixes error
+// places (e.g. "scene" inside a graph file, "" for a scene file).
+Scene scene_from_json(const nlohmann::json& j, const std::string& file, const std::string& place = "");
+
+Scene read_scene_file(const std::string& path);
+Scene parse_scene_text(std::string_view text, const std::string& source_name);
+
+// The scene in scene-file form, exact numbers as strings (reads back equal).
+nlohmann::json scene_to_json(const Scene& scene);
+
+// The paper's example (Tang & Xiao 2007, Fig. 10), built in.
+const Scene& builtin_paper_scene();
+std::string_view builtin_paper_scene_text();
+
+}  // namespace csgen

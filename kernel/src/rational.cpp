@@ -1,0 +1,189 @@
+#include "csgen/kernel/rational.h"
+
+#include <cctype>
+#include <cmath>
+#include <string>
+
+#include <mpfr.h>
+
+namespace csgen {
+namespace {
+
+bool all_digits(std::string_view s) {
+  if (s.empty()) return false;
+  for (char c : s) {
+    if (!std::isdigit(static_cast<unsigned char>(c))) return false;
+  }
+  return true;
+}
+
+ParsedNumber fail(std::string why) { return {std::nullopt, std::move(why)}; }
+
+// Parses [sign] digits [. digits] [(e|E) [sign] digits] exactly.
+ParsedNumber parse_decimal(std::string_view t, const NumberLimits& limits) {
+  bool negative = false;
+  std::size_t i = 0;
+  if (i < t.size() && (t[i] == '+' || t[i] == '-')) {
+    negative = t[i] == '-';
+    ++i;
+  }
+  std::size_t int_begin = i;
+  while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+  std::string_view int_part = t.substr(int_begin, i - int_begin);
+  std::string_view frac_part;
+  if (i < t.size() && t[i] == '.') {
+    ++i;
+    std::size_t frac_begin = i;
+    while (i < t.size() && std::isdigit(static_cast<unsigned char>(t[i]))) ++i;
+    frac_part = t.substr(frac_begin, i - frac_begin);
+  }
+  if (int_part.empty() && frac_part.empty()) return fail("not a number");
+  long exponent = 0;
+  if (i < t.size() && (t[i] == 'e' || t[i] == 'E')) {
+    ++i;
+    bool exp_negative = false;
+    if (i < t.size() && (t[i] == '+' || t[i] == '-')) {
+      exp_negative = t[i] == '-';
+      ++i;
+    }
+    std::string_view exp_digits = t.substr(i);
+    if (!all_digits(exp_digits)) return fail("malformed exponent");
+    if (exp_digits.size() > 9) return fail("exponent out of range");
+    exponent = std::stol(std::string(exp_digits));
+    if (exponent > limits.max_exponent) return fail("exponent out of range");
+    if (exp_negative) exponent = -exponent;
+    i = t.size();
+  }
+  if (i != t.size()) {
+    std::string why = "unexpected character '";
+    why += t[i];
+    return fail(why + "'");
+  }
+
+  std::string digits = std::string(int_part) + std::string(frac_part);
+  mpz_class mantissa(digits.empty() ? std::string("0") : digits, 10);
+  long scale = exponent - static_cast<long>(frac_part.size());
+  Rational value(mantissa);
+  mpz_class power;
+  if (scale >= 0) {
+    mpz_ui_pow_ui(power.get_mpz_t(), 10, static_cast<unsigned long>(scale));
+    value *= power;
+  } else {
+    mpz_ui_pow_ui(power.get_mpz_t(), 10, static_cast<unsigned long>(-scale));
+    value /= power;
+  }
+  value.canonicalize();
+  if (negative) value = -value;
+  return {value, {}};
+}
+
+}  // namespace
+
+ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limits) {
+  if (text.empty()) return fail("empty number");
+  if (text.size() > limits.max_chars) {
+    return fail("number has " + std::to_string(text.size()) + " characters (at most " +
+                std::to_string(limits.max_chars) + " accepted)");
+  }
+  std::string lower;
+  for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+  if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) {
+    return fail("not a finite number");
+  }
+  if (lower.find("0x") != std::string::npos) return fail("hexadecimal numbers are not accepted");
+
+  std::size_t slash = text.find('/');
+  if (slash == std::string_view::npos) return parse_decimal(text, limits);
+
+  // Fraction p/q with integer p and positive integer q.
+  std::string_view num = text.substr(0, slash);
+  std::string_view den = text.substr(slash + 1);
+  std::string_view num_digits = (!num.empty() && (num[0] == '-' || num[0] == '+')) ? num.substr(1) : num;
+  if (!all_digits(num_digits) || !all_digits(den)) return fail("malformed fraction (expected p/q with integers)");
+  mpz_class p(std::string(num_digits), 10), q(std::string(den), 10);
+  if (q == 0) return fail("zero denominator");
+  Rational value(p, q);
+  value.canonicalize();
+  if (!num.empty() && num[0] == '-') value = -value;
+  return {value, {}};
+}
+
+std::string to_exact_string(const Rational& q) {
+  mpz_class den = q.get_den();
+  unsigned long twos = 0, fives = 0;
+  while (mpz_divisible_ui_p(den.get_mpz_t(), 2)) {
+    den /= 2;
+    ++twos;
+  }
+  while (mpz_divisible_ui_p(den.get_mpz_t(), 5)) {
+    den /= 5;
+    ++fives;
+  }
+  if (den != 1 || std::max(twos, fives) > 400) return q.get_str();
+  unsigned long places = std::max(twos, fives);
+  if (places == 0) return q.get_num().get_str();
+  mpz_class scale;
+  mpz_ui_pow_ui(scale.get_mpz_t(), 10, places);
+  mpz_class scaled = q.get_num() * scale / q.get_den();  // exact: den divides num*10^places
+  bool negative = scaled < 0;
+  if (negative) scaled = -scaled;
+  std::string digits = scaled.get_str();
+  if (digits.size() <= places) digits = std::string(places - digits.size() + 1, '0') + digits;
+  std::string out = digits.substr(0, digits.size() - places) + "." + digits.substr(digits.size() - places);
+  return negative ? "-" + out : out;
+}
+
+std::string to_decimal_string(const Rational& q, int digits) {
+  mpz_class scale;
+  mpz_ui_pow_ui(scale.get_mpz_t(), 10, static_cast<unsigned long>(digits));
+  // Round half away from zero: floor(|q| * 10^d + 1/2).
+  Rational scaled = abs(q) * scale + Rational(1, 2);
+  mpz_class rounded = scaled.get_num() / scaled.get_den();
+  std::string s = rounded.get_str();
+  if (digits > 0) {
+    if (s.size() <= static_cast<std::size_t>(digits)) s = std::string(digits - s.size() + 1, '0') + s;
+    const std::size_t split = s.size() - static_cast<std::size_t>(digits);
+    std::string with_point = s.substr(0, split);
+    with_point += '.';
+    with_point.append(s, split, std::string::npos);
+    s = std::move(with_point);
+  }
+  bool zero = rounded == 0;
+  return (sgn(q) < 0 && !zero) ? "-" + s : s;
+}
+
+double to_double(const Rational& q) {
+  // Correctly rounded (mpq_get_d truncates, which would make text -> double
+  // -> text round trips drift).
+  mpfr_t f;
+  mpfr_init2(f, 53);
+  mpfr_set_q(f, q.get_mpq_t(), MPFR_RNDN);
+  double d = mpfr_get_d(f, MPFR_RNDN);
+  mpfr_clear(f);
+  return d;
+}
+
+Rational ratio(long numerator, long denominator) {
+  Rational q(numerator, denominator);
+  q.canonicalize();
+  return q;
+}
+
+Rational rational_from_double(double d) {
+  Rational r(d);  // exact: mpq_set_d converts every finite double exactly
+  return r;
+}
+
+bool is_rational_square(const Rational& q, Rational* root) {
+  if (sgn(q) < 0) return false;
+  if (!mpz_perfect_square_p(q.get_num_mpz_t()) || !mpz_perfect_square_p(q.get_den_mpz_t())) return false;
+  if (root) {
+    mpz_class n, d;
+    mpz_sqrt(n.get_mpz_t(), q.get_num_mpz_t());
+    mpz_sqrt(d.get_mpz_t(), q.get_den_mpz_t());
+    *root = Rational(n, d);
+  }
+  return true;
+}
+
+}  // namespace csgen

@@ -1,0 +1,384 @@
+#include "csgen/kernel/scene_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <vector>
+
+#include "csgen/kernel/input_error.h"
+
+namespace csgen {
+namespace {
+
+using json = nlohmann::json;
+
+// Builds a json DOM; float literals become strings with their exact text.
+class ExactDomBuilder : public nlohmann::json_sax<json> {
+ public:
+  ExactDomBuilder(std::string file, std::string_view text, const JsonLimits& limits)
+      : file_(std::move(file)), text_(text), limits_(limits) {}
+
+  json take() { return std::move(root_); }
+
+  bool null() override { return value(json(nullptr)); }
+  bool boolean(bool b) override { return value(json(b)); }
+  bool number_integer(number_integer_t v) override { return value(json(v)); }
+  bool number_unsigned(number_unsigned_t v) override { return value(json(v)); }
+  bool number_float(number_float_t, const string_t& s) override { return value(json(s)); }
+  bool string(string_t& s) override { return value(json(std::move(s))); }
+  bool binary(binary_t&) override { return fail_here("binary values are not accepted"); }
+
+  bool start_object(std::size_t) override { return open(json::object()); }
+  bool end_object() override { return close(); }
+  bool start_array(std::size_t) override { return open(json::array()); }
+  bool end_array() override { return close(); }
+
+  bool key(string_t& k) override {
+    json* top = stack_.back();
+    if (top->contains(k)) return fail_here("duplicate key \"" + k + "\"");
+    key_ = std::move(k);
+    return true;
+  }
+
+  bool parse_error(std::size_t position, const std::string&, const nlohmann::detail::exception& ex) override {
+    std::string msg = ex.what();
+    // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line ..."
+    auto colon = msg.find(": ");
+    throw InputError(file_, where(position), "invalid JSON: " + (colon == std::string::npos ? msg : msg.substr(colon + 2)));
+  }
+
+ private:
+  std::string where(std::size_t position) const {
+    std::size_t line = 1, col = 1;
+    for (std::size_t i = 0; i < position && i < text_.size(); ++i) {
+      if (text_[i] == '\n') {
+        ++line;
+        col = 1;
+      } else {
+        ++col;
+      }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(col);
+  }
+
+  bool fail_here(const std::string& problem) { throw InputError(file_, "", problem); }
+
+  json* insert(json v) {
+    if (stack_.empty()) {
+      root_ = std::move(v);
+      return &root_;
+    }
+    json* top = stack_.back();
+    if (top->is_array()) {
+      top->push_back(std::move(v));
+      return &top->back();
+    }
+    json& slot = (*top)[key_];
+    slot = std::move(v);
+    return &slot;
+  }
+
+  bool value(json v) {
+    insert(std::move(v));
+    return true;
+  }
+
+  bool open(json container) {
+    if (stack_.size() >= limits_.max_depth) {
+      return fail_here("JSON nesting deeper than " + std::to_string(limits_.max_depth) + " levels");
+    }
+    stack_.push_back(insert(std::move(container)));
+    return true;
+  }
+
+  bool close() {
+    stack_.pop_back();
+    return true;
+  }
+
+  std::string file_;
+  std::string_view text_;
+  JsonLimits limits_;
+  json root_;
+  std::vector<json*> stack_;
+  std::string key_;
+};
+
+std::string index_place(const std::string& base, std::size_t i) { return base + "[" + std::to_string(i) + "]"; }
+std::string key_place(const std::string& base, const std::string& key) { return base.empty() ? key : base + "." + key; }
+
+const json& require(const json& obj, const std::string& key, const std::string& file, const std::string& place) {
+  auto it = obj.find(key);
+  if (it == obj.end()) throw InputError(file, place.empty() ? "top level" : place, "missing \"" + key + "\"");
+  return *it;
+}
+
+void require_object(const json& v, const std::string& file, const std::string& place) {
+  if (!v.is_object()) throw InputError(file, place.empty() ? "top level" : place, "expected a JSON object");
+}
+
+void require_array(const json& v, const std::string& file, const std::string& place) {
+  if (!v.is_array()) throw InputError(file, place, "expected a JSON array");
+}
+
+void reject_unknown_keys(const json& obj, std::initializer_list<const char*> allowed, const std::string& file,
+                         const std::string& place) {
+  std::set<std::string> ok(allowed.begin(), allowed.end());
+  for (auto it = obj.begin(); it != obj.end(); ++it) {
+    if (!ok.count(it.key())) {
+      std::string list;
+      for (const auto& a : allowed) list += (list.empty() ? "" : ", ") + std::string(a);
+      throw InputError(file, key_place(place, it.key()), "unknown key (expected one of: " + list + ")");
+    }
+  }
+}
+
+std::string optional_string(const json& obj, const std::string& key, const std::string& file,
+                            const std::string& place) {
+  auto it = obj.find(key);
+  if (it == obj.end()) return {};
+  if (!it->is_string()) throw InputError(file, key_place(place, key), "expected a string");
+  return it->get<std::string>();
+}
+
+// Coordinates and lengths beyond this magnitude are rejected as absurd.
+const Rational kMaxMagnitude(1000000000);
+constexpr std::size_t kMaxPolygonVertices = 100000;
+constexpr std::size_t kMaxLinks = 1000;
+
+Rational bounded_number(const json& v, const std::string& file, const std::string& place) {
+  NumberLimits limits;
+  limits.max_chars = 200;
+  limits.max_exponent = 100;
+  Rational q = json_exact_number(v, file, place, limits);
+  if (abs(q) > kMaxMagnitude) {
+    throw InputError(file, place, "absurd magnitude " + to_decimal_string(q, 3) + " (|x| must be at most 1e9)");
+  }
+  return q;
+}
+
+ExactPoint read_point(const json& v, const std::string& file, const std::string& place) {
+  if (!v.is_array() || v.size() != 2) throw InputError(file, place, "expected a point [x, y]");
+  return {bounded_number(v[0], file, index_place(place, 0)), bounded_number(v[1], file, index_place(place, 1))};
+}
+
+Polygon read_polygon(const json& j, const std::string& file, const std::string& place) {
+  require_object(j, file, place);
+  reject_unknown_keys(j, {"vertices"}, file, place);
+  const std::string vplace = key_place(place, "vertices");
+  const json& vs = require(j, "vertices", file, place);
+  require_array(vs, file, vplace);
+  if (vs.size() > kMaxPolygonVertices) {
+    throw InputError(file, vplace, "more than " + std::to_string(kMaxPolygonVertices) + " vertices");
+  }
+  std::vector<ExactPoint> pts;
+  for (std::size_t i = 0; i < vs.size(); ++i) pts.push_back(read_point(vs[i], file, index_place(vplace, i)));
+  return Polygon(std::move(pts), file, place);
+}
+
+Chain read_chain(const json& j, const std::string& file, const std::string& place) {
+  require_object(j, file, place);
+  reject_unknown_keys(j, {"links", "joint_limits_deg"}, file, place);
+  const std::string lplace = key_place(place, "links");
+  const json& ls = require(j, "links", file, place);
+  require_array(ls, file, lplace);
+  if (ls.size() > kMaxLinks) throw InputError(file, lplace, "more than " + std::to_string(kMaxLinks) + " links");
+  std::vector<Rational> lengths;
+  for (std::size_t k = 0; k < ls.size(); ++k) lengths.push_back(bounded_number(ls[k], file, index_place(lplace, k)));
+  std::vector<JointLimit> limits;
+  if (auto it = j.find("joint_limits_deg"); it != j.end()) {
+    const std::string jplace = key_place(place, "joint_limits_deg");
+    require_array(*it, file, jplace);
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      const json& pair = (*it)[i];
+      std::string p = index_place(jplace, i);
+      if (!pair.is_array() || pair.size() != 2) throw InputError(file, p, "expected [lo, hi] in degrees");
+      limits.push_back({bounded_number(pair[0], file, index_place(p, 0)), bounded_number(pair[1], file, index_place(p, 1))});
+    }
+  }
+  return Chain(std::move(lengths), std::move(limits), file, place);
+}
+
+std::vector<std::string> split_cf_text(const std::string& text) {
+  // "{v0-e0, v1-e1}" or "v0-e0 v1-e1": split on commas and blanks, braces dropped.
+  std::vector<std::string> out;
+  std::string cur;
+  for (char c : text) {
+    if (c == '{' || c == '}' || c == ',' || c == ' ' || c == '\t') {
+      if (!cur.empty()) out.push_back(cur);
+      cur.clear();
+    } else {
+      cur += c;
+    }
+  }
+  if (!cur.empty()) out.push_back(cur);
+  return out;
+}
+
+SeedSpec read_seed(const json& j, std::size_t chain_vertices, const std::string& file, const std::string& place) {
+  require_object(j, file, place);
+  reject_unknown_keys(j, {"cf", "guess", "name"}, file, place);
+  SeedSpec seed;
+  seed.place = place;
+  const json& cf = require(j, "cf", file, place);
+  const std::string cplace = key_place(place, "cf");
+  if (cf.is_string()) {
+    seed.pcs = split_cf_text(cf.get<std::string>());
+  } else if (cf.is_array()) {
+    for (std::size_t i = 0; i < cf.size(); ++i) {
+      if (!cf[i].is_string()) throw InputError(file, index_place(cplace, i), "expected a PC string such as \"v0-e1\"");
+      seed.pcs.push_back(cf[i].get<std::string>());
+    }
+  } else {
+    throw InputError(file, cplace, "expected a list of PC strings");
+  }
+  if (seed.pcs.empty()) throw InputError(file, cplace, "a seed CF needs at least one PC");
+  if (auto it = j.find("guess"); it != j.end()) {
+    const std::string gplace = key_place(place, "guess");
+    require_object(*it, file, gplace);
+    reject_unknown_keys(*it, {"vertices"}, file, gplace);
+    const std::string vplace = key_place(gplace, "vertices");
+    const json& vs = require(*it, "vertices", file, gplace);
+    require_array(vs, file, vplace);
+    if (vs.size() != chain_vertices) {
+      throw InputError(file, vplace,
+                       "expected " + std::to_string(chain_vertices) + " chain vertices, got " + std::to_string(vs.size()));
+    }
+    std::vector<std::array<double, 2>> g;
+    for (std::size_t i = 0; i < vs.size(); ++i) {
+      ExactPoint p = read_point(vs[i], file, index_place(vplace, i));
+      g.push_back({to_double(p.x), to_double(p.y)});
+    }
+    seed.guess = std::move(g);
+  }
+  return seed;
+}
+
+}  // namespace
+
+json parse_json_exact(std::string_view text, const std::string& file, const JsonLimits& limits) {
+  if (text.size() > limits.max_bytes) {
+    throw InputError(file, "", "file is larger than " + std::to_string(limits.max_bytes >> 20) + " MiB");
+  }
+  ExactDomBuilder builder(file, text, limits);
+  json::sax_parse(text.begin(), text.end(), &builder, nlohmann::detail::input_format_t::json, true);
+  return builder.take();
+}
+
+json read_json_file_exact(const std::string& path, const JsonLimits& limits) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  in.seekg(0, std::ios::end);
+  auto size = in.tellg();
+  if (size < 0) throw InputError(path, "", "cannot read file");
+  if (static_cast<std::size_t>(size) > limits.max_bytes) {
+    throw InputError(path, "", "file is larger than " + std::to_string(limits.max_bytes >> 20) + " MiB");
+  }
+  in.seekg(0);
+  std::string text(static_cast<std::size_t>(size), '\0');
+  in.read(text.data(), size);
+  if (!in) throw InputError(path, "", "cannot read file");
+  return parse_json_exact(text, path, limits);
+}
+
+Rational json_exact_number(const json& v, const std::string& file, const std::string& place,
+                           const NumberLimits& limits) {
+  std::string text;
+  if (v.is_string()) {
+    text = v.get<std::string>();
+  } else if (v.is_number_integer() || v.is_number_unsigned()) {
+    text = v.dump();
+  } else {
+    throw InputError(file, place, "expected a number");
+  }
+  ParsedNumber p = parse_exact_number(text, limits);
+  if (!p.value) throw InputError(file, place, p.error + ": \"" + text.substr(0, 40) + (text.size() > 40 ? "..." : "") + "\"");
+  return *p.value;
+}
+
+Scene scene_from_json(const json& j, const std::string& file, const std::string& place) {
+  require_object(j, file, place);
+  reject_unknown_keys(j, {"name", "description", "units", "polygon", "chain", "seeds"}, file, place);
+  Polygon polygon = read_polygon(require(j, "polygon", file, place), file, key_place(place, "polygon"));
+  Chain chain = read_chain(require(j, "chain", file, place), file, key_place(place, "chain"));
+  Scene scene{optional_string(j, "name", file, place),
+              optional_string(j, "description", file, place),
+              optional_string(j, "units", file, place),
+              file,
+              std::move(polygon),
+              std::move(chain),
+              {}};
+  if (auto it = j.find("seeds"); it != j.end()) {
+    const std::string splace = key_place(place, "seeds");
+    require_array(*it, file, splace);
+    for (std::size_t i = 0; i < it->size(); ++i) {
+      scene.seeds.push_back(read_seed((*it)[i], scene.chain.vertex_count(), file, index_place(splace, i)));
+    }
+  }
+  return scene;
+}
+
+Scene read_scene_file(const std::string& path) {
+  JsonLimits limits;
+  limits.max_bytes = std::size_t(16) << 20;
+  return scene_from_json(read_json_file_exact(path, limits), path, "");
+}
+
+Scene parse_scene_text(std::string_view text, const std::string& source_name) {
+  return scene_from_json(parse_json_exact(text, source_name), source_name, "");
+}
+
+json scene_to_json(const Scene& scene) {
+  json j = json::object();
+  if (!scene.name.empty()) j["name"] = scene.name;
+  if (!scene.description.empty()) j["description"] = scene.description;
+  if (!scene.units.empty()) j["units"] = scene.units;
+  json vs = json::array();
+  for (const auto& p : scene.polygon.vertices()) vs.push_back({to_exact_string(p.x), to_exact_string(p.y)});
+  j["polygon"] = {{"vertices", vs}};
+  json links = json::array();
+  for (const auto& l : scene.chain.lengths()) links.push_back(to_exact_string(l));
+  j["chain"] = {{"links", links}};
+  if (scene.chain.has_joint_limits()) {
+    json lim = json::array();
+    for (const auto& l : scene.chain.joint_limits()) lim.push_back({to_exact_string(l.lo_deg), to_exact_string(l.hi_deg)});
+    j["chain"]["joint_limits_deg"] = lim;
+  }
+  json seeds = json::array();
+  for (const auto& s : scene.seeds) {
+    json sj = {{"cf", s.pcs}};
+    if (s.guess) {
+      json g = json::array();
+      for (const auto& v : *s.guess) g.push_back({v[0], v[1]});
+      sj["guess"] = {{"vertices", g}};
+    }
+    seeds.push_back(sj);
+  }
+  if (!seeds.empty()) j["seeds"] = seeds;
+  return j;
+}
+
+std::string_view builtin_paper_scene_text() {
+  // Same content as scenes/tang_xiao_2007.json (a test checks they agree).
+  static const char* text = R"({
+  "name": "tang-xiao-2007-fig10",
+  "description": "The example of Tang & Xiao (paper section VI, Fig. 10): triangle A with edges e0, e1, e2 of 3.6, 6.0 and 5.0 mm; chain B of three links of 4.8, 4.24 and 5.59 mm; a seed state of three PCs. The figure's exact placement is not printed: v0 of A is placed so that |e0| = 3.6 and |e2| = 5.0 to six digits. The paper reports an LN graph of 86 contact states in 23 s, and 26502 raw PC combinations reduced to 2098 hypotheses by the pruning rules.",
+  "units": "mm",
+  "polygon": {"vertices": [["1.996667", "2.99555"], ["0", "0"], ["6", "0"]]},
+  "chain": {"links": ["4.8", "4.24", "5.59"]},
+  "seeds": [
+    {"cf": ["v0-e0", "v1-e1", "v2-e2"],
+     "guess": {"vertices": [[3.359, 3.782], [-0.798, 1.382], [1.322, -2.290], [6.343, 0.168]]}}
+  ]
+})";
+  return text;
+}
+
+const Scene& builtin_paper_scene() {
+  static const Scene scene = parse_scene_text(builtin_paper_scene_text(), "<built-in paper example>");
+  return scene;
+}
+
+}  // namespace csgen

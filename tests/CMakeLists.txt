@@ -1,0 +1,34 @@
+find_package(GTest REQUIRED)
+find_package(rapidcheck REQUIRED)
+include(GoogleTest)
+
+# Shared helpers: constructed configurations for property tests.
+add_library(csgen_test_support STATIC support/construct.cpp)
+target_include_directories(csgen_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
+target_link_libraries(csgen_test_support PUBLIC csgen_topology)
+
+function(csgen_test name)
+  cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${name} ${T_SOURCES})
+  target_link_libraries(${name} PRIVATE ${T_LIBS} rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
+  target_compile_definitions(${name} PRIVATE CSGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
+                                             CSGEN_BINARY="$<TARGET_FILE:csgen>")
+  # RapidCheck: enough cases to matter, a fixed seed so CI is reproducible.
+  gtest_discover_tests(${name} PROPERTIES ENVIRONMENT "RC_PARAMS=max_success=300 seed=20261212"
+                                DISCOVERY_TIMEOUT 60)
+endfunction()
+
+csgen_test(kernel_tests
+  SOURCES kernel/rational_test.cpp kernel/number_types_test.cpp kernel/scene_io_test.cpp
+          kernel/configuration_test.cpp kernel/predicates_test.cpp
+  LIBS csgen_kernel CGAL::CGAL nlohmann_json::nlohmann_json)
+
+csgen_test(topology_tests
+  SOURCES topology/pc_test.cpp topology/classify_test.cpp topology/hypotheses_test.cpp
+          topology/rules_test.cpp topology/properties_test.cpp
+  LIBS csgen_test_support)
+
+csgen_test(cli_tests
+  SOURCES cli/cli_test.cpp
+  LIBS csgen_kernel nlohmann_json::nlohmann_json)
+add_dependencies(cli_tests csgen)

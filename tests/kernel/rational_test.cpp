@@ -1,0 +1,93 @@
+#include <gtest/gtest.h>
+
+#include "csgen/kernel/rational.h"
+
+namespace csgen {
+namespace {
+
+Rational parse(const char* t) {
+  ParsedNumber p = parse_exact_number(t);
+  EXPECT_TRUE(p.value.has_value()) << t << ": " << p.error;
+  return p.value.value_or(Rational(0));
+}
+
+std::string error_of(const std::string& t, NumberLimits limits = {}) {
+  ParsedNumber p = parse_exact_number(t, limits);
+  EXPECT_FALSE(p.value.has_value()) << t;
+  return p.error;
+}
+
+TEST(ExactDecimal, ReadsDecimalTextExactlyNotThroughADouble) {
+  // 4.24 = 424/100 = 106/25 (gcd 4); the double nearest 4.24 is not 106/25.
+  EXPECT_EQ(parse("4.24"), ratio(106, 25));
+  EXPECT_NE(Rational(4.24), ratio(106, 25));
+  // 0.1 = 1/10 exactly (no binary double equals 1/10).
+  EXPECT_EQ(parse("0.1"), ratio(1, 10));
+  EXPECT_EQ(parse("1.996667"), ratio(1996667, 1000000));
+  EXPECT_EQ(parse("-0.5"), ratio(-1, 2));
+  EXPECT_EQ(parse(".5"), ratio(1, 2));
+  EXPECT_EQ(parse("3."), Rational(3));
+  EXPECT_EQ(parse("+7"), Rational(7));
+  EXPECT_EQ(parse("1e-3"), ratio(1, 1000));
+  EXPECT_EQ(parse("1.5E+2"), Rational(150));
+  EXPECT_EQ(parse("-2.5e1"), Rational(-25));
+  EXPECT_EQ(parse("1e-40"), Rational(1, mpz_class("10000000000000000000000000000000000000000")));
+}
+
+TEST(ExactDecimal, ReadsFractions) {
+  EXPECT_EQ(parse("106/25"), ratio(106, 25));
+  EXPECT_EQ(parse("-3/4"), ratio(-3, 4));
+  EXPECT_EQ(parse("6/8"), ratio(3, 4));  // reduced
+}
+
+TEST(ExactDecimal, RejectsWhatIsNotAFiniteNumber) {
+  EXPECT_EQ(error_of(""), "empty number");
+  EXPECT_EQ(error_of("nan"), "not a finite number");
+  EXPECT_EQ(error_of("-Infinity"), "not a finite number");
+  EXPECT_EQ(error_of("0x1p3"), "hexadecimal numbers are not accepted");
+  EXPECT_EQ(error_of("1.2.3"), "unexpected character '.'");
+  EXPECT_EQ(error_of("1e"), "malformed exponent");
+  EXPECT_EQ(error_of("3/0"), "zero denominator");
+  EXPECT_EQ(error_of("1/2.5"), "malformed fraction (expected p/q with integers)");
+  EXPECT_EQ(error_of("abc"), "not a number");
+  EXPECT_EQ(error_of(" 1"), "not a number");
+  EXPECT_EQ(error_of("1e2000"), "exponent out of range");
+}
+
+TEST(ExactDecimal, CapsHostileSizes) {
+  NumberLimits limits;
+  limits.max_chars = 10;
+  EXPECT_EQ(error_of("12345678901", limits), "number has 11 characters (at most 10 accepted)");
+  EXPECT_EQ(error_of("1e99999999999"), "exponent out of range");
+}
+
+TEST(ExactString, TerminatingDecimalsPrintAsDecimalsOthersAsFractions) {
+  EXPECT_EQ(to_exact_string(ratio(106, 25)), "4.24");
+  EXPECT_EQ(to_exact_string(ratio(-1, 2)), "-0.5");
+  EXPECT_EQ(to_exact_string(Rational(3)), "3");
+  EXPECT_EQ(to_exact_string(ratio(1, 3)), "1/3");
+  EXPECT_EQ(to_exact_string(ratio(-1, 80)), "-0.0125");
+  // Round trip for a few values, including a dyadic rational from a double.
+  for (const Rational& v : {ratio(106, 25), ratio(-7, 3), rational_from_double(0.1), ratio(1, 1024)}) {
+    EXPECT_EQ(parse(to_exact_string(v).c_str()), v);
+  }
+}
+
+TEST(ExactString, DecimalViewRoundsHalfAwayFromZero) {
+  EXPECT_EQ(to_decimal_string(ratio(2, 3), 3), "0.667");
+  EXPECT_EQ(to_decimal_string(ratio(-2, 3), 3), "-0.667");
+  EXPECT_EQ(to_decimal_string(ratio(1, 8), 2), "0.13");  // 0.125 -> 0.13
+  EXPECT_EQ(to_decimal_string(ratio(-1, 1000), 2), "0.00");
+  EXPECT_EQ(to_decimal_string(Rational(123), 0), "123");
+}
+
+TEST(RationalSquare, RecognisesSquaresOfRationals) {
+  Rational root;
+  EXPECT_TRUE(is_rational_square(ratio(9, 4), &root));
+  EXPECT_EQ(root, ratio(3, 2));
+  EXPECT_FALSE(is_rational_square(Rational(2)));
+  EXPECT_FALSE(is_rational_square(Rational(-4)));
+}
+
+}  // namespace
+}  // namespace csgen

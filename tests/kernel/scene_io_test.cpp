@@ -1,0 +1,204 @@
+// Scene files: exact reading, and every rejection of DESIGN.md §3 with a
+// message naming the problem and the place.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <sstream>
+
+#include "csgen/kernel/input_error.h"
+#include "csgen/kernel/scene_io.h"
+
+namespace csgen {
+namespace {
+
+std::string scene_path(const std::string& name) { return std::string(CSGEN_SOURCE_DIR) + "/scenes/" + name; }
+
+// A valid triangle scene; `patch` replaces parts of it.
+std::string scene_text(const std::string& polygon = R"([["0","0"],["6","0"],["2","3"]])",
+                       const std::string& chain = R"({"links": ["2.5"]})", const std::string& extra = "") {
+  return R"({"name": "t", "polygon": {"vertices": )" + polygon + R"(}, "chain": )" + chain + extra + "}";
+}
+
+// Expects parse failure; returns the InputError's place and problem.
+std::pair<std::string, std::string> rejection(const std::string& text) {
+  try {
+    parse_scene_text(text, "bad.json");
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), "bad.json");
+    EXPECT_EQ(std::string(e.what()).find('\n'), std::string::npos) << "one line";
+    return {e.place(), e.problem()};
+  }
+  ADD_FAILURE() << "accepted: " << text;
+  return {};
+}
+
+TEST(SceneFile, ReadsThePaperExampleExactly) {
+  Scene s = read_scene_file(scene_path("tang_xiao_2007.json"));
+  EXPECT_EQ(s.name, "tang-xiao-2007-fig10");
+  ASSERT_EQ(s.polygon.size(), 3u);
+  EXPECT_EQ(s.polygon.vertex(0).x, ratio(1996667, 1000000));
+  EXPECT_EQ(s.polygon.vertex(0).y, ratio(299555, 100000));
+  ASSERT_EQ(s.chain.links(), 3u);
+  EXPECT_EQ(s.chain.length(1), ratio(106, 25));  // "4.24"
+  EXPECT_EQ(s.chain.length(2), ratio(559, 100));
+  // (1.996667, 2.99555), (0, 0), (6, 0): cross((-2,-3), (4,-3)) > 0, counter-clockwise, convex.
+  EXPECT_EQ(s.polygon.orientation(), 1);
+  EXPECT_TRUE(s.polygon.is_convex());
+  ASSERT_EQ(s.seeds.size(), 1u);
+  EXPECT_EQ(s.seeds[0].pcs, (std::vector<std::string>{"v0-e0", "v1-e1", "v2-e2"}));
+  ASSERT_TRUE(s.seeds[0].guess.has_value());
+  EXPECT_DOUBLE_EQ((*s.seeds[0].guess)[3][0], 6.343);
+  EXPECT_FALSE(s.chain.has_joint_limits());
+}
+
+TEST(SceneFile, BuiltInPaperExampleIsTheScenesFile) {
+  Scene file = read_scene_file(scene_path("tang_xiao_2007.json"));
+  EXPECT_EQ(scene_to_json(builtin_paper_scene()), scene_to_json(file));
+}
+
+TEST(SceneFile, NotchHasAReflexVertexAndJointLimits) {
+  Scene s = read_scene_file(scene_path("notch_two_links.json"));
+  // (0,0) (6,0) (6,4) (4,4) (3,1.5) (2,4) (0,4): counter-clockwise; at v4 = (3, 1.5)
+  // the boundary turns clockwise (cross((-1,-2.5), (-1,2.5)) = -5 < 0): reflex.
+  EXPECT_EQ(s.polygon.orientation(), 1);
+  EXPECT_FALSE(s.polygon.vertex_convex(4));
+  EXPECT_TRUE(s.polygon.vertex_convex(3));
+  EXPECT_FALSE(s.polygon.is_convex());
+  ASSERT_TRUE(s.chain.has_joint_limits());
+  EXPECT_EQ(s.chain.joint_limit(1).lo_deg, Rational(-150));
+}
+
+TEST(SceneFile, ClockwiseNumberingIsKept) {
+  Scene s = parse_scene_text(scene_text(R"([["0","0"],["2","3"],["6","0"]])"), "cw.json");
+  EXPECT_EQ(s.polygon.orientation(), -1);
+  EXPECT_EQ(s.polygon.vertex(1).x, Rational(2));  // the user's numbering
+  EXPECT_TRUE(s.polygon.is_convex());
+}
+
+TEST(SceneFile, AcceptsJsonNumbersStringsAndFractions) {
+  Scene s = parse_scene_text(scene_text(R"([[0, 0], [6.0, "0"], ["2", "3/1"]])", R"({"links": [2.5]})"), "x.json");
+  EXPECT_EQ(s.chain.length(0), ratio(5, 2));
+  // A JSON float literal is read from its text: 0.1 is exactly 1/10.
+  Scene t = parse_scene_text(scene_text(R"([[0, 0], [0.1, 0], [0, 0.1]])"), "x.json");
+  EXPECT_EQ(t.polygon.vertex(1).x, ratio(1, 10));
+}
+
+TEST(SceneFile, RoundTripsThroughItsJsonForm) {
+  Scene s = read_scene_file(scene_path("notch_two_links.json"));
+  Scene back = scene_from_json(parse_json_exact(scene_to_json(s).dump(), "rt"), "rt");
+  EXPECT_EQ(scene_to_json(back), scene_to_json(s));
+  EXPECT_EQ(back.polygon.vertex(4).y, ratio(3, 2));
+}
+
+TEST(SceneRejects, FewerThanThreeVertices) {
+  auto [place, problem] = rejection(scene_text(R"([["0","0"],["1","0"]])"));
+  EXPECT_EQ(place, "polygon.vertices");
+  EXPECT_EQ(problem, "a polygon needs at least 3 vertices, got 2");
+}
+
+TEST(SceneRejects, RepeatedVertex) {
+  auto [place, problem] = rejection(scene_text(R"([["0","0"],["4","0"],["0","0.0"],["0","3"]])"));
+  EXPECT_EQ(place, "polygon.vertices[2]");
+  EXPECT_EQ(problem, "repeats vertex v0 (0, 0)");
+}
+
+TEST(SceneRejects, ThreeConsecutiveCollinearVertices) {
+  // (0,0), (2,0), (4,0) are collinear at v1.
+  auto [place, problem] = rejection(scene_text(R"([["0","0"],["2","0"],["4","0"],["2","3"]])"));
+  EXPECT_EQ(place, "polygon.vertices[1]");
+  EXPECT_EQ(problem, "vertices v0, v1, v2 are collinear (three consecutive collinear vertices)");
+}
+
+TEST(SceneRejects, SelfIntersection) {
+  // A bow tie: e0 from (0,0) to (4,4) crosses e2 from (4,0) to (0,4).
+  auto [place, problem] = rejection(scene_text(R"([["0","0"],["4","4"],["4","0"],["0","4"]])"));
+  EXPECT_EQ(place, "polygon");
+  EXPECT_EQ(problem, "edges e0 and e2 intersect (the polygon must be simple)");
+}
+
+TEST(SceneRejects, SelfTouchingAtAVertex) {
+  // v3 = (2, 0) lies on e0 from (0,0) to (4,0): not simple.
+  auto [place, problem] = rejection(scene_text(R"([["0","0"],["4","0"],["4","3"],["2","0"],["0","3"]])"));
+  EXPECT_EQ(place, "polygon");
+  EXPECT_NE(problem.find("intersect"), std::string::npos);
+}
+
+TEST(SceneRejects, NonFiniteAndAbsurdNumbers) {
+  auto [p1, m1] = rejection(scene_text(R"([["nan","0"],["6","0"],["2","3"]])"));
+  EXPECT_EQ(p1, "polygon.vertices[0][0]");
+  EXPECT_EQ(m1, "not a finite number: \"nan\"");
+  auto [p2, m2] = rejection(scene_text(R"([["0","0"],["6","1e30"],["2","3"]])"));
+  EXPECT_EQ(p2, "polygon.vertices[1][1]");
+  EXPECT_EQ(m2.rfind("absurd magnitude", 0), 0u) << m2;
+  auto [p3, m3] = rejection(scene_text(R"([["0","0"],["6","0"],["2", true]])"));
+  EXPECT_EQ(p3, "polygon.vertices[2][1]");
+  EXPECT_EQ(m3, "expected a number");
+}
+
+TEST(SceneRejects, BadLinks) {
+  auto [p1, m1] = rejection(scene_text(R"([["0","0"],["6","0"],["2","3"]])", R"({"links": ["2", "0"]})"));
+  EXPECT_EQ(p1, "chain.links[1]");
+  EXPECT_EQ(m1, "link length must be positive, got 0");
+  auto [p2, m2] = rejection(scene_text(R"([["0","0"],["6","0"],["2","3"]])", R"({"links": []})"));
+  EXPECT_EQ(p2, "chain.links");
+  EXPECT_EQ(m2, "a chain needs at least one link");
+}
+
+TEST(SceneRejects, BadJointLimits) {
+  const std::string tri = R"([["0","0"],["6","0"],["2","3"]])";
+  auto [p1, m1] = rejection(scene_text(tri, R"({"links": ["1","1","1"], "joint_limits_deg": [[-90, 90]]})"));
+  EXPECT_EQ(p1, "chain.joint_limits_deg");
+  EXPECT_EQ(m1, "expected 2 joint limits (one per joint v1..v2), got 1");
+  auto [p2, m2] = rejection(scene_text(tri, R"({"links": ["1","1"], "joint_limits_deg": [[-180, 90]]})"));
+  EXPECT_EQ(p2, "chain.joint_limits_deg[0]");
+  EXPECT_EQ(m2, "joint limits must lie inside (-180, 180) degrees");
+  auto [p3, m3] = rejection(scene_text(tri, R"({"links": ["1","1"], "joint_limits_deg": [[30, 30]]})"));
+  EXPECT_EQ(m3, "lower limit must be below upper limit");
+}
+
+TEST(SceneRejects, MalformedJsonNamesLineAndColumn) {
+  auto [place, problem] = rejection("{\n  \"polygon\": {\"vertices\": [[0, 0],, ]}\n}");
+  EXPECT_EQ(place.rfind("line 2, column", 0), 0u) << place;
+  EXPECT_EQ(problem.rfind("invalid JSON", 0), 0u) << problem;
+}
+
+TEST(SceneRejects, UnknownMissingAndDuplicateKeys) {
+  auto [p1, m1] = rejection(scene_text(R"([["0","0"],["6","0"],["2","3"]])", R"({"links": ["1"]})", R"(, "seed": [])"));
+  EXPECT_EQ(p1, "seed");
+  EXPECT_EQ(m1, "unknown key (expected one of: name, description, units, polygon, chain, seeds)");
+  auto [p2, m2] = rejection(R"({"polygon": {"vertices": [[0,0],[1,0],[0,1]]}})");
+  EXPECT_EQ(p2, "top level");
+  EXPECT_EQ(m2, "missing \"chain\"");
+  auto [p3, m3] = rejection(R"({"name": "a", "name": "b"})");
+  EXPECT_EQ(m3, "duplicate key \"name\"");
+}
+
+TEST(SceneRejects, SeedGuessWithWrongVertexCount) {
+  auto [place, problem] = rejection(scene_text(R"([["0","0"],["6","0"],["2","3"]])", R"({"links": ["2.5"]})",
+                                               R"(, "seeds": [{"cf": ["v2-e0"], "guess": {"vertices": [[0,0]]}}])"));
+  EXPECT_EQ(place, "seeds[0].guess.vertices");
+  EXPECT_EQ(problem, "expected 2 chain vertices, got 1");
+}
+
+TEST(SceneRejects, DeepNestingAndHugeFiles) {
+  std::string deep(100, '[');
+  auto [place, problem] = rejection(deep);
+  EXPECT_EQ(problem, "JSON nesting deeper than 64 levels");
+  JsonLimits small;
+  small.max_bytes = 10;
+  EXPECT_THROW(parse_json_exact(std::string(11, ' '), "big.json", small), InputError);
+}
+
+TEST(SceneRejects, MissingFile) {
+  try {
+    read_scene_file("/nonexistent/scene.json");
+    FAIL();
+  } catch (const InputError& e) {
+    EXPECT_EQ(std::string(e.what()), "/nonexistent/scene.json: cannot open file");
+  }
+}
+
+}  // namespace
+}  // namespace csgen
