@@ -31,7 +31,13 @@ find_library(MPFI_LIB mpfi REQUIRED)
 
 add_subdirectory(kernel)
 add_subdirectory(topology)
+add_subdirectory(motion)
 add_subdirectory(cli)
+
+option(CSGEN_BUILD_BENCH "Build the benchmarks (bench/)" ON)
+if(CSGEN_BUILD_BENCH)
+  add_subdirectory(bench)
+endif()
 
 option(CSGEN_BUILD_TESTS "Build the test suite" ON)
 if(CSGEN_BUILD_TESTS)

@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build test demo clean
+.PHONY: all deps configure build test demo bench clean
 
 all: build
 
@@ -26,6 +26,13 @@ demo: build
 	@echo
 	@echo "== csgen classify scenes/notch_two_links.json --vertices '24/5,76/15 3,8/3 9/5,64/15'"
 	@$(BUILD_DIR)/csgen classify scenes/notch_two_links.json --vertices "24/5,76/15 3,8/3 9/5,64/15"
+	@echo
+	@echo "== csgen certify paper --cf '{v0-e0, v1-e1, v2-e2}'"
+	@$(BUILD_DIR)/csgen certify paper --cf "{v0-e0, v1-e1, v2-e2}"
+
+# Benchmarks (medians of 5 repetitions); numbers go into docs/performance.md.
+bench: build
+	@$(BUILD_DIR)/bench/csgen_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
 
 clean:
 	rm -rf $(BUILD_DIR)

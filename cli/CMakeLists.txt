@@ -3,6 +3,7 @@ add_executable(csgen
   common.cpp
   cmd_classify.cpp
   cmd_hypothesize.cpp
+  cmd_certify.cpp
 )
-target_link_libraries(csgen PRIVATE csgen_topology CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(csgen PRIVATE csgen_motion CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

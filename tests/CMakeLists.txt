@@ -28,6 +28,10 @@ csgen_test(topology_tests
           topology/rules_test.cpp topology/properties_test.cpp
   LIBS csgen_test_support)
 
+csgen_test(motion_tests
+  SOURCES motion/constraint_system_test.cpp motion/state_certificate_test.cpp motion/properties_test.cpp
+  LIBS csgen_motion csgen_test_support)
+
 csgen_test(cli_tests
   SOURCES cli/cli_test.cpp
   LIBS csgen_kernel nlohmann_json::nlohmann_json)

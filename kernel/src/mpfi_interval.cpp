@@ -116,6 +116,15 @@ Rational MpfiInterval::upper_exact() const {
   return r;
 }
 
+Rational MpfiInterval::midpoint_exact() const {
+  mpfr_t t;
+  mpfr_init2(t, precision());
+  mpfi_mid(t, value_);
+  Rational r = exact_of(t);
+  mpfr_clear(t);
+  return r;
+}
+
 double MpfiInterval::width() const {
   mpfr_t t;
   mpfr_init2(t, precision());

@@ -102,4 +102,29 @@ TEST(Cli, HypothesizeThePapersSeed) {
   EXPECT_EQ(j["pruned"].get<int>() + static_cast<int>(j["hypotheses"].size()), j["candidates"].get<int>());
 }
 
+TEST(Cli, CertifyThePapersSeedAsJson) {
+  CommandResult r = run("certify paper --cf '{v0-e0, v1-e1, v2-e2}' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["certified"], true);
+  EXPECT_EQ(j["dimension"], 2);
+  EXPECT_EQ(j["kind"], "box");
+  EXPECT_EQ(j["precision_bits"], 53);
+  EXPECT_EQ(j["certificate"]["box"].size(), 8u);
+  EXPECT_EQ(j["certificate"]["slices"].size(), 2u);
+  EXPECT_EQ(j["certificate"]["system"].size(), 6u);
+}
+
+TEST(Cli, CertifyFailureIsExitZeroWithAReason) {
+  // {e0-v0, e1-v1} on segment_triangle: the chord across the corner is inside A.
+  CommandResult r = run("certify " + scene("segment_triangle.json") + " --cf '{e0-v0, e1-v1}' --guess '5,0 3.42,1.936' --json");
+  ASSERT_EQ(r.code, 0) << r.err;
+  nlohmann::json j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["certified"], false);
+  EXPECT_NE(j["reason"].get<std::string>().find("not free"), std::string::npos);
+  CommandResult bad = run("certify " + scene("segment_triangle.json") + " --cf '{v0-e0}' --guess '5,0'");
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "csgen: error: --guess: expected 2 chain vertices, got 1\n");
+}
+
 }  // namespace

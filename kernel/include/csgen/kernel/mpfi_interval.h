@@ -42,6 +42,7 @@ class MpfiInterval {
   double upper() const;  // rounded up
   Rational lower_exact() const;
   Rational upper_exact() const;
+  Rational midpoint_exact() const;  // the exact midpoint of the MPFR endpoints, rounded to precision
   double width() const;  // rounded up
   bool contains(const Rational& q) const;
   bool strictly_inside(const MpfiInterval& outer) const;  // this inside int(outer)

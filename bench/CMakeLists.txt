@@ -1,0 +1,3 @@
+find_package(benchmark REQUIRED)
+add_executable(csgen_bench bench_certify.cpp)
+target_link_libraries(csgen_bench PRIVATE csgen_motion benchmark::benchmark benchmark::benchmark_main)

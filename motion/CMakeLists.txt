@@ -1,0 +1,15 @@
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+
+add_library(csgen_motion
+  src/polynomial.cpp
+  src/constraint_system.cpp
+  src/newton.cpp
+  src/krawczyk.cpp
+  src/box_classification.cpp
+  src/state_certificate.cpp
+  src/certificate_json.cpp
+)
+target_include_directories(csgen_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+# Eigen and CGAL stay private: only newton.cpp/krawczyk.cpp and the interval
+# translation units include them.
+target_link_libraries(csgen_motion PUBLIC csgen_topology PRIVATE Eigen3::Eigen CGAL::CGAL nlohmann_json::nlohmann_json)

@@ -1,0 +1,35 @@
+#pragma once
+// Certified classification of an interval box of configurations: the
+// topology classification run over a box sign source. Every predicate is
+// either forced by the CF's equations (decided from the incidence structure,
+// never from intervals, which can only prove strict signs), certified strict
+// over the whole box, or Uncertain, in which case the classification reports
+// itself undecided and names the predicate.
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "csgen/motion/krawczyk.h"
+#include "csgen/topology/classify.h"
+
+namespace csgen {
+
+// How the predicates of one box classification were decided.
+struct PredicateTally {
+  std::uint64_t from_equations = 0;  // forced zero (or coincidence) by the CF's equations
+  std::uint64_t interval = 0;        // strict sign certified over the box
+  std::uint64_t undecided = 0;
+  std::vector<std::string> forced;   // the distinct forced facts, e.g. "orientation(A.v0, A.v1, B.v2) = 0"
+};
+
+struct BoxClassification {
+  Classification classification;
+  PredicateTally tally;
+};
+
+// In double intervals (one rounding-mode switch) or MPFI at `bits`.
+BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& incidences, const Box& box);
+BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& incidences, const Box& box, int bits);
+
+}  // namespace csgen

@@ -1,0 +1,119 @@
+#pragma once
+// The polynomial constraint system of a contact formation (DESIGN.md §5).
+//
+// The CF's incidences are first analysed into an IncidenceStructure: chain
+// vertices pinned to A's vertices (v-v), lines through two of A's vertices
+// with the chain vertices that lie on them (e-v, e-e, and v-e when the link's
+// line is such a line), and link lines through one A vertex (v-e). The
+// equations are generated from that structure, which drops redundant
+// incidences exactly (a joint wrapped around a corner by two e-e contacts
+// already sits on the corner; a vertex on a link that already lies along that
+// vertex's edge line). The same structure tells the box sign source which
+// predicates the equations force to zero.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "csgen/kernel/exact_signs.h"
+#include "csgen/motion/polynomial.h"
+#include "csgen/topology/contact_formation.h"
+
+namespace csgen {
+
+class IncidenceStructure {
+ public:
+  IncidenceStructure(const Scene& scene, const ContactFormation& cf);
+
+  struct Line {
+    std::size_t a0, a1;                // two of A's vertices defining the line
+    std::vector<std::size_t> a_on;     // every A vertex exactly on the line
+    std::vector<std::size_t> b_on;     // chain vertices on it (by the equations)
+    std::vector<std::string> sources;  // PCs that put them there
+  };
+  struct LinkLine {
+    std::size_t link;
+    std::size_t a_vertex;  // A's vertex on the link's line
+  };
+
+  // A's vertex a chain vertex is pinned to by a v-v PC, or -1.
+  int pinned_to(std::size_t j) const { return pinned_[j]; }
+  // A's vertex the equations put a chain vertex at: its v-v pin, or the
+  // intersection of two lines it lies on when that is a vertex of A
+  // (a joint on two edge lines sits at their common corner), or -1.
+  int located_at(std::size_t j) const { return pinned_[j] >= 0 ? pinned_[j] : derived_[j]; }
+  const std::vector<Line>& lines() const { return lines_; }
+  const std::vector<LinkLine>& link_lines() const { return link_lines_; }
+  // Notes on incidences dropped as implied by others ("v1-v1 implies e0-v1's line equation").
+  const std::vector<std::string>& redundant() const { return redundant_; }
+  // Contradictions found exactly (e.g. a chain vertex pinned to two A vertices).
+  const std::vector<std::string>& contradictions() const { return contradictions_; }
+
+  // The equations force these to vanish at every solution.
+  bool forces_coincident(PointRef p, PointRef q) const;
+  bool forces_collinear(PointRef p, PointRef q, PointRef r) const;
+
+ private:
+  PointRef canonical(PointRef p) const;
+  bool on_line(const Line& l, PointRef p) const;
+  std::size_t line_through(const Polygon& polygon, std::size_t a, std::size_t b);  // finds or adds
+
+  std::vector<int> pinned_;
+  std::vector<int> derived_;
+  std::vector<Line> lines_;
+  std::vector<LinkLine> link_lines_;
+  std::vector<std::string> redundant_;
+  std::vector<std::string> contradictions_;
+};
+
+struct Equation {
+  QuadraticPolynomial poly;
+  std::string label;  // "length e0", "v1-v1 x", "e0-v2: on line v0v1", "v0-e0: v0 on link e0"
+};
+
+// F(q) = 0 for the configurations with the CF's incidences: n link lengths
+// (minus those fixed by two pins) and the normalised incidence equations.
+class ConstraintSystem {
+ public:
+  ConstraintSystem(const Scene& scene, const ContactFormation& cf);
+
+  const ContactFormation& cf() const { return cf_; }
+  const IncidenceStructure& incidences() const { return incidences_; }
+  std::size_t variable_count() const { return variables_; }
+  const std::vector<Equation>& equations() const { return equations_; }
+  // (n + 2) - rank of the incidence equations = variables - equations.
+  // Negative when the CF is over-determined.
+  int dimension() const { return static_cast<int>(variables_) - static_cast<int>(equations_.size()); }
+
+ private:
+  ContactFormation cf_;
+  IncidenceStructure incidences_;
+  std::size_t variables_;
+  std::vector<Equation> equations_;
+};
+
+// A slice equation fixing one remaining degree of freedom: rational and
+// linear in the coordinates, or fixing joint vj's half-angle tangent to t
+// (cross(u, w) - t (l(j-1) l(j) + u.w) = 0, u, w the links at vj).
+struct Slice {
+  enum class Kind { Linear, JointHalfTangent };
+  Kind kind = Kind::Linear;
+  QuadraticPolynomial poly;
+  std::string label;
+  int variable = -1;  // coordinate slices (Linear with one variable)
+  int joint = -1;     // JointHalfTangent
+  Rational value;   // the slice's constant (Linear) or tangent (JointHalfTangent)
+};
+
+Slice coordinate_slice(int variable, const Rational& value);
+Slice linear_slice(const std::vector<std::pair<int, Rational>>& coefficients, const Rational& value);
+Slice joint_half_tangent_slice(const Chain& chain, std::size_t joint, const Rational& t);
+
+// The square system [F; S] in a fixed order: equations, then slices.
+struct SquareSystem {
+  std::vector<QuadraticPolynomial> rows;
+  std::size_t size() const { return rows.size(); }
+};
+SquareSystem make_square(const ConstraintSystem& system, const std::vector<Slice>& slices);
+
+}  // namespace csgen

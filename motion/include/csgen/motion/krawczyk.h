@@ -1,0 +1,83 @@
+#pragma once
+// The Krawczyk test (DESIGN.md §5): for a square system F on a box X with
+// centre x~ in X and any preconditioner Y,
+//   K(X) = x~ - Y F(x~) + (I - Y F'(X)) (X - x~)  subset of  int X
+// proves that F has exactly one zero in X. F'(X) is the interval Jacobian,
+// which for our quadratic systems is affine in q, so its natural extension is
+// its exact range. Y is a floating-point approximation of F'(x~)^-1; it need
+// not be exact for the test to be sound.
+//
+// Double intervals first (CGAL::Interval_nt, one rounding-mode switch per
+// test), MPFI at a given precision when they cannot decide.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "csgen/kernel/rational.h"
+#include "csgen/motion/constraint_system.h"
+
+namespace csgen {
+
+// An axis-aligned box with exact rational endpoints.
+struct Box {
+  std::vector<Rational> lo, hi;
+  std::size_t size() const { return lo.size(); }
+  std::vector<Rational> midpoint() const;
+  Rational max_radius() const;
+  bool contains(const std::vector<Rational>& q) const;
+  bool contains_in_interior(const Box& inner) const;
+  // [c - r, c + r] rounded outward to doubles (exact rational endpoints).
+  static Box around(const std::vector<double>& centre, const std::vector<double>& radius);
+};
+
+// A dense n x n matrix of exact rationals (row major). When every entry is a
+// double (a preconditioner computed in floating point), `doubles` holds them
+// so that double-interval tests need no conversions.
+struct RationalMatrix {
+  std::size_t n = 0;
+  std::vector<Rational> a;
+  std::vector<double> doubles;  // empty, or exactly a
+  const Rational& at(std::size_t i, std::size_t j) const { return a[i * n + j]; }
+};
+
+struct KrawczykResult {
+  bool passed = false;
+  int failing_component = -1;  // first i with K_i not inside int X_i
+  double contraction = 0;      // max_i width(K_i) / width(X_i), for diagnostics
+  int precision_bits = 53;
+};
+
+// Double-interval Krawczyk test.
+KrawczykResult krawczyk_test_double(const SquareSystem& system, const Box& X, const std::vector<Rational>& centre,
+                                    const RationalMatrix& Y);
+// The same test in MPFI at `bits` precision.
+KrawczykResult krawczyk_test_mpfi(const SquareSystem& system, const Box& X, const std::vector<Rational>& centre,
+                                  const RationalMatrix& Y, int bits);
+
+// Floating-point helpers that guide the search (never decide anything).
+std::vector<double> evaluate(const SquareSystem& system, const std::vector<double>& q);
+std::vector<double> jacobian(const SquareSystem& system, const std::vector<double>& q);  // row major
+// Y ~ J(q)^-1 in double; nullopt when J is numerically singular.
+std::optional<RationalMatrix> double_preconditioner(const SquareSystem& system, const std::vector<double>& q);
+// Newton refinement of a centre and Y ~ J^-1 at `bits` precision (MPFR),
+// iterated until the step is below 2^-(bits - 8) relative to the centre's
+// scale (at most `iterations` steps; near-singular systems converge slowly).
+struct HighPrecisionCentre {
+  std::vector<Rational> centre;
+  RationalMatrix Y;
+  Rational residual_bound;  // max |F_i(centre)| enclosure upper end
+};
+std::optional<HighPrecisionCentre> refine_centre_mpfi(const SquareSystem& system, const std::vector<Rational>& start,
+                                                      int bits, int iterations = 80);
+
+struct KrawczykStats {
+  std::uint64_t double_tests = 0, double_passes = 0;
+  std::uint64_t mpfi_tests = 0, mpfi_passes = 0;
+  std::uint64_t escalations = 0;  // certifications that needed MPFI
+  void merge(const KrawczykStats& o);
+};
+KrawczykStats& krawczyk_stats();  // this thread's counters
+
+}  // namespace csgen

@@ -1,0 +1,113 @@
+#pragma once
+// Quadratic polynomials with rational coefficients in the chain's vertex
+// coordinates q = (x0, y0, x1, y1, ..., xn, yn): the data form of every
+// constraint, slice and transition equation (DESIGN.md §3, "the polynomial
+// form"). The Jacobian of a quadratic is affine in q, so its natural interval
+// extension over a box is its exact range.
+
+#include <cstddef>
+#include <map>
+#include <string>
+#include <utility>
+#include <vector>
+
+#include "csgen/kernel/rational.h"
+
+namespace csgen {
+
+// Variable index of a chain vertex coordinate.
+inline int x_var(std::size_t j) { return static_cast<int>(2 * j); }
+inline int y_var(std::size_t j) { return static_cast<int>(2 * j + 1); }
+
+struct Term {
+  int i = -1;  // -1: constant term
+  int j = -1;  // -1: linear term in q_i; else the monomial q_i q_j (i <= j)
+  Rational c;
+  double c_d = 0, c_lo = 0, c_hi = 0;  // nearest double and a double enclosure of c
+};
+
+class QuadraticPolynomial {
+ public:
+  QuadraticPolynomial() = default;
+
+  void add_constant(const Rational& c) { add(-1, -1, c); }
+  void add_linear(int i, const Rational& c) { add(i, -1, c); }
+  void add_quadratic(int i, int j, const Rational& c) { add(std::min(i, j), std::max(i, j), c); }
+
+  const std::vector<Term>& terms() const { return terms_; }
+  bool is_linear() const;
+  int degree() const;
+
+  // Value and gradient with coefficients supplied by `coef(term) -> NT`.
+  template <class NT, class Coef>
+  NT evaluate(const NT* q, Coef&& coef) const {
+    NT sum(0);
+    for (const Term& t : terms_) {
+      if (t.i < 0) sum += coef(t);
+      else if (t.j < 0) sum += coef(t) * q[t.i];
+      else sum += coef(t) * q[t.i] * q[t.j];
+    }
+    return sum;
+  }
+  template <class NT, class Coef>
+  void add_gradient(const NT* q, Coef&& coef, NT* row) const {
+    for (const Term& t : terms_) {
+      if (t.i < 0) continue;
+      if (t.j < 0) {
+        row[t.i] += coef(t);
+      } else if (t.i == t.j) {
+        row[t.i] += NT(2) * coef(t) * q[t.i];
+      } else {
+        row[t.i] += coef(t) * q[t.j];
+        row[t.j] += coef(t) * q[t.i];
+      }
+    }
+  }
+
+  double evaluate(const double* q) const;
+  void add_gradient(const double* q, double* row) const;
+  Rational evaluate_exact(const std::vector<Rational>& q) const;
+
+  friend bool operator==(const QuadraticPolynomial& a, const QuadraticPolynomial& b);
+  std::string to_string() const;  // "3/5*x1 - y0*x1 + 2", for people
+
+ private:
+  void add(int i, int j, const Rational& c);
+  std::vector<Term> terms_;  // sorted by (i, j), no zero coefficients
+};
+
+// An affine form c + sum a_v q_v: building block for polynomials.
+struct AffineForm {
+  Rational c;
+  std::map<int, Rational> a;
+
+  static AffineForm constant(const Rational& v) { return {v, {}}; }
+  static AffineForm variable(int v) { return {Rational(0), {{v, Rational(1)}}}; }
+  AffineForm operator+(const AffineForm& o) const;
+  AffineForm operator-(const AffineForm& o) const;
+  AffineForm operator*(const Rational& s) const;
+};
+
+QuadraticPolynomial to_polynomial(const AffineForm& f);
+QuadraticPolynomial product(const AffineForm& f, const AffineForm& g);
+QuadraticPolynomial operator+(QuadraticPolynomial p, const QuadraticPolynomial& q);
+QuadraticPolynomial operator-(QuadraticPolynomial p, const QuadraticPolynomial& q);
+QuadraticPolynomial scale(QuadraticPolynomial p, const Rational& s);
+
+// A point whose coordinates are affine forms (a fixed A vertex or a chain vertex).
+struct AffinePoint {
+  AffineForm x, y;
+  static AffinePoint fixed(const Rational& px, const Rational& py) {
+    return {AffineForm::constant(px), AffineForm::constant(py)};
+  }
+  static AffinePoint chain_vertex(std::size_t j) {
+    return {AffineForm::variable(x_var(j)), AffineForm::variable(y_var(j))};
+  }
+};
+
+// cross(q - p, r - p), (q - p).(r - p) and |q - p|^2 as polynomials.
+QuadraticPolynomial orientation_polynomial(const AffinePoint& p, const AffinePoint& q, const AffinePoint& r);
+QuadraticPolynomial dot_polynomial(const AffinePoint& apex, const AffinePoint& q, const AffinePoint& r);
+QuadraticPolynomial squared_distance_polynomial(const AffinePoint& p, const AffinePoint& q);
+
+}  // namespace csgen

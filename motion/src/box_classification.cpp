@@ -1,0 +1,41 @@
+#include "csgen/motion/box_classification.h"
+
+#include "box_signs.h"
+
+namespace csgen {
+namespace {
+
+std::string point_name(int id) { return id >= 0 ? "A.v" + std::to_string(id) : "B.v" + std::to_string(-1 - id); }
+
+std::string describe(const detail::ForcedFact& f) {
+  switch (f.kind) {
+    case 0:
+      return "orientation(" + point_name(f.p[0]) + ", " + point_name(f.p[1]) + ", " + point_name(f.p[2]) + ") = 0";
+    case 1: return "dot(" + point_name(f.p[0]) + "; " + point_name(f.p[1]) + ", " + point_name(f.p[2]) + ") = 0";
+    case 2: return point_name(f.p[0]) + " = " + point_name(f.p[1]);
+    default: return "joint B.v" + std::to_string(f.p[0]) + " straight or folded";
+  }
+}
+
+template <class NT>
+BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {
+  detail::BoxSigns<NT> signs(scene, inc, box, bits);
+  BoxClassification out{classify(signs), {}};
+  out.tally = signs.tally();
+  for (const auto& f : signs.facts()) out.tally.forced.push_back(describe(f));
+  return out;
+}
+
+}  // namespace
+
+BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& inc, const Box& box) {
+  RoundingGuard guard;  // one rounding-mode switch for the whole classification
+  return run<Interval>(scene, inc, box, 53);
+}
+
+BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {
+  MpfiPrecisionScope scope(bits);
+  return run<MpfiInterval>(scene, inc, box, bits);
+}
+
+}  // namespace csgen

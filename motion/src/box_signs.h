@@ -1,0 +1,124 @@
+#pragma once
+// Private: the box sign source over an interval number type NT (Interval or
+// MpfiInterval). Includes CGAL through interval.h; keep it in motion/src.
+
+#include <algorithm>
+#include <set>
+#include <tuple>
+
+#include "csgen/kernel/interval.h"
+#include "csgen/kernel/mpfi_interval.h"
+#include "csgen/motion/box_classification.h"
+
+namespace csgen::detail {
+
+template <class NT>
+struct NumberOps;
+template <>
+struct NumberOps<Interval> {
+  static Interval make(const Rational& q, int) { return to_interval(q); }
+  static Interval hull(const Rational& lo, const Rational& hi, int) {
+    return Interval(to_interval(lo).inf(), to_interval(hi).sup());
+  }
+  static MpfiInterval to_mpfi(const Interval& v) { return MpfiInterval(v.inf(), v.sup(), 64); }
+};
+template <>
+struct NumberOps<MpfiInterval> {
+  static MpfiInterval make(const Rational& q, int bits) { return MpfiInterval(q, bits); }
+  static MpfiInterval hull(const Rational& lo, const Rational& hi, int bits) { return MpfiInterval(lo, hi, bits); }
+  static MpfiInterval to_mpfi(const MpfiInterval& v) { return v; }
+};
+
+// A fact the equations force, kept compact until it is printed.
+struct ForcedFact {
+  int kind;  // 0 orientation zero, 1 dot zero, 2 coincide, 3 straight joint
+  int p[3];
+  auto operator<=>(const ForcedFact&) const = default;
+};
+
+template <class NT>
+class BoxSigns {
+ public:
+  BoxSigns(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits)
+      : scene_(&scene), inc_(&inc) {
+    for (const auto& p : scene.polygon.vertices()) a_.push_back({NumberOps<NT>::make(p.x, bits), NumberOps<NT>::make(p.y, bits)});
+    for (std::size_t j = 0; j < scene.chain.vertex_count(); ++j) {
+      b_.push_back({NumberOps<NT>::hull(box.lo[2 * j], box.hi[2 * j], bits),
+                    NumberOps<NT>::hull(box.lo[2 * j + 1], box.hi[2 * j + 1], bits)});
+    }
+  }
+
+  const Polygon& polygon() const { return scene_->polygon; }
+  const Chain& chain() const { return scene_->chain; }
+  PredicateTally& tally() { return tally_; }
+  const std::set<ForcedFact>& facts() const { return facts_; }
+
+  Sign orientation(PointRef p, PointRef q, PointRef r) const {
+    if (inc_->forces_collinear(p, q, r)) return forced({0, {id(p), id(q), id(r)}}, Sign::Zero);
+    return certified(sign_of(orientation_det(at(p), at(q), at(r))));
+  }
+  Sign dot(PointRef apex, PointRef q, PointRef r) const {
+    if (inc_->forces_coincident(apex, q) || inc_->forces_coincident(apex, r)) {
+      return forced({1, {id(apex), id(q), id(r)}}, Sign::Zero);
+    }
+    return certified(sign_of(dot_det(at(apex), at(q), at(r))));
+  }
+  Sign ray_side(PointRef p, int dx, int dy, PointRef a) const {
+    return certified(sign_of(ray_side_det(at(p), dx, dy, at(a))));
+  }
+  Tri coincide(PointRef p, PointRef q) const {
+    if (inc_->forces_coincident(p, q)) {
+      forced({2, {id(p), id(q), 0}}, Sign::Zero);
+      return Tri::True;
+    }
+    // Distinct when either coordinate difference is certainly non-zero.
+    Sign dx = sign_of(at(p).x - at(q).x), dy = sign_of(at(p).y - at(q).y);
+    if ((is_certain(dx) && dx != Sign::Zero) || (is_certain(dy) && dy != Sign::Zero)) {
+      ++tally_.interval;
+      return Tri::False;
+    }
+    ++tally_.undecided;
+    return Tri::Unknown;
+  }
+  Sign joint_turn_minus(std::size_t j, const Rational& degrees) const {
+    const PointRef prev = PointRef::b(j - 1), mid = PointRef::b(j), next = PointRef::b(j + 1);
+    if (inc_->forces_collinear(prev, mid, next)) {
+      // sin(theta) = 0 by the equations: theta is 0 or 180 by the sign of u.w.
+      Sign along = negate(dot(mid, prev, next));
+      if (!is_certain(along)) return Sign::Uncertain;
+      forced({3, {int(j), 0, 0}}, Sign::Zero);
+      return sign_of(Rational(along == Sign::Positive ? 0 : 180) - degrees);
+    }
+    auto [c, s] = turn_components(at(prev), at(mid), at(next));
+    return certified(compare_atan2_degrees(NumberOps<NT>::to_mpfi(s), NumberOps<NT>::to_mpfi(c), degrees));
+  }
+
+ private:
+  const Point2<NT>& at(PointRef p) const {
+    if (p.body == PointRef::Body::B) {
+      int pin = inc_->located_at(static_cast<std::size_t>(p.index));
+      if (pin >= 0) return a_[static_cast<std::size_t>(pin)];  // exact A point: tighter
+      return b_[static_cast<std::size_t>(p.index)];
+    }
+    return a_[static_cast<std::size_t>(p.index)];
+  }
+  static int id(PointRef p) { return p.body == PointRef::Body::A ? p.index : -1 - p.index; }
+  Sign forced(ForcedFact f, Sign s) const {
+    ++tally_.from_equations;
+    facts_.insert(f);
+    return s;
+  }
+  Sign certified(Sign s) const {
+    if (s == Sign::Uncertain) ++tally_.undecided;
+    else ++tally_.interval;
+    return s;
+  }
+
+  const Scene* scene_;
+  const IncidenceStructure* inc_;
+  std::vector<Point2<NT>> a_, b_;
+  mutable PredicateTally tally_;  // bookkeeping of how each query was decided
+  mutable std::set<ForcedFact> facts_;
+};
+
+}  // namespace csgen::detail

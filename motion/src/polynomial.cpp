@@ -1,0 +1,144 @@
+#include "csgen/motion/polynomial.h"
+
+#include <algorithm>
+#include <tuple>
+
+#include "csgen/kernel/interval.h"
+
+namespace csgen {
+
+void QuadraticPolynomial::add(int i, int j, const Rational& c) {
+  if (sgn(c) == 0) return;
+  auto key = [](const Term& t) { return std::make_pair(t.i, t.j); };
+  auto it = std::lower_bound(terms_.begin(), terms_.end(), std::make_pair(i, j),
+                             [&](const Term& t, const std::pair<int, int>& k) { return key(t) < k; });
+  if (it != terms_.end() && it->i == i && it->j == j) {
+    it->c += c;
+    if (sgn(it->c) == 0) {
+      terms_.erase(it);
+      return;
+    }
+  } else {
+    it = terms_.insert(it, Term{i, j, c});
+  }
+  Interval e = to_interval(it->c);
+  it->c_d = to_double(it->c);
+  it->c_lo = e.inf();
+  it->c_hi = e.sup();
+}
+
+bool QuadraticPolynomial::is_linear() const {
+  return std::none_of(terms_.begin(), terms_.end(), [](const Term& t) { return t.j >= 0; });
+}
+
+int QuadraticPolynomial::degree() const {
+  int d = 0;
+  for (const Term& t : terms_) d = std::max(d, t.i < 0 ? 0 : (t.j < 0 ? 1 : 2));
+  return d;
+}
+
+double QuadraticPolynomial::evaluate(const double* q) const {
+  return evaluate<double>(q, [](const Term& t) { return t.c_d; });
+}
+
+void QuadraticPolynomial::add_gradient(const double* q, double* row) const {
+  add_gradient<double>(q, [](const Term& t) { return t.c_d; }, row);
+}
+
+Rational QuadraticPolynomial::evaluate_exact(const std::vector<Rational>& q) const {
+  return evaluate<Rational>(q.data(), [](const Term& t) { return t.c; });
+}
+
+bool operator==(const QuadraticPolynomial& a, const QuadraticPolynomial& b) {
+  if (a.terms_.size() != b.terms_.size()) return false;
+  for (std::size_t k = 0; k < a.terms_.size(); ++k) {
+    const Term &s = a.terms_[k], &t = b.terms_[k];
+    if (s.i != t.i || s.j != t.j || s.c != t.c) return false;
+  }
+  return true;
+}
+
+namespace {
+std::string var_name(int v) { return std::string(v % 2 == 0 ? "x" : "y") + std::to_string(v / 2); }
+}  // namespace
+
+std::string QuadraticPolynomial::to_string() const {
+  std::string s;
+  for (const Term& t : terms_) {
+    std::string mono = t.i < 0 ? "" : (t.j < 0 ? var_name(t.i) : var_name(t.i) + "*" + var_name(t.j));
+    Rational c = t.c;
+    bool negative = sgn(c) < 0;
+    if (negative) c = -c;
+    std::string coef = (c == 1 && !mono.empty()) ? "" : to_exact_string(c) + (mono.empty() ? "" : "*");
+    s += s.empty() ? (negative ? "-" : "") : (negative ? " - " : " + ");
+    s += coef + mono;
+  }
+  return s.empty() ? "0" : s;
+}
+
+AffineForm AffineForm::operator+(const AffineForm& o) const {
+  AffineForm r = *this;
+  r.c += o.c;
+  for (const auto& [v, k] : o.a) r.a[v] += k;
+  return r;
+}
+
+AffineForm AffineForm::operator-(const AffineForm& o) const { return *this + o * Rational(-1); }
+
+AffineForm AffineForm::operator*(const Rational& s) const {
+  AffineForm r{c * s, {}};
+  for (const auto& [v, k] : a) r.a[v] = k * s;
+  return r;
+}
+
+QuadraticPolynomial to_polynomial(const AffineForm& f) {
+  QuadraticPolynomial p;
+  p.add_constant(f.c);
+  for (const auto& [v, k] : f.a) p.add_linear(v, k);
+  return p;
+}
+
+QuadraticPolynomial product(const AffineForm& f, const AffineForm& g) {
+  QuadraticPolynomial p;
+  p.add_constant(f.c * g.c);
+  for (const auto& [v, k] : f.a) p.add_linear(v, k * g.c);
+  for (const auto& [v, k] : g.a) p.add_linear(v, k * f.c);
+  for (const auto& [v, k] : f.a)
+    for (const auto& [w, m] : g.a) p.add_quadratic(v, w, k * m);
+  return p;
+}
+
+QuadraticPolynomial operator+(QuadraticPolynomial p, const QuadraticPolynomial& q) {
+  for (const Term& t : q.terms()) {
+    if (t.i < 0) p.add_constant(t.c);
+    else if (t.j < 0) p.add_linear(t.i, t.c);
+    else p.add_quadratic(t.i, t.j, t.c);
+  }
+  return p;
+}
+
+QuadraticPolynomial operator-(QuadraticPolynomial p, const QuadraticPolynomial& q) { return p + scale(q, Rational(-1)); }
+
+QuadraticPolynomial scale(QuadraticPolynomial p, const Rational& s) {
+  QuadraticPolynomial r;
+  for (const Term& t : p.terms()) {
+    if (t.i < 0) r.add_constant(t.c * s);
+    else if (t.j < 0) r.add_linear(t.i, t.c * s);
+    else r.add_quadratic(t.i, t.j, t.c * s);
+  }
+  return r;
+}
+
+QuadraticPolynomial orientation_polynomial(const AffinePoint& p, const AffinePoint& q, const AffinePoint& r) {
+  return product(q.x - p.x, r.y - p.y) - product(q.y - p.y, r.x - p.x);
+}
+
+QuadraticPolynomial dot_polynomial(const AffinePoint& apex, const AffinePoint& q, const AffinePoint& r) {
+  return product(q.x - apex.x, r.x - apex.x) + product(q.y - apex.y, r.y - apex.y);
+}
+
+QuadraticPolynomial squared_distance_polynomial(const AffinePoint& p, const AffinePoint& q) {
+  return dot_polynomial(p, q, q);
+}
+
+}  // namespace csgen

@@ -1,0 +1,121 @@
+// Constraint systems: equations, exact redundancy normalisation, dimensions.
+
+#include <gtest/gtest.h>
+
+#include "construct.h"
+#include "csgen/kernel/scene_io.h"
+#include "csgen/motion/constraint_system.h"
+
+namespace csgen {
+namespace {
+
+ConstraintSystem system_of(const Scene& s, const std::string& cf) {
+  return ConstraintSystem(s, parse_contact_formation(cf, s, "", ""));
+}
+std::vector<std::string> labels(const ConstraintSystem& sys) {
+  std::vector<std::string> out;
+  for (const auto& e : sys.equations()) out.push_back(e.label);
+  return out;
+}
+
+TEST(ConstraintSystem, ThePapersSeedHasDimensionTwo) {
+  // 8 unknowns (4 vertices); 3 link lengths and 3 v-e incidences (one each):
+  // dimension 8 - 6 = 2 = (n + 2) - rank with n = 3, rank 3.
+  ConstraintSystem sys = system_of(builtin_paper_scene(), "{v0-e0, v1-e1, v2-e2}");
+  EXPECT_EQ(sys.variable_count(), 8u);
+  EXPECT_EQ(sys.dimension(), 2);
+  EXPECT_EQ(labels(sys), (std::vector<std::string>{"length e0", "length e1", "length e2", "v0 on link e0",
+                                                   "v1 on link e1", "v2 on link e2"}));
+  EXPECT_TRUE(sys.incidences().redundant().empty());
+}
+
+TEST(ConstraintSystem, EquationsAreTheIncidencePolynomials) {
+  const Scene& s = builtin_paper_scene();
+  ConstraintSystem sys = system_of(s, "{v1-v0}");
+  // v1 of A is (0,0): pins x0 = 0, y0 = 0; the link length 4.8^2 = 23.04.
+  EXPECT_EQ(sys.equations()[0].poly.to_string(), "-23.04 + x0*x0 - 2*x0*x1 + y0*y0 - 2*y0*y1 + x1*x1 + y1*y1");
+  EXPECT_EQ(sys.equations()[3].label, "v1-v0 x");
+  EXPECT_EQ(sys.equations()[3].poly.to_string(), "x0");
+  // One PC, two equations: dimension (3 + 2) - 2 = 3 (rotation about v1, two joints).
+  EXPECT_EQ(sys.dimension(), 3);
+  // e1-v2: chain vertex v2 on the line of e1 (y = 0): cross((6,0), p2 - (0,0)) = 6 y2.
+  ConstraintSystem ev = system_of(s, "{e1-v2}");
+  EXPECT_EQ(ev.equations().back().poly.to_string(), "6*y2");
+  EXPECT_EQ(ev.dimension(), 4);
+}
+
+TEST(ConstraintSystem, CornerWrapDropsTheImpliedLineEquations) {
+  // Square A, two links of length 1 wrapped around the corner v1 = (2,0):
+  // {e0-e0, e1-e1, v1-v1}. Naively 2 + 2 + 2 incidence equations, but the pin
+  // p1 = v1 already lies on both edge lines: those two are implied. Left:
+  // pin (2), p0 on e0's line, p2 on e1's line, 2 lengths = 6 in 6 unknowns:
+  // dimension 0 (the wrap is rigid); (n + 2) - rank = 4 - 4.
+  Scene sq = testing::make_scene({{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {Rational(1), Rational(1)});
+  ConstraintSystem sys = system_of(sq, "{e0-e0, e1-e1, v1-v1}");
+  EXPECT_EQ(sys.dimension(), 0);
+  EXPECT_EQ(sys.incidences().redundant().size(), 2u);
+  EXPECT_EQ(labels(sys), (std::vector<std::string>{"length e0", "length e1", "v1-v1 x", "v1-v1 y", "v0 on line v0v1",
+                                                   "v2 on line v1v2"}));
+}
+
+TEST(ConstraintSystem, VertexOnALinkAlreadyOnItsEdgeLineIsImplied) {
+  // {e1-e0, v2-e0} on the paper's scene: link 0 lies on e1 (y = 0), which
+  // contains A's v2 = (6,0), so "v2 on link e0" is implied. Dimension: link 0
+  // slides along e1 (1), links 1 and 2 turn (2): 3 = 8 - (3 lengths + 2).
+  ConstraintSystem sys = system_of(builtin_paper_scene(), "{e1-e0, v2-e0}");
+  EXPECT_EQ(sys.dimension(), 3);
+  ASSERT_EQ(sys.incidences().redundant().size(), 1u);
+  EXPECT_NE(sys.incidences().redundant()[0].find("v2-e0"), std::string::npos);
+}
+
+TEST(ConstraintSystem, TwoVerticesOnOneLinkPutItOnTheirLine) {
+  // {v0-e1, v1-e1}: link 1 passes through A's v0 and v1, so both its ends lie
+  // on the line v0v1 (two linear equations instead of two quadratic ones).
+  // Dimension 8 - 5 = 3 (slide along the line, links 0 and 2 turn).
+  ConstraintSystem sys = system_of(builtin_paper_scene(), "{v0-e1, v1-e1}");
+  EXPECT_EQ(sys.dimension(), 3);
+  for (const auto& e : sys.equations()) EXPECT_LE(e.poly.degree(), e.label.rfind("length", 0) == 0 ? 2 : 1) << e.label;
+}
+
+TEST(ConstraintSystem, DesignsStraightLinksExample) {
+  // {e1-e0, e1-e1, v1-v2}: p2 pinned to v1 = (0,0), on e1's line already; p0,
+  // p1 on the line: 2 equations. 3 lengths + 2 + 2 pins = 7: dimension 1
+  // (link 2 turns about p2; links 0 and 1 are fixed along e1).
+  ConstraintSystem sys = system_of(builtin_paper_scene(), "{e1-e0, e1-e1, v1-v2}");
+  EXPECT_EQ(sys.dimension(), 1);
+  EXPECT_EQ(sys.incidences().redundant().size(), 1u);
+}
+
+TEST(ConstraintSystem, JointOnTwoEdgeLinesIsAtTheirCorner) {
+  // {e0-e0, e1-e1} without the v-v: p1 lies on the lines of e0 and e1, which
+  // meet at A's v1, so the equations put p1 at v1 (a forced coincidence the
+  // box classification must know to be exact).
+  ConstraintSystem sys = system_of(builtin_paper_scene(), "{e0-e0, e1-e1}");
+  EXPECT_EQ(sys.incidences().located_at(1), 1);
+  EXPECT_EQ(sys.incidences().pinned_to(1), -1);
+  EXPECT_TRUE(sys.incidences().forces_coincident(PointRef::b(1), PointRef::a(1)));
+  EXPECT_TRUE(sys.incidences().forces_collinear(PointRef::a(0), PointRef::b(0), PointRef::b(1)));
+  EXPECT_FALSE(sys.incidences().forces_collinear(PointRef::a(0), PointRef::b(0), PointRef::b(2)));
+}
+
+TEST(ConstraintSystem, ContradictionsAreFoundExactly) {
+  // A chain vertex pinned to two vertices of A.
+  ConstraintSystem sys = system_of(builtin_paper_scene(), "{v0-v1, v1-v1}");
+  EXPECT_FALSE(sys.incidences().contradictions().empty());
+}
+
+TEST(Slices, JointHalfTangentSliceVanishesAtThatTurn) {
+  // Links of length 5 and 2; joint 1 turned by the angle with tan(theta/2) = 1/2
+  // (cos 3/5, sin 4/5). p0 = (0,0), p1 = (5,0), p2 = (5 + 6/5, 8/5).
+  Chain chain({Rational(5), Rational(2)});
+  Slice s = joint_half_tangent_slice(chain, 1, ratio(1, 2));
+  std::vector<Rational> q{0, 0, 5, 0, ratio(31, 5), ratio(8, 5)};
+  EXPECT_EQ(s.poly.evaluate_exact(q), 0);
+  q[5] = ratio(9, 5);
+  EXPECT_NE(s.poly.evaluate_exact(q), 0);
+  Slice c = coordinate_slice(3, ratio(7, 2));
+  EXPECT_EQ(c.label, "y1 = 3.5");
+}
+
+}  // namespace
+}  // namespace csgen

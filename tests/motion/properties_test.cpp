@@ -1,0 +1,90 @@
+// Property tests of state certificates over configurations built by construction.
+
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include <random>
+
+#include "construct.h"
+#include "csgen/motion/state_certificate.h"
+
+namespace csgen {
+namespace {
+
+std::vector<double> float_view(const std::vector<ExactPoint>& vs) {
+  std::vector<double> q;
+  for (const auto& p : vs) {
+    q.push_back(to_double(p.x));
+    q.push_back(to_double(p.y));
+  }
+  return q;
+}
+
+RC_GTEST_PROP(StateCertificates, MpfiNewtonFromTheBoxCentreConvergesInsideTheBox, ()) {
+  const auto recipe = *rc::gen::container<std::vector<int>>(rc::gen::inRange(0, 1000));
+  const testing::Constructed c = testing::build_from_recipe(recipe);
+  const Classification cl = classify_exact(c.scene, Configuration::from_vertices(c.scene.chain, c.vertices));
+  if (!cl.free || cl.cf.empty()) return;
+  const ConstraintSystem sys(c.scene, cl.cf);
+  RC_CLASSIFY(sys.dimension() < 0, "over-determined by coincidence");
+  if (sys.dimension() < 0) return;
+  // The exact configuration, rounded to doubles, is the guess; certify a box.
+  const CertifyResult r = certify_near(c.scene, sys, float_view(c.vertices), /*prefer_exact=*/false, 256);
+  RC_CLASSIFY(r.certified, "certified");
+  if (!r.certified) {
+    RC_TAG(r.reason.substr(0, 60));
+    return;
+  }
+  const StateCertificate& cert = *r.certificate;
+  const SquareSystem square = make_square(sys, cert.slices);
+  auto hp = refine_centre_mpfi(square, cert.centre, 256);
+  RC_ASSERT(hp.has_value());
+  RC_ASSERT(cert.box.contains(hp->centre));
+  // An exact rational point found near the certified one has the claimed CF.
+  if (auto exact = find_exact_configuration(c.scene, cl.cf, float_view(c.vertices))) {
+    const Classification e = classify_exact(c.scene, *exact);
+    RC_ASSERT(e.cf == cl.cf);
+    RC_ASSERT(e.free);
+  }
+}
+
+}  // namespace
+}  // namespace csgen
+
+namespace csgen {
+namespace {
+
+TEST(StateCertificates, NearlyAllFreeConstructedConfigurationsCertify) {
+  // Over a fixed sample of constructed free configurations, certification
+  // from the configuration itself succeeds except where the construction made
+  // a metric coincidence the CF's incidences do not force (a link exactly as
+  // long as the edge it spans from a pinned vertex puts its other end exactly
+  // at A's other vertex: a covered v-v pair that no box can separate), or a
+  // singular point of the CF's equations (a tangency the construction hit).
+  std::mt19937 rng(11);
+  std::uniform_int_distribution<int> d(0, 999);
+  int tried = 0, certified = 0, coincidences = 0, singular = 0;
+  for (int it = 0; it < 1500; ++it) {
+    std::vector<int> recipe(24);
+    for (auto& v : recipe) v = d(rng);
+    const testing::Constructed c = testing::build_from_recipe(recipe);
+    const Classification cl = classify_exact(c.scene, Configuration::from_vertices(c.scene.chain, c.vertices));
+    if (!cl.free || cl.cf.empty()) continue;
+    const ConstraintSystem sys(c.scene, cl.cf);
+    if (sys.dimension() < 0) continue;
+    ++tried;
+    const CertifyResult r = certify_near(c.scene, sys, float_view(c.vertices), false, 256);
+    if (r.certified) ++certified;
+    else if (r.reason.find("do not force it") != std::string::npos) ++coincidences;
+    else if (r.reason.find("singular") != std::string::npos) ++singular;
+    else ADD_FAILURE() << r.reason << " | " << c.recipe << " | " << format_vertex_list(c.vertices);
+  }
+  std::cout << "  certified " << certified << " of " << tried << ", metric coincidences " << coincidences
+            << ", singular " << singular << "\n";
+  EXPECT_GE(tried, 500);
+  EXPECT_GE(certified, tried * 95 / 100);
+}
+
+}  // namespace
+}  // namespace csgen

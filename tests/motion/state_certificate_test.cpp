@@ -1,0 +1,184 @@
+// Certified contact states: known answers and soundness.
+
+#include <gtest/gtest.h>
+
+#include "construct.h"
+#include "csgen/kernel/scene_io.h"
+#include "csgen/motion/state_certificate.h"
+
+namespace csgen {
+namespace {
+
+Scene scene(const std::string& file) { return read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/" + file); }
+ContactFormation cf(const Scene& s, const std::string& text) { return parse_contact_formation(text, s, "", ""); }
+
+CertifyOptions guess(const std::string& vertices, bool prefer_exact = true) {
+  CertifyOptions o;
+  std::vector<std::array<double, 2>> g;
+  for (const auto& p : parse_vertex_list(vertices)) g.push_back({to_double(p.x), to_double(p.y)});
+  o.guess = g;
+  o.prefer_exact = prefer_exact;
+  return o;
+}
+
+TEST(CertifyState, ThePapersSeedFromItsGuess) {
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  CertifyResult r = certify_state(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  ASSERT_TRUE(r.certified) << r.reason;
+  const StateCertificate& c = *r.certificate;
+  EXPECT_EQ(c.dimension, 2);  // see constraint_system_test
+  // Three v-e contacts through A's irrational-length edges: no exact
+  // rational configuration is found, so the certificate is a Krawczyk box.
+  EXPECT_EQ(c.kind, StateCertificate::Kind::Box);
+  EXPECT_EQ(c.slices.size(), 2u);
+  EXPECT_EQ(c.precision_bits, 53);
+  EXPECT_GT(c.box_radius(), 0);
+  // The box contains the snapped guess: within 0.01 of (3.359, 3.782).
+  EXPECT_NEAR(c.vertices_float[0][0], 3.359, 0.01);
+  EXPECT_NEAR(c.vertices_float[0][1], 3.782, 0.01);
+  // Every predicate was decided: 3 incidences forced zero, the rest strict.
+  EXPECT_GT(c.predicates.interval, 100u);
+  EXPECT_GE(c.predicates.from_equations, 3u);
+}
+
+TEST(CertifyState, ThePapersSeedWithoutAGuess) {
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.seed = 7;
+  CertifyResult r = certify_state(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  ASSERT_TRUE(r.certified) << r.reason;
+  EXPECT_EQ(r.certificate->dimension, 2);
+  EXPECT_GE(r.candidates_tried, 1);
+  // Deterministic for a given seed.
+  CertifyResult again = certify_state(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  EXPECT_EQ(again.candidates_tried, r.candidates_tried);
+  EXPECT_EQ(again.certificate->centre, r.certificate->centre);
+}
+
+TEST(CertifyState, SingleVertexVertexContactIsExactRational) {
+  // segment_triangle, {v2-v0}: the link's end at the apex (2,3), pointing up
+  // and away: rational directions exist, so the certificate is exact.
+  Scene s = scene("segment_triangle.json");
+  CertifyResult r = certify_state(s, cf(s, "{v2-v0}"), guess("2,3 2.3,5.48"));
+  ASSERT_TRUE(r.certified) << r.reason;
+  EXPECT_EQ(r.certificate->kind, StateCertificate::Kind::Exact);
+  EXPECT_EQ(r.certificate->dimension, 1);  // 4 unknowns - (length + 2 pins)
+  EXPECT_EQ(r.certificate->exact_vertices[0], (ExactPoint{2, 3}));
+  // Checked exactly: the configuration has this CF and is free.
+  Configuration cfg = Configuration::from_vertices(s.chain, r.certificate->exact_vertices);
+  Classification c = classify_exact(s, cfg);
+  EXPECT_EQ(to_string(c.cf), "{v2-v0}");
+  EXPECT_TRUE(c.free);
+}
+
+TEST(CertifyState, ExactAndBoxCertificatesForTheSameState) {
+  // {e0-v0} on segment_triangle: exact when allowed, a box when not.
+  Scene s = scene("segment_triangle.json");
+  CertifyResult exact = certify_state(s, cf(s, "{e0-v0}"), guess("3,0 3.1,-2.4"));
+  ASSERT_TRUE(exact.certified);
+  EXPECT_EQ(exact.certificate->kind, StateCertificate::Kind::Exact);
+  CertifyResult box = certify_state(s, cf(s, "{e0-v0}"), guess("3,0 3.1,-2.4", false));
+  ASSERT_TRUE(box.certified) << box.reason;
+  EXPECT_EQ(box.certificate->kind, StateCertificate::Kind::Box);
+  EXPECT_EQ(box.certificate->dimension, 2);  // slide along e0 and turn
+}
+
+TEST(CertifyState, CornerWrapIsRigidAndCertifies) {
+  Scene sq = testing::make_scene({{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {Rational(1), Rational(1)});
+  CertifyResult r = certify_state(sq, cf(sq, "{e0-e0, e1-e1, v1-v1}"), guess("1.1,0.01 2,0 2.01,0.9", false));
+  ASSERT_TRUE(r.certified) << r.reason;
+  EXPECT_EQ(r.certificate->dimension, 0);
+  EXPECT_TRUE(r.certificate->slices.empty());
+}
+
+TEST(CertifySoundness, ABoxThatMissesTheZeroIsRejected) {
+  const Scene& s = builtin_paper_scene();
+  const ContactFormation seed = cf(s, "{v0-e0, v1-e1, v2-e2}");
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  CertifyResult r = certify_state(s, seed, o);
+  ASSERT_TRUE(r.certified);
+  const StateCertificate& c = *r.certificate;
+  ConstraintSystem sys(s, seed);
+  SquareSystem square = make_square(sys, c.slices);
+  EXPECT_TRUE(krawczyk_test_double(square, c.box, c.centre, c.preconditioner).passed);
+  // Shift the box by three radii in x0: it no longer contains the zero.
+  Box shifted = c.box;
+  Rational shift = 3 * c.box.max_radius();
+  shifted.lo[0] += shift;
+  shifted.hi[0] += shift;
+  std::vector<Rational> centre = shifted.midpoint();
+  EXPECT_FALSE(krawczyk_test_double(square, shifted, centre, c.preconditioner).passed);
+  EXPECT_FALSE(krawczyk_test_mpfi(square, shifted, centre, c.preconditioner, 256).passed);
+  // Shrink the box below the solution's distance from the centre.
+  Box tiny;
+  std::vector<Rational> off = c.centre;
+  off[0] += c.box.max_radius() / 2;  // the zero is near the old centre
+  for (const auto& v : off) {
+    tiny.lo.push_back(v - c.box.max_radius() / 1000);
+    tiny.hi.push_back(v + c.box.max_radius() / 1000);
+  }
+  EXPECT_FALSE(krawczyk_test_double(square, tiny, off, c.preconditioner).passed);
+}
+
+TEST(CertifySoundness, ACfWhoseSolutionsPenetrateIsNotCertifiedAndSaysWhy) {
+  // segment_triangle {e0-v0, e1-v1}: p0 on e0 (y = 0) and p1 on e1 at distance
+  // 2.5. Both ends must lie on the edges themselves (else they do not touch),
+  // and then the link is a chord across the corner v1: inside A. From the guess
+  // p0 = (5,0), p1 = (3.42, 1.936) (on e1, |p1 - p0| = 2.5).
+  Scene s = scene("segment_triangle.json");
+  CertifyResult r = certify_state(s, cf(s, "{e0-v0, e1-v1}"), guess("5,0 3.42,1.936"));
+  EXPECT_FALSE(r.certified);
+  EXPECT_NE(r.reason.find("not free"), std::string::npos) << r.reason;
+  EXPECT_NE(r.reason.find("link e0"), std::string::npos) << r.reason;
+}
+
+// A pocket whose walls lean outwards: (0,0) (10,0) (10,5) (6,5) (7,2) (3,2)
+// (4,5) (0,5). Chain vertex v0 at A's v3 = (6,5), v1 on the pocket's floor e4
+// (y = 2, from x = 7 to 3), one link of length 3 + 10^-24: the circle of radius
+// 3 + 10^-24 about (6,5) meets y = 2 at x = 6 +- sqrt(6e-24 + 1e-48) = 6 +- 2.45e-12,
+// two zeros so close that the Jacobian (d/dx1 = 2 (x1 - 6)) is nearly singular.
+Scene pocket_scene() {
+  Rational len = Rational(3) + Rational(1, mpz_class("1000000000000000000000000"));
+  return testing::make_scene({{0, 0}, {10, 0}, {10, 5}, {6, 5}, {7, 2}, {3, 2}, {4, 5}, {0, 5}}, {len});
+}
+
+TEST(CertifySoundness, NearSingularSystemEscalatesToMpfi) {
+  Scene s = pocket_scene();
+  CertifyResult r = certify_state(s, cf(s, "{v3-v0, e4-v1}"), guess("6,5 6.000001,2", false));
+  ASSERT_TRUE(r.certified) << r.reason;
+  const StateCertificate& c = *r.certificate;
+  EXPECT_EQ(c.dimension, 0);
+  EXPECT_GE(c.precision_bits, 128);  // double intervals cannot separate the two zeros
+  EXPECT_LT(c.box_radius(), 2.45e-12);
+  EXPECT_NEAR(c.vertices_float[1][0], 6 + 2.449e-12, 1e-15);
+}
+
+TEST(CertifySoundness, ExactlySingularFailsHonestly) {
+  // From exactly between the two zeros the Jacobian is singular everywhere Newton looks.
+  Scene s = pocket_scene();
+  CertifyResult r = certify_state(s, cf(s, "{v3-v0, e4-v1}"), guess("6,5 6,2", false));
+  EXPECT_FALSE(r.certified);
+  EXPECT_NE(r.reason.find("singular"), std::string::npos) << r.reason;
+}
+
+TEST(CertifySoundness, OverDeterminedAndContradictoryCfsAreReported) {
+  const Scene& s = builtin_paper_scene();
+  CertifyResult r = certify_state(s, cf(s, "{v0-v1, v1-v1}"));
+  EXPECT_FALSE(r.certified);
+  EXPECT_NE(r.reason.find("contradict"), std::string::npos) << r.reason;
+  // {v0-v0, v1-v1}: link 0 would join A's v0 and v1, 3.6 apart, but has length 4.8.
+  CertifyResult t = certify_state(s, cf(s, "{v0-v0, v1-v1}"));
+  EXPECT_FALSE(t.certified);
+}
+
+TEST(ApproximateRational, ContinuedFractions) {
+  EXPECT_EQ(approximate_rational(0.75, 1e-9), ratio(3, 4));
+  EXPECT_EQ(approximate_rational(3.14159265358979, 2e-3), ratio(22, 7));
+  EXPECT_EQ(approximate_rational(-0.5, 1e-12), ratio(-1, 2));
+}
+
+}  // namespace
+}  // namespace csgen
