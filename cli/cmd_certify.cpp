@@ -58,8 +58,10 @@ int run_certify(const CertifyCliOptions& o) {
       if (seed.cf == cf && seed.spec->guess) opts.guess = *seed.spec->guess;
     }
   }
+  krawczyk_stats() = {};
   const auto t0 = std::chrono::steady_clock::now();
   CertifyResult r = certify_state(scene, cf, opts);
+  const KrawczykStats ks = krawczyk_stats();
   const double ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - t0).count();
   ConstraintSystem sys(scene, cf);
 
@@ -70,6 +72,9 @@ int run_certify(const CertifyCliOptions& o) {
     j["dimension"] = sys.dimension();
     j["candidates_tried"] = r.candidates_tried;
     j["milliseconds"] = ms;
+    j["krawczyk"] = {{"double_tests", ks.double_tests}, {"double_passes", ks.double_passes},
+                     {"mpfi_tests", ks.mpfi_tests},     {"mpfi_passes", ks.mpfi_passes},
+                     {"escalations", ks.escalations}};
     if (r.certified) {
       const StateCertificate& c = *r.certificate;
       j["kind"] = c.kind == StateCertificate::Kind::Exact ? "exact" : "box";

@@ -85,6 +85,25 @@ TEST(CertifyState, ExactAndBoxCertificatesForTheSameState) {
   EXPECT_EQ(box.certificate->dimension, 2);  // slide along e0 and turn
 }
 
+TEST(CertifyState, NotchSeedAsABoxCertifiesTheJointLimits) {
+  // The notch seed as a box: the joint limits [-150, 150] are certified over
+  // the box by MPFI atan2 enclosures (the turn is about -106 degrees).
+  Scene s = scene("notch_two_links.json");
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  o.prefer_exact = false;
+  CertifyResult r = certify_state(s, cf(s, "{v3-e0, v5-e1}"), o);
+  ASSERT_TRUE(r.certified) << r.reason;
+  EXPECT_EQ(r.certificate->kind, StateCertificate::Kind::Box);
+  EXPECT_EQ(r.certificate->dimension, 2);  // 6 unknowns - (2 lengths + 2 incidences)
+  // The joint at the V's reflex tip v4 with link 0 straight up the V and
+  // link 1 back up along (-7/25, 24/25): a turn of -163.7 degrees (see
+  // topology/classify_test), below the lower limit; small moves do not help.
+  CertifyResult t = certify_state(s, cf(s, "{v4-v1}"), guess("3,4.5 3,1.5 2.44,3.42"));
+  EXPECT_FALSE(t.certified);
+  EXPECT_EQ(t.reason, "the certified configuration is not free: joint v1 turns below its lower limit -150 deg");
+}
+
 TEST(CertifyState, CornerWrapIsRigidAndCertifies) {
   Scene sq = testing::make_scene({{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {Rational(1), Rational(1)});
   CertifyResult r = certify_state(sq, cf(sq, "{e0-e0, e1-e1, v1-v1}"), guess("1.1,0.01 2,0 2.01,0.9", false));
