@@ -4,6 +4,7 @@ add_executable(csgen
   cmd_classify.cpp
   cmd_hypothesize.cpp
   cmd_certify.cpp
+  cmd_transition.cpp
 )
 target_link_libraries(csgen PRIVATE csgen_motion CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

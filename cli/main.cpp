@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   add(cli::add_classify, "classify", "exact CF, joint states and labels of one configuration");
   add(cli::add_hypothesize, "hypothesize", "hypothesised LN CFs of a CF after the ten pruning rules");
   add(cli::add_certify, "certify", "certify a contact state: an exact configuration or a Krawczyk box");
+  add(cli::add_transition, "transition", "search and certify a neighbouring transition motion");
 
   try {
     app.parse(argc, argv);

@@ -8,6 +8,11 @@ add_library(csgen_motion
   src/box_classification.cpp
   src/state_certificate.cpp
   src/certificate_json.cpp
+  src/path_system.cpp
+  src/pc_change.cpp
+  src/tracking.cpp
+  src/parametric_krawczyk.cpp
+  src/transition.cpp
 )
 target_include_directories(csgen_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen and CGAL stay private: only newton.cpp/krawczyk.cpp and the interval

@@ -18,8 +18,9 @@ std::string describe(const detail::ForcedFact& f) {
 }
 
 template <class NT>
-BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {
-  detail::BoxSigns<NT> signs(scene, inc, box, bits);
+BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits,
+                      const detail::MeanValueEnd<NT>* end = nullptr) {
+  detail::BoxSigns<NT> signs(scene, inc, box, bits, end);
   BoxClassification out{classify(signs), {}};
   out.tally = signs.tally();
   for (const auto& f : signs.facts()) out.tally.forced.push_back(describe(f));
@@ -31,6 +32,19 @@ BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const B
 BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& inc, const Box& box) {
   RoundingGuard guard;  // one rounding-mode switch for the whole classification
   return run<Interval>(scene, inc, box, 53);
+}
+
+BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& inc, const Box& box,
+                                          const IncidenceStructure& end, const Box& velocity, int side) {
+  RoundingGuard guard;
+  detail::MeanValueEnd<Interval> mv;
+  mv.structure = &end;
+  mv.side = side;
+  for (std::size_t j = 0; 2 * j + 1 < velocity.size(); ++j) {
+    mv.velocity.push_back({detail::NumberOps<Interval>::hull(velocity.lo[2 * j], velocity.hi[2 * j], 53),
+                           detail::NumberOps<Interval>::hull(velocity.lo[2 * j + 1], velocity.hi[2 * j + 1], 53)});
+  }
+  return run<Interval>(scene, inc, box, 53, &mv);
 }
 
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {

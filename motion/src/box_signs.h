@@ -29,6 +29,18 @@ struct NumberOps<MpfiInterval> {
   static MpfiInterval to_mpfi(const MpfiInterval& v) { return v; }
 };
 
+// The changing end of a path piece: predicates that vanish there (forced by
+// `structure`, the CF at that end) get their sign from the mean value form,
+// p(q(s)) = p(q(end)) + p'(xi) (s - end) = p'(xi) (s - end), using an
+// enclosure of q'(s) over the piece. side = +1: the end is s = 1 (the piece
+// lies before it, sign = -sign(p')); side = -1: the end is s = 0 (sign(p')).
+template <class NT>
+struct MeanValueEnd {
+  const IncidenceStructure* structure = nullptr;
+  std::vector<Point2<NT>> velocity;  // enclosure of d/ds of each chain vertex
+  int side = 0;
+};
+
 // A fact the equations force, kept compact until it is printed.
 struct ForcedFact {
   int kind;  // 0 orientation zero, 1 dot zero, 2 coincide, 3 straight joint
@@ -39,8 +51,9 @@ struct ForcedFact {
 template <class NT>
 class BoxSigns {
  public:
-  BoxSigns(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits)
-      : scene_(&scene), inc_(&inc) {
+  BoxSigns(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits,
+           const MeanValueEnd<NT>* end = nullptr)
+      : scene_(&scene), inc_(&inc), end_(end) {
     for (const auto& p : scene.polygon.vertices()) a_.push_back({NumberOps<NT>::make(p.x, bits), NumberOps<NT>::make(p.y, bits)});
     for (std::size_t j = 0; j < scene.chain.vertex_count(); ++j) {
       b_.push_back({NumberOps<NT>::hull(box.lo[2 * j], box.hi[2 * j], bits),
@@ -55,16 +68,44 @@ class BoxSigns {
 
   Sign orientation(PointRef p, PointRef q, PointRef r) const {
     if (inc_->forces_collinear(p, q, r)) return forced({0, {id(p), id(q), id(r)}}, Sign::Zero);
-    return certified(sign_of(orientation_det(at(p), at(q), at(r))));
+    Sign s = sign_of(orientation_det(at(p), at(q), at(r)));
+    if (s == Sign::Uncertain && end_ && end_->structure->forces_collinear(p, q, r)) {
+      // d/ds cross(Q - P, R - P) = cross(Q' - P', R - P) + cross(Q - P, R' - P')
+      const Point2<NT> &P = at(p), &Q = at(q), &R = at(r), &dP = vel(p), &dQ = vel(q), &dR = vel(r);
+      NT d = (dQ.x - dP.x) * (R.y - P.y) - (dQ.y - dP.y) * (R.x - P.x) + (Q.x - P.x) * (dR.y - dP.y) -
+             (Q.y - P.y) * (dR.x - dP.x);
+      return mean_value(sign_of(d));
+    }
+    return certified(s);
   }
   Sign dot(PointRef apex, PointRef q, PointRef r) const {
     if (inc_->forces_coincident(apex, q) || inc_->forces_coincident(apex, r)) {
       return forced({1, {id(apex), id(q), id(r)}}, Sign::Zero);
     }
-    return certified(sign_of(dot_det(at(apex), at(q), at(r))));
+    Sign s = sign_of(dot_det(at(apex), at(q), at(r)));
+    if (s == Sign::Uncertain && end_ &&
+        (end_->structure->forces_coincident(apex, q) || end_->structure->forces_coincident(apex, r))) {
+      const Point2<NT> &A = at(apex), &Q = at(q), &R = at(r), &dA = vel(apex), &dQ = vel(q), &dR = vel(r);
+      NT d = (dQ.x - dA.x) * (R.x - A.x) + (dQ.y - dA.y) * (R.y - A.y) + (Q.x - A.x) * (dR.x - dA.x) +
+             (Q.y - A.y) * (dR.y - dA.y);
+      return mean_value(sign_of(d));
+    }
+    return certified(s);
   }
   Sign ray_side(PointRef p, int dx, int dy, PointRef a) const {
-    return certified(sign_of(ray_side_det(at(p), dx, dy, at(a))));
+    if (inc_->forces_coincident(p, a)) return forced({2, {id(p), id(a), 0}}, Sign::Zero);
+    Sign s = sign_of(ray_side_det(at(p), dx, dy, at(a)));
+    if (s == Sign::Uncertain && end_ && end_->structure->forces_coincident(p, a)) {
+      // d/ds cross(d, A - P) = cross(d, A' - P')
+      const Point2<NT> &dP = vel(p), &dA = vel(a);
+      return mean_value(sign_of(NT(dx) * (dA.y - dP.y) - NT(dy) * (dA.x - dP.x)));
+    }
+    return certified(s);
+  }
+  bool excludes_open_segment(PointRef x, PointRef a, PointRef b) const {
+    if (!inc_->forces_outside_open_segment(x, a, b)) return false;
+    ++tally_.from_equations;
+    return true;
   }
   Tri coincide(PointRef p, PointRef q) const {
     if (inc_->forces_coincident(p, q)) {
@@ -76,6 +117,15 @@ class BoxSigns {
     if ((is_certain(dx) && dx != Sign::Zero) || (is_certain(dy) && dy != Sign::Zero)) {
       ++tally_.interval;
       return Tri::False;
+    }
+    if (end_ && end_->structure->forces_coincident(p, q)) {
+      // They meet at the end; before it (or after it) a coordinate difference
+      // with a certified non-zero derivative keeps them apart.
+      Sign vx = sign_of(vel(p).x - vel(q).x), vy = sign_of(vel(p).y - vel(q).y);
+      if ((is_certain(vx) && vx != Sign::Zero) || (is_certain(vy) && vy != Sign::Zero)) {
+        ++tally_.mean_value;
+        return Tri::False;
+      }
     }
     ++tally_.undecided;
     return Tri::Unknown;
@@ -103,6 +153,20 @@ class BoxSigns {
     return a_[static_cast<std::size_t>(p.index)];
   }
   static int id(PointRef p) { return p.body == PointRef::Body::A ? p.index : -1 - p.index; }
+  // d/ds of a point: zero for A's vertices and for chain vertices the
+  // piece's own equations pin.
+  const Point2<NT>& vel(PointRef p) const {
+    if (p.body == PointRef::Body::A || inc_->located_at(static_cast<std::size_t>(p.index)) >= 0) return zero_;
+    return end_->velocity[static_cast<std::size_t>(p.index)];
+  }
+  Sign mean_value(Sign derivative) const {
+    if (!is_certain(derivative) || derivative == Sign::Zero) {
+      ++tally_.undecided;
+      return Sign::Uncertain;
+    }
+    ++tally_.mean_value;
+    return end_->side > 0 ? negate(derivative) : derivative;
+  }
   Sign forced(ForcedFact f, Sign s) const {
     ++tally_.from_equations;
     facts_.insert(f);
@@ -116,6 +180,8 @@ class BoxSigns {
 
   const Scene* scene_;
   const IncidenceStructure* inc_;
+  const MeanValueEnd<NT>* end_;
+  Point2<NT> zero_{NT(0), NT(0)};
   std::vector<Point2<NT>> a_, b_;
   mutable PredicateTally tally_;  // bookkeeping of how each query was decided
   mutable std::set<ForcedFact> facts_;

@@ -168,6 +168,19 @@ bool IncidenceStructure::forces_collinear(PointRef p, PointRef q, PointRef r) co
   return false;
 }
 
+bool IncidenceStructure::forces_outside_open_segment(PointRef x, PointRef a, PointRef b) const {
+  if (x.body != PointRef::Body::B || a.body != PointRef::Body::A || b.body != PointRef::Body::A) return false;
+  const PointRef cx = canonical(x);
+  if (cx.body == PointRef::Body::A) return false;  // located at a vertex: the signs decide
+  for (const auto& l : lines_) {
+    if (!contains(l.b_on, static_cast<std::size_t>(x.index))) continue;
+    const bool has_a = contains(l.a_on, static_cast<std::size_t>(a.index));
+    const bool has_b = contains(l.a_on, static_cast<std::size_t>(b.index));
+    if (has_a != has_b) return true;
+  }
+  return false;
+}
+
 ConstraintSystem::ConstraintSystem(const Scene& scene, const ContactFormation& cf)
     : cf_(cf), incidences_(scene, cf), variables_(2 * scene.chain.vertex_count()) {
   const Polygon& poly = scene.polygon;

@@ -10,6 +10,10 @@
 //   Sign dot(PointRef apex, PointRef, PointRef) const;
 //   Sign ray_side(PointRef p, int dx, int dy, PointRef a) const;
 //   Tri  coincide(PointRef, PointRef) const;
+//   bool excludes_open_segment(PointRef x, PointRef a, PointRef b) const;
+//        true only when x cannot lie in the open segment (a, b) whatever the
+//        signs say (the box source: x is held on a line through a but not b,
+//        and two lines meet only at a); the exact source never needs it.
 
 #include <cstddef>
 
@@ -24,6 +28,7 @@ inline PointRef vertex_b(std::size_t j) { return PointRef::b(j); }
 // x lies in the open segment (a, b).
 template <class S>
 Tri in_open_segment(const S& s, PointRef x, PointRef a, PointRef b) {
+  if (s.excludes_open_segment(x, a, b)) return Tri::False;
   Tri on_line = sign_is(s.orientation(a, b, x), Sign::Zero);
   return tri_and_then(on_line, [&] { return sign_is(s.dot(x, a, b), Sign::Negative); });
 }
@@ -153,30 +158,36 @@ struct Penetration {
 };
 
 // Link [p, q] (B's vertices jp, jq) meets the interior of A. Complete and
-// sound: a component of link ∩ int(A) either contains an endpoint strictly
-// inside A, or ends at a boundary point where the link enters A: a proper
-// crossing of an edge, a vertex of A inside the link, or an endpoint on A's
-// boundary; at each such point the local direction test decides.
+// sound: a component of link ∩ int(A) either ends at a boundary point where
+// the link enters A — a proper crossing of an edge, a vertex of A inside the
+// link, or an endpoint on A's boundary, each decided by the local direction
+// test there — or, when the link touches A's boundary nowhere, is the whole
+// link, which one endpoint's inside test decides. (So an endpoint passing
+// exactly through A's vertex along an edge needs no inside test.)
 template <class S>
 Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
   const Polygon& poly = s.polygon();
   const std::size_t m = poly.size();
   const PointRef p = vertex_b(jp), q = vertex_b(jq);
   Penetration out;
+  Tri touches = Tri::False;  // the link meets A's boundary somewhere
   auto consider = [&](Tri t, Penetration::Kind kind, int a_element, int b_vertex) {
     if (t == Tri::True) out = {Tri::True, kind, a_element, b_vertex};
     else out.result = tri_or(out.result, t);
     return out.result == Tri::True;
   };
   for (std::size_t i = 0; i < m; ++i) {
-    Tri crosses = strictly_opposite(s.orientation(vertex_a(i), vertex_a(poly.next(i)), p), s.orientation(vertex_a(i), vertex_a(poly.next(i)), q));
+    Tri crosses = strictly_opposite(s.orientation(vertex_a(i), vertex_a(poly.next(i)), p),
+                                    s.orientation(vertex_a(i), vertex_a(poly.next(i)), q));
     crosses = tri_and_then(crosses, [&] {
       return strictly_opposite(s.orientation(p, q, vertex_a(i)), s.orientation(p, q, vertex_a(poly.next(i))));
     });
     if (consider(crosses, Penetration::Kind::CrossesEdge, static_cast<int>(i), -1)) return out;
   }
   for (std::size_t i = 0; i < m; ++i) {
-    Tri enters = tri_and_then(in_open_segment(s, vertex_a(i), p, q), [&] {
+    Tri inside_link = in_open_segment(s, vertex_a(i), p, q);
+    touches = tri_or(touches, inside_link);
+    Tri enters = tri_and_then(inside_link, [&] {
       return tri_or_else(points_into_interior_at_vertex(s, i, p), [&] { return points_into_interior_at_vertex(s, i, q); });
     });
     if (consider(enters, Penetration::Kind::ThroughVertex, static_cast<int>(i), -1)) return out;
@@ -184,20 +195,21 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
   for (int end = 0; end < 2; ++end) {
     const std::size_t jx = end == 0 ? jp : jq;
     const PointRef x = end == 0 ? p : q, y = end == 0 ? q : p;
-    Tri on_boundary = Tri::False;
     for (std::size_t i = 0; i < m; ++i) {
       Tri on_edge = in_open_segment(s, x, vertex_a(i), vertex_a(poly.next(i)));
-      on_boundary = tri_or(on_boundary, on_edge);
+      touches = tri_or(touches, on_edge);
       Tri inward = tri_and_then(on_edge, [&] { return interior_side_of_edge(s, i, y); });
       if (consider(inward, Penetration::Kind::EndOnEdgeInward, static_cast<int>(i), static_cast<int>(jx))) return out;
       Tri at_vertex = s.coincide(x, vertex_a(i));
-      on_boundary = tri_or(on_boundary, at_vertex);
+      touches = tri_or(touches, at_vertex);
       inward = tri_and_then(at_vertex, [&] { return points_into_interior_at_vertex(s, i, y); });
       if (consider(inward, Penetration::Kind::EndAtVertexInward, static_cast<int>(i), static_cast<int>(jx))) return out;
     }
-    Tri inside = tri_and_then(tri_not(on_boundary), [&] { return strictly_inside(s, x); });
-    if (consider(inside, Penetration::Kind::EndInside, -1, static_cast<int>(jx))) return out;
   }
+  if (touches == Tri::True) return out;
+  // Touching the boundary nowhere: the link is inside A or outside it entirely.
+  Tri inside = tri_and_then(tri_not(touches), [&] { return strictly_inside(s, p); });
+  consider(inside, Penetration::Kind::EndInside, -1, static_cast<int>(jp));
   return out;
 }
 

@@ -48,6 +48,8 @@ class ExactSigns {
   Sign ray_side(PointRef p, int dx, int dy, PointRef a) const;
   // p and q are the same point
   Tri coincide(PointRef p, PointRef q) const;
+  // Exact signs decide every segment test themselves.
+  bool excludes_open_segment(PointRef, PointRef, PointRef) const { return false; }
   // sign of (theta_j - degrees), theta_j in (-180, 180] the turn at joint vj
   Sign joint_turn_minus(std::size_t joint, const Rational& degrees) const;
 

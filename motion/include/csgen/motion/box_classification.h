@@ -19,6 +19,7 @@ namespace csgen {
 struct PredicateTally {
   std::uint64_t from_equations = 0;  // forced zero (or coincidence) by the CF's equations
   std::uint64_t interval = 0;        // strict sign certified over the box
+  std::uint64_t mean_value = 0;      // sign from the mean value form next to a changing end
   std::uint64_t undecided = 0;
   std::vector<std::string> forced;   // the distinct forced facts, e.g. "orientation(A.v0, A.v1, B.v2) = 0"
 };
@@ -31,5 +32,13 @@ struct BoxClassification {
 // In double intervals (one rounding-mode switch) or MPFI at `bits`.
 BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& incidences, const Box& box);
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& incidences, const Box& box, int bits);
+
+// The same over a path piece next to a changing end: predicates that vanish
+// at that end (forced by `end`, the CF there) are certified by the mean value
+// form with `velocity`, an enclosure of q'(s) over the piece (variables in
+// the order x0, y0, x1, ...). side = +1: the end is at s = 1 (the piece's
+// configurations come before it); side = -1: at s = 0 (they come after it).
+BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& incidences, const Box& box,
+                                          const IncidenceStructure& end, const Box& velocity, int side);
 
 }  // namespace csgen

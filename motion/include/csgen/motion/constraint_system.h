@@ -52,6 +52,10 @@ class IncidenceStructure {
   // The equations force these to vanish at every solution.
   bool forces_coincident(PointRef p, PointRef q) const;
   bool forces_collinear(PointRef p, PointRef q, PointRef r) const;
+  // x (a chain vertex) lies, by the equations, on a line through exactly one
+  // of A's vertices a and b: then x is in the open segment (a, b) only if it
+  // is the lines' common point, that vertex, which the open segment excludes.
+  bool forces_outside_open_segment(PointRef x, PointRef a, PointRef b) const;
 
  private:
   PointRef canonical(PointRef p) const;

@@ -8,6 +8,7 @@
 // or the classification reports itself undecided, naming the predicate.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -89,53 +90,51 @@ Classification classify(const S& s, ClassifyScope scope = ClassifyScope::Full) {
     return out;
   };
 
-  // 1. Touching pairs (closed vertices, relative interiors of edges).
+  // 1. Touching pairs (closed vertices, relative interiors of edges). On a
+  //    box some pairs may be undecided; they are harmless only if a certain
+  //    line contact would cover them whether they touch or not (a link's end
+  //    sliding past A's vertex along an edge: e-v, v-v and v-e in turn, all
+  //    covered by the same e-e pair, so the CF does not change).
+  std::vector<PrincipalContact> maybe;
+  auto record = [&](const PrincipalContact& pc, Tri t) {
+    if (t == Tri::True) out.touching.push_back(pc);
+    if (t == Tri::Unknown) maybe.push_back(pc);
+  };
   for (std::size_t i = 0; i < m; ++i) {
     for (std::size_t j = 0; j <= n; ++j) {
-      PrincipalContact pc{Element::vertex(int(i)), Element::vertex(int(j))};
-      Tri t = s.coincide(vertex_a(i), vertex_b(j));
-      if (t == Tri::Unknown) return undecided("touching " + detail::pair_name(pc));
-      if (t == Tri::True) out.touching.push_back(pc);
+      record({Element::vertex(int(i)), Element::vertex(int(j))}, s.coincide(vertex_a(i), vertex_b(j)));
     }
     for (std::size_t k = 0; k < n; ++k) {
-      PrincipalContact pc{Element::vertex(int(i)), Element::edge(int(k))};
-      Tri t = in_open_segment(s, vertex_a(i), vertex_b(k), vertex_b(k + 1));
-      if (t == Tri::Unknown) return undecided("touching " + detail::pair_name(pc));
-      if (t == Tri::True) out.touching.push_back(pc);
+      record({Element::vertex(int(i)), Element::edge(int(k))}, in_open_segment(s, vertex_a(i), vertex_b(k), vertex_b(k + 1)));
     }
   }
   for (std::size_t i = 0; i < m; ++i) {
     for (std::size_t j = 0; j <= n; ++j) {
-      PrincipalContact pc{Element::edge(int(i)), Element::vertex(int(j))};
-      Tri t = in_open_segment(s, vertex_b(j), vertex_a(i), vertex_a(poly.next(i)));
-      if (t == Tri::Unknown) return undecided("touching " + detail::pair_name(pc));
-      if (t == Tri::True) out.touching.push_back(pc);
+      record({Element::edge(int(i)), Element::vertex(int(j))},
+             in_open_segment(s, vertex_b(j), vertex_a(i), vertex_a(poly.next(i))));
     }
     for (std::size_t k = 0; k < n; ++k) {
-      PrincipalContact pc{Element::edge(int(i)), Element::edge(int(k))};
-      Tri t = collinear_overlap(s, vertex_a(i), vertex_a(poly.next(i)), vertex_b(k), vertex_b(k + 1));
-      if (t == Tri::Unknown) return undecided("touching " + detail::pair_name(pc));
-      if (t == Tri::True) out.touching.push_back(pc);
+      record({Element::edge(int(i)), Element::edge(int(k))},
+             collinear_overlap(s, vertex_a(i), vertex_a(poly.next(i)), vertex_b(k), vertex_b(k + 1)));
     }
   }
   std::sort(out.touching.begin(), out.touching.end());
 
   // 2. Labels of chain vertices that touch A.
   out.b_labels.assign(n + 1, VertexLabel::NotInContact);
+  auto label_for = [&](const PrincipalContact& pc, std::size_t j) -> std::optional<VertexLabel> {
+    if (j == 0 || j == n) return VertexLabel::Convex;  // end vertices are convex
+    if (!pc.a.is_vertex() || !poly.vertex_convex(static_cast<std::size_t>(pc.a.index))) return VertexLabel::Convex;
+    Tri concave = detail::polygon_corner_inside_wedge(s, static_cast<std::size_t>(pc.a.index), j);
+    if (concave == Tri::Unknown) return std::nullopt;
+    return concave == Tri::True ? VertexLabel::Concave : VertexLabel::Convex;
+  };
   for (const auto& pc : out.touching) {
     if (!pc.b.is_vertex()) continue;
     const std::size_t j = static_cast<std::size_t>(pc.b.index);
-    if (j == 0 || j == n) {  // end vertices are convex
-      out.b_labels[j] = VertexLabel::Convex;
-      continue;
-    }
-    VertexLabel label = VertexLabel::Convex;
-    if (pc.a.is_vertex() && poly.vertex_convex(static_cast<std::size_t>(pc.a.index))) {
-      Tri concave = detail::polygon_corner_inside_wedge(s, static_cast<std::size_t>(pc.a.index), j);
-      if (concave == Tri::Unknown) return undecided("concavity of chain vertex v" + std::to_string(j));
-      if (concave == Tri::True) label = VertexLabel::Concave;
-    }
-    out.b_labels[j] = label;
+    std::optional<VertexLabel> label = label_for(pc, j);
+    if (!label) return undecided("concavity of chain vertex v" + std::to_string(j));
+    out.b_labels[j] = *label;
   }
 
   // 3. Covering: an e-e pair covers every other touching pair whose elements
@@ -145,23 +144,37 @@ Classification classify(const S& s, ClassifyScope scope = ClassifyScope::Full) {
     std::size_t v = static_cast<std::size_t>(x.index);
     return (v == edge || v == poly.next(edge)) && poly.vertex_convex(v);
   };
-  auto b_covered_by = [&](const Element& y, std::size_t link) {
+  auto b_covered_by = [&](const Element& y, std::size_t link, VertexLabel label) {
     if (y.is_edge()) return static_cast<std::size_t>(y.index) == link;
     std::size_t v = static_cast<std::size_t>(y.index);
-    return (v == link || v == link + 1) && out.b_labels[v] == VertexLabel::Convex;
+    return (v == link || v == link + 1) && label == VertexLabel::Convex;
   };
+  auto covered = [&](const PrincipalContact& pc, VertexLabel b_label) {
+    for (const auto& cover : out.touching) {
+      if (cover.type() != PrincipalContact::Type::EE || cover == pc) continue;
+      if (a_covered_by(pc.a, static_cast<std::size_t>(cover.a.index)) &&
+          b_covered_by(pc.b, static_cast<std::size_t>(cover.b.index), b_label)) {
+        return true;
+      }
+    }
+    return false;
+  };
+  for (const auto& pc : maybe) {
+    // Would be covered if it touched: the label it would give its chain vertex must be certain.
+    VertexLabel label = VertexLabel::Convex;
+    if (pc.b.is_vertex()) {
+      std::optional<VertexLabel> l = label_for(pc, static_cast<std::size_t>(pc.b.index));
+      if (!l) return undecided("touching " + detail::pair_name(pc));
+      label = *l;
+    }
+    if (!covered(pc, label)) return undecided("touching " + detail::pair_name(pc));
+  }
   out.covered.assign(out.touching.size(), false);
   std::vector<PrincipalContact> principal;
   for (std::size_t t = 0; t < out.touching.size(); ++t) {
     const PrincipalContact& pc = out.touching[t];
-    for (const auto& cover : out.touching) {
-      if (cover.type() != PrincipalContact::Type::EE || cover == pc) continue;
-      if (a_covered_by(pc.a, static_cast<std::size_t>(cover.a.index)) &&
-          b_covered_by(pc.b, static_cast<std::size_t>(cover.b.index))) {
-        out.covered[t] = true;
-        break;
-      }
-    }
+    const VertexLabel label = pc.b.is_vertex() ? out.b_labels[static_cast<std::size_t>(pc.b.index)] : VertexLabel::Convex;
+    out.covered[t] = covered(pc, label);
     if (!out.covered[t]) principal.push_back(pc);
   }
   out.cf = ContactFormation(std::move(principal));

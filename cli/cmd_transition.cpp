@@ -1,0 +1,113 @@
+// csgen transition SCENE --from "{...}" --to "{...}" [--guess "x0,y0 ..."] [--json]
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "csgen/kernel/configuration.h"
+#include "csgen/motion/transition.h"
+
+namespace csgen::cli {
+namespace {
+
+struct TransitionCliOptions {
+  std::string scene, from, to, guess;
+  bool json = false;
+  bool float_only = false;
+};
+
+int run_transition(const TransitionCliOptions& o) {
+  Scene scene = load_scene(o.scene);
+  ContactFormation from = parse_contact_formation(o.from, scene, "", "--from");
+  ContactFormation to = parse_contact_formation(o.to, scene, "", "--to");
+  CertifyOptions copts;
+  if (!o.guess.empty()) {
+    std::vector<ExactPoint> pts;
+    try {
+      pts = parse_vertex_list(o.guess);
+    } catch (const std::invalid_argument& e) {
+      throw ArgumentError("--guess", e.what());
+    }
+    if (pts.size() != scene.chain.vertex_count()) {
+      throw ArgumentError("--guess", "expected " + std::to_string(scene.chain.vertex_count()) + " chain vertices, got " +
+                                         std::to_string(pts.size()));
+    }
+    std::vector<std::array<double, 2>> g;
+    for (const auto& p : pts) g.push_back({to_double(p.x), to_double(p.y)});
+    copts.guess = g;
+  } else {
+    for (const auto& seed : parse_seeds(scene)) {
+      if (seed.cf == from && seed.spec->guess) copts.guess = *seed.spec->guess;
+    }
+  }
+  CertifyResult state = certify_state(scene, from, copts);
+  if (!state.certified) {
+    if (o.json) {
+      std::cout << nlohmann::json{{"from_certified", false}, {"reason", state.reason}}.dump(2) << "\n";
+    } else {
+      std::printf("from state   %s not certified: %s\n", to_string(from).c_str(), state.reason.c_str());
+    }
+    return 0;
+  }
+  ConstraintSystem sys(scene, from);
+  TransitionOptions topts;
+  topts.certify = !o.float_only;
+  TransitionOutcome t = find_transition(scene, StateAnchor{&*state.certificate, &sys}, to, topts);
+  std::string kind = t.assignment ? to_string(t.assignment->direction) : "-";
+  std::string changes;
+  if (t.assignment) {
+    for (const auto& c : t.assignment->changes) changes += (changes.empty() ? "" : "; ") + describe(c);
+  }
+  if (o.json) {
+    nlohmann::json j;
+    j["from"] = to_string(from);
+    j["to"] = to_string(to);
+    j["status"] = to_string(t.status);
+    j["kind"] = kind;
+    j["changes"] = changes;
+    j["reason"] = t.reason;
+    j["variant"] = t.variant;
+    j["pieces"] = t.pieces;
+    j["segments"] = t.path ? t.path->segments.size() : 0;
+    j["seconds"] = t.seconds;
+    j["endpoint"] = t.endpoint_float;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
+  std::printf("from         %s (%s certificate)\n", to_string(from).c_str(),
+              state.certificate->kind == StateCertificate::Kind::Exact ? "exact" : "box");
+  std::printf("to           %s\n", to_string(to).c_str());
+  std::printf("motion       %s: %s\n", kind.c_str(), changes.c_str());
+  std::printf("outcome      %s\n", to_string(t.status).c_str());
+  std::printf("             %s\n", t.reason.c_str());
+  if (t.path) {
+    std::printf("witness      %zu segment(s), %d certified piece(s)", t.path->segments.size(), t.pieces);
+    for (const auto& seg : t.path->segments) std::printf(" [%s: %zu]", to_string(seg.segment.kind).c_str(), seg.pieces.size());
+    std::printf("\n");
+  }
+  if (!t.endpoint_float.empty()) {
+    std::printf("endpoint    ");
+    for (std::size_t i = 0; i + 1 < t.endpoint_float.size(); i += 2) std::printf(" %.6g,%.6g", t.endpoint_float[i], t.endpoint_float[i + 1]);
+    std::printf("\n");
+  }
+  std::printf("time         %.2f ms\n", t.seconds * 1000);
+  return 0;
+}
+
+}  // namespace
+
+Runner add_transition(CLI::App& app) {
+  auto o = std::make_shared<TransitionCliOptions>();
+  app.add_option("scene", o->scene, "scene file (JSON), or 'paper' for the built-in example")->required();
+  app.add_option("--from", o->from, "the CF of the certified start state")->required();
+  app.add_option("--to", o->to, "the hypothesised LN CF")->required();
+  app.add_option("--guess", o->guess, "float guess of the start state's chain vertices (default: the scene's seed guess, else search)");
+  app.add_flag("--float-only", o->float_only, "numeric search only, no certificate");
+  app.add_flag("--json", o->json, "print one JSON object");
+  return [o] { return run_transition(*o); };
+}
+
+}  // namespace csgen::cli

@@ -1,0 +1,68 @@
+#pragma once
+// Numeric search and tracking in double: the cheap rejection of infeasible
+// hypotheses before anything is certified. Every check here is a guide; the
+// certified pieces decide.
+
+#include <string>
+#include <vector>
+
+#include "csgen/motion/constraint_system.h"
+#include "csgen/motion/path_system.h"
+
+namespace csgen {
+
+// Classification of a float configuration: a tiny box around it, certified
+// (so a "yes" is true of every point of that box) with the given structure's
+// forced zeros. `expected` empty: just report.
+struct FloatCheck {
+  bool ok = false;        // decided, CF as expected and free
+  bool decided = false;
+  ContactFormation cf;
+  std::string problem;    // "unintended contact v2-e1", "loss of contact v0-e0", "penetration: ...", "undecided: ..."
+};
+FloatCheck check_configuration(const Scene& scene, const IncidenceStructure& structure, const ContactFormation& expected,
+                               const std::vector<double>& q);
+
+struct TrackResult {
+  bool reached = false;  // tracked to s = 1 with the expected CFs throughout
+  std::vector<double> s;
+  std::vector<std::vector<double>> q;
+  std::string stop_reason;
+  double stop_s = 0;
+};
+
+// Predictor-corrector tracking of a segment from its zero q0 at s = 0. The
+// configuration must have `holds` on (0, 1) (and at s = 0 unless the segment is
+// a departure), and the end CF at its changing end.
+TrackResult track_segment(const Scene& scene, const PathSegment& segment, const std::vector<double>& q0);
+
+// A numeric arrival path inside CF_i's manifold (DESIGN §7): Gauss-Newton
+// steps in the tangent space that reduce the progress residuals phi - target,
+// capped at `step_fraction` of the scene's size and projected back onto CF_i;
+// a wiggle adds amplitude * sin(2 pi * frequency * progress) along a tangent
+// direction orthogonal to the descent. Stops at the first configuration whose
+// CF is not CF_i or that is not free.
+struct WiggleSpec {
+  double amplitude = 0;  // sideways step, as a fraction of the step cap
+  double frequency = 0;  // oscillations over the path
+  int direction = 0;     // which orthogonal tangent direction
+};
+struct NumericPath {
+  bool ok = false;
+  std::vector<std::vector<double>> points;  // from q0 to a configuration where every residual vanishes
+  std::string reason;
+};
+NumericPath seek_targets(const Scene& scene, const ConstraintSystem& system,
+                         const std::vector<QuadraticPolynomial>& progress, const std::vector<Rational>& targets,
+                         const std::vector<double>& q0, double scene_size, const WiggleSpec& wiggle = {},
+                         bool check_on_the_way = true);
+
+// A CF-compliant random walk: tangent steps of `step` (fraction of the scene's
+// size) projected back onto the CF, kept only while CF and freeness hold.
+std::vector<double> random_walk(const Scene& scene, const ConstraintSystem& system, const std::vector<double>& q0,
+                                double scene_size, int steps, double step, unsigned seed);
+
+// A length scale of the scene: the larger of A's diameter and the chain's length.
+double scene_size(const Scene& scene);
+
+}  // namespace csgen

@@ -1,0 +1,95 @@
+#pragma once
+// Certified neighbouring transition motions (paper §V.B, DESIGN.md §5).
+//
+// For a certified state <CF_i, C_i> and a hypothesised LN CF_j, the search
+// builds segment systems G(q, s) = 0 from the kept PCs' equations, the
+// changing PCs' equations parametrised by s (the change happens exactly at
+// the endpoint: progress rows) and slices, tracks them numerically (cheap
+// rejection: the first unintended contact, penetration or loss of contact),
+// and certifies the path piece by piece with parametric Krawczyk tests:
+// consecutive pieces and segments chained, every predicate strict over each
+// piece, predicates vanishing at the changing end certified by the mean value
+// form. Outcome: valid (certified witness path), rejected (no motion found;
+// why) or uncertified (numeric motion found, certification failed; why).
+
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "csgen/motion/box_classification.h"
+#include "csgen/motion/parametric_krawczyk.h"
+#include "csgen/motion/pc_change.h"
+#include "csgen/motion/state_certificate.h"
+
+namespace csgen {
+
+struct CertifiedPiece {
+  TubePiece tube;
+  std::optional<Box> velocity;  // q'(s) enclosure, on pieces next to a changing end
+  PredicateTally predicates;
+};
+
+struct CertifiedSegment {
+  PathSegment segment;
+  std::vector<CertifiedPiece> pieces;
+  // Where q(1) lies: the last piece's enclosure, or (end_tightened) a small
+  // box inside the last tube that passed a point Krawczyk test of G(., 1).
+  Box end_box;
+  bool end_tightened = false;
+  std::vector<Rational> end_centre;
+  RationalMatrix end_preconditioner;
+};
+
+// The witness path: its segments (the first starts at state i's
+// configuration), the endpoint's enclosure (a certified configuration of
+// CF_j), and float samples for drawing.
+struct WitnessPath {
+  std::vector<CertifiedSegment> segments;
+  Box endpoint;
+  bool endpoint_tightened = false;  // endpoint from a point Krawczyk test inside the last tube
+  std::vector<Rational> endpoint_centre;
+  RationalMatrix endpoint_preconditioner;
+  std::vector<std::vector<double>> samples;  // chain vertex coordinates along the path
+};
+
+struct TransitionOptions {
+  bool certify = true;           // false: the float-only search (no certificates)
+  double departure_step = 2e-3;  // how far a departure moves, as a fraction of the scene's size
+  unsigned seed = 1;             // for the random approach walks (deterministic)
+  bool try_variants = true;      // wiggles and approaches after the direct attempt
+};
+
+struct TransitionOutcome {
+  enum class Status { Valid, Rejected, Uncertified };
+  Status status = Status::Rejected;
+  std::string reason;  // why rejected / uncertified; how found when valid
+  std::optional<ChangeAssignment> assignment;
+  std::string variant;                 // the search variant that found the motion
+  std::optional<WitnessPath> path;     // certified mode, Valid
+  std::vector<double> endpoint_float;  // the CF_j configuration reached (float view)
+  std::vector<std::vector<double>> samples;
+  double seconds = 0;
+  int pieces = 0;
+  int mpfi_pieces = 0;
+};
+std::string to_string(TransitionOutcome::Status s);  // "valid", "rejected", "uncertified"
+
+// The certified start of a transition: state i's certificate and system.
+struct StateAnchor {
+  const StateCertificate* certificate;
+  const ConstraintSystem* system;
+};
+
+TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
+                                  const TransitionOptions& options = {});
+
+// Statistics of the search variants (which variant found each motion).
+struct TransitionStats {
+  std::map<std::string, int> found_by_variant;
+  int mixed = 0, rejected = 0, uncertified = 0, valid = 0;
+  void merge(const TransitionStats& o);
+};
+TransitionStats& transition_stats();
+
+}  // namespace csgen

@@ -1,0 +1,275 @@
+#include "csgen/motion/tracking.h"
+
+#include <Eigen/Dense>
+
+#include <cmath>
+#include <random>
+
+#include "csgen/motion/box_classification.h"
+#include "csgen/motion/newton.h"
+
+namespace csgen {
+namespace {
+
+using Matrix = Eigen::MatrixXd;
+using Vector = Eigen::VectorXd;
+
+Matrix as_matrix(const std::vector<double>& a, std::size_t rows, std::size_t cols) {
+  Matrix m(static_cast<Eigen::Index>(rows), static_cast<Eigen::Index>(cols));
+  for (std::size_t i = 0; i < rows; ++i)
+    for (std::size_t j = 0; j < cols; ++j) m(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = a[i * cols + j];
+  return m;
+}
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+std::string pc_list(const std::vector<PrincipalContact>& pcs) {
+  std::string s;
+  for (const auto& pc : pcs) s += (s.empty() ? "" : ", ") + to_string(pc);
+  return s;
+}
+
+}  // namespace
+
+double scene_size(const Scene& scene) {
+  double lo_x = 1e300, hi_x = -1e300, lo_y = 1e300, hi_y = -1e300, chain = 0;
+  for (const auto& p : scene.polygon.vertices()) {
+    lo_x = std::min(lo_x, to_double(p.x));
+    hi_x = std::max(hi_x, to_double(p.x));
+    lo_y = std::min(lo_y, to_double(p.y));
+    hi_y = std::max(hi_y, to_double(p.y));
+  }
+  for (const auto& l : scene.chain.lengths()) chain += to_double(l);
+  return std::max(std::hypot(hi_x - lo_x, hi_y - lo_y), chain);
+}
+
+FloatCheck check_configuration(const Scene& scene, const IncidenceStructure& structure, const ContactFormation& expected,
+                               const std::vector<double>& q) {
+  double scale = 1;
+  for (double v : q) scale = std::max(scale, std::fabs(v));
+  Box box = Box::around(q, std::vector<double>(q.size(), 1e-10 * scale));
+  BoxClassification bc = classify_box_double(scene, structure, box);
+  FloatCheck out;
+  const Classification& c = bc.classification;
+  out.decided = c.decided;
+  if (!c.decided) {
+    out.problem = "undecided: " + c.undecided_at;
+    return out;
+  }
+  out.cf = c.cf;
+  if (!c.free) {
+    out.problem = "not free: " + describe(c.violations[0], scene);
+    return out;
+  }
+  if (c.cf != expected) {
+    std::vector<PrincipalContact> extra, missing;
+    for (const auto& pc : c.cf)
+      if (!expected.contains(pc)) extra.push_back(pc);
+    for (const auto& pc : expected)
+      if (!c.cf.contains(pc)) missing.push_back(pc);
+    out.problem = !extra.empty() ? "unintended contact " + pc_list(extra) : "loss of contact " + pc_list(missing);
+    if (!extra.empty() && !missing.empty()) out.problem += ", loss of contact " + pc_list(missing);
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std::vector<double>& q0) {
+  TrackResult r;
+  const std::size_t n = q0.size();
+  const IncidenceStructure holds(scene, seg.holds);
+  std::optional<IncidenceStructure> end;
+  if (seg.end_cf) end.emplace(scene, *seg.end_cf);
+  double scale = 1;
+  for (double v : q0) scale = std::max(scale, std::fabs(v));
+  std::vector<double> q = q0;
+  double s = 0, h = 1.0 / 16;
+  r.s.push_back(0);
+  r.q.push_back(q);
+  auto tangent = [&](const std::vector<double>& x, double at) -> std::optional<Vector> {
+    Matrix J = as_matrix(jacobian_q(seg, x, at), n, n);
+    std::vector<double> gs = derivative_s(seg, x);
+    Eigen::FullPivLU<Matrix> lu(J);
+    if (!lu.isInvertible()) return std::nullopt;
+    Vector b(static_cast<Eigen::Index>(n));
+    for (std::size_t i = 0; i < n; ++i) b(static_cast<Eigen::Index>(i)) = -gs[i];
+    return Vector(lu.solve(b));
+  };
+  while (s < 1) {
+    const double s1 = std::min(1.0, s + h);
+    std::optional<Vector> t = tangent(q, s);
+    if (!t) {
+      r.stop_reason = "singular segment system at s = " + std::to_string(s);
+      r.stop_s = s;
+      return r;
+    }
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (s1 - s) * (*t)(static_cast<Eigen::Index>(i));
+    // Corrector: Newton on G(., s1).
+    bool converged = false;
+    for (int it = 0; it < 8; ++it) {
+      std::vector<double> f = evaluate(seg, x, s1);
+      Matrix J = as_matrix(jacobian_q(seg, x, s1), n, n);
+      Vector F(static_cast<Eigen::Index>(n));
+      for (std::size_t i = 0; i < n; ++i) F(static_cast<Eigen::Index>(i)) = f[i];
+      Eigen::FullPivLU<Matrix> lu(J);
+      if (!lu.isInvertible()) break;
+      Vector dx = lu.solve(F);
+      for (std::size_t i = 0; i < n; ++i) x[i] -= dx(static_cast<Eigen::Index>(i));
+      if (dx.cwiseAbs().maxCoeff() <= 1e-14 * scale) {
+        converged = max_abs(evaluate(seg, x, s1)) <= 1e-11 * scale * scale;
+        break;
+      }
+    }
+    double moved = 0;
+    for (std::size_t i = 0; i < n; ++i) moved = std::max(moved, std::fabs(x[i] - q[i]));
+    if (!converged || moved > 0.05 * scale) {
+      h /= 2;
+      if (h < 1e-7) {
+        r.stop_reason = "tracking stalled at s = " + std::to_string(s);
+        r.stop_s = s;
+        return r;
+      }
+      continue;
+    }
+    // The CF along the way: `holds` inside; at the changing end, the end CF.
+    const bool at_changing_end = (seg.end_side > 0 && s1 == 1);
+    FloatCheck check = at_changing_end ? check_configuration(scene, *end, *seg.end_cf, x)
+                                       : check_configuration(scene, holds, seg.holds, x);
+    if (!check.ok) {
+      r.stop_reason = check.problem + " at s = " + std::to_string(s1);
+      r.stop_s = s1;
+      return r;
+    }
+    q = x;
+    s = s1;
+    r.s.push_back(s);
+    r.q.push_back(q);
+    h = std::min(2 * h, 0.25);
+  }
+  r.reached = true;
+  return r;
+}
+
+NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const std::vector<QuadraticPolynomial>& progress,
+                         const std::vector<Rational>& targets, const std::vector<double>& q0, double size,
+                         const WiggleSpec& wiggle, bool check_on_the_way) {
+  NumericPath out;
+  std::vector<QuadraticPolynomial> eqs;
+  for (const auto& e : sys.equations()) eqs.push_back(e.poly);
+  const std::size_t n = q0.size(), r = progress.size();
+  std::vector<double> q = q0, tg;
+  for (const auto& t : targets) tg.push_back(to_double(t));
+  out.points.push_back(q);
+  auto residual = [&](const std::vector<double>& x) {
+    std::vector<double> h(r);
+    for (std::size_t c = 0; c < r; ++c) h[c] = progress[c].evaluate(x.data()) - tg[c];
+    return h;
+  };
+  const std::vector<double> h0 = residual(q0);
+  const double h0_norm = std::max(max_abs(h0), 1e-300);
+  const double cap = 0.01 * size;
+  for (int step = 0; step < 600; ++step) {
+    std::vector<double> h = residual(q);
+    const double hn = max_abs(h);
+    if (hn <= 1e-9 * h0_norm || hn <= 1e-13 * size * size) break;
+    std::vector<std::vector<double>> T = tangent_basis(eqs, q, n);
+    const std::size_t d = T.empty() ? 0 : T[0].size();
+    if (d < r) {
+      out.reason = "CF_i's manifold has fewer free directions than changes";
+      return out;
+    }
+    Matrix Tm(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(d));
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < d; ++c) Tm(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = T[i][c];
+    Matrix Jh(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(n));
+    std::vector<double> row(n);
+    for (std::size_t c = 0; c < r; ++c) {
+      std::fill(row.begin(), row.end(), 0.0);
+      progress[c].add_gradient(q.data(), row.data());
+      for (std::size_t i = 0; i < n; ++i) Jh(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(i)) = row[i];
+    }
+    Matrix A = Jh * Tm;
+    Vector hv(static_cast<Eigen::Index>(r));
+    for (std::size_t c = 0; c < r; ++c) hv(static_cast<Eigen::Index>(c)) = h[c];
+    auto cod = A.completeOrthogonalDecomposition();
+    Vector alpha = -cod.solve(hv);
+    Vector delta = Tm * alpha;
+    double norm = delta.norm();
+    if (!std::isfinite(norm) || norm == 0) {
+      out.reason = "the progress cannot be reduced within CF_i (singular)";
+      return out;
+    }
+    if (norm > cap) delta *= cap / norm;
+    if (wiggle.amplitude > 0 && d > r) {
+      // A tangent direction that leaves the progress unchanged: a null vector of A.
+      Eigen::JacobiSVD<Matrix> svd(A, Eigen::ComputeFullV);
+      const Matrix& V = svd.matrixV();
+      const Eigen::Index free_dirs = static_cast<Eigen::Index>(d) - svd.rank();
+      if (free_dirs > 0) {
+        Eigen::Index c = svd.rank() + (wiggle.direction % free_dirs);
+        Vector w = Tm * V.col(c);
+        const double progress_done = 1.0 - hn / h0_norm;
+        delta += wiggle.amplitude * cap * std::sin(2 * M_PI * wiggle.frequency * progress_done) * w / w.norm();
+      }
+    }
+    std::vector<double> x(n);
+    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + delta(static_cast<Eigen::Index>(i));
+    NewtonResult proj = project_onto(eqs, x);
+    if (!proj.converged) {
+      out.reason = "projection onto CF_i failed";
+      return out;
+    }
+    q = proj.q;
+    if (check_on_the_way && max_abs(residual(q)) > 1e-6 * h0_norm) {
+      FloatCheck check = check_configuration(scene, sys.incidences(), sys.cf(), q);
+      if (!check.ok) {
+        out.reason = check.problem;
+        return out;
+      }
+    }
+    out.points.push_back(q);
+  }
+  if (max_abs(residual(q)) > 1e-6 * h0_norm) {
+    out.reason = "the progress did not converge to its target";
+    return out;
+  }
+  out.ok = true;
+  return out;
+}
+
+std::vector<double> random_walk(const Scene& scene, const ConstraintSystem& sys, const std::vector<double>& q0,
+                                double size, int steps, double step, unsigned seed) {
+  std::mt19937 rng(seed);
+  std::normal_distribution<double> g(0.0, 1.0);
+  std::vector<QuadraticPolynomial> eqs;
+  for (const auto& e : sys.equations()) eqs.push_back(e.poly);
+  std::vector<double> q = q0;
+  const std::size_t n = q0.size();
+  for (int k = 0; k < steps; ++k) {
+    std::vector<std::vector<double>> T = tangent_basis(eqs, q, n);
+    if (T.empty() || T[0].empty()) break;
+    const std::size_t d = T[0].size();
+    std::vector<double> coef(d);
+    double norm = 0;
+    for (auto& c : coef) {
+      c = g(rng);
+      norm += c * c;
+    }
+    norm = std::sqrt(norm);
+    std::vector<double> x = q;
+    for (std::size_t i = 0; i < n; ++i)
+      for (std::size_t c = 0; c < d; ++c) x[i] += step * size * T[i][c] * coef[c] / norm;
+    NewtonResult proj = project_onto(eqs, x);
+    if (!proj.converged) continue;
+    if (check_configuration(scene, sys.incidences(), sys.cf(), proj.q).ok) q = proj.q;
+  }
+  return q;
+}
+
+}  // namespace csgen

@@ -1,0 +1,990 @@
+#include "csgen/motion/transition.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <cmath>
+#include <array>
+#include <functional>
+
+#include "csgen/motion/newton.h"
+#include "csgen/motion/tracking.h"
+
+namespace csgen {
+
+std::string to_string(TransitionOutcome::Status s) {
+  switch (s) {
+    case TransitionOutcome::Status::Valid: return "valid";
+    case TransitionOutcome::Status::Rejected: return "rejected";
+    case TransitionOutcome::Status::Uncertified: return "uncertified";
+  }
+  return "?";
+}
+
+void TransitionStats::merge(const TransitionStats& o) {
+  for (const auto& [k, v] : o.found_by_variant) found_by_variant[k] += v;
+  mixed += o.mixed;
+  rejected += o.rejected;
+  uncertified += o.uncertified;
+  valid += o.valid;
+}
+
+TransitionStats& transition_stats() {
+  thread_local TransitionStats s;
+  return s;
+}
+
+namespace {
+
+// ---------------------------------------------------------------- helpers
+
+Rational exact(double v) { return rational_from_double(v); }
+
+QuadraticPolynomial coordinate(int v) {
+  QuadraticPolynomial p;
+  p.add_linear(v, Rational(1));
+  return p;
+}
+
+std::string var_name(int v) { return std::string(v % 2 == 0 ? "x" : "y") + std::to_string(v / 2); }
+
+double max_abs(const std::vector<double>& v) {
+  double m = 0;
+  for (double x : v) m = std::max(m, std::fabs(x));
+  return m;
+}
+
+// Smallest singular value of the square Jacobian of `rows` at q (conditioning guide).
+double smallest_singular(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
+  const std::size_t n = q.size();
+  if (rows.size() != n) return 0;
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  std::vector<double> g(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::fill(g.begin(), g.end(), 0.0);
+    rows[i].add_gradient(q.data(), g.data());
+    for (std::size_t j = 0; j < n; ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
+  }
+  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
+  return svd.singularValues()(static_cast<Eigen::Index>(n) - 1);
+}
+
+// The slice rows a path starts with: the state's own slices (box state), or
+// coordinate slices at the exact configuration's values (exact state).
+struct StartSlices {
+  std::vector<int> variables;  // coordinate of each slice row
+  std::vector<Rational> values;
+};
+
+StartSlices start_slices(const StateAnchor& from, const std::vector<double>& q, const std::vector<QuadraticPolynomial>& extra) {
+  StartSlices s;
+  if (from.certificate->kind == StateCertificate::Kind::Box) {
+    for (const auto& sl : from.certificate->slices) {
+      s.variables.push_back(sl.variable);
+      s.values.push_back(sl.value);
+    }
+    return s;
+  }
+  // Exact state: choose well-conditioned coordinates for [F_i; extra rows].
+  std::vector<QuadraticPolynomial> eqs;
+  for (const auto& e : from.system->equations()) eqs.push_back(e.poly);
+  for (const auto& p : extra) eqs.push_back(p);
+  for (int v : best_coordinate_slices(tangent_basis(eqs, q, q.size()))) s.variables.push_back(v);
+  std::sort(s.variables.begin(), s.variables.end());
+  const auto& vs = from.certificate->exact_vertices;
+  for (int v : s.variables) s.values.push_back(v % 2 == 0 ? vs[std::size_t(v / 2)].x : vs[std::size_t(v / 2)].y);
+  return s;
+}
+
+std::vector<double> start_configuration(const StateAnchor& from) {
+  std::vector<double> q;
+  if (from.certificate->kind == StateCertificate::Kind::Exact) {
+    for (const auto& p : from.certificate->exact_vertices) {
+      q.push_back(to_double(p.x));
+      q.push_back(to_double(p.y));
+    }
+  } else {
+    for (const auto& c : from.certificate->centre) q.push_back(to_double(c));
+  }
+  return q;
+}
+
+// Picks indices 0 = i_0 < ... < i_K = last of a point list, equally spaced.
+std::vector<std::size_t> subsample(std::size_t count, std::size_t segments) {
+  std::vector<std::size_t> idx;
+  segments = std::max<std::size_t>(1, std::min(segments, count - 1));
+  for (std::size_t k = 0; k <= segments; ++k) idx.push_back(k * (count - 1) / segments);
+  idx.erase(std::unique(idx.begin(), idx.end()), idx.end());
+  return idx;
+}
+
+// ------------------------------------------------------- path certification
+
+struct PathCandidate {
+  std::vector<PathSegment> segments;
+  std::vector<TrackResult> tracks;
+  std::string variant;
+};
+
+struct CertifyPathResult {
+  bool ok = false;
+  std::string reason;
+  WitnessPath path;
+  int pieces = 0, mpfi_pieces = 0;
+};
+
+// Newton correction of a point on G(., s) and the tangent there.
+struct PointOnPath {
+  bool ok = false;
+  std::vector<double> q, t;
+};
+
+PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
+  const std::size_t n = q.size();
+  double scale = 1;
+  for (double v : q) scale = std::max(scale, std::fabs(v));
+  PointOnPath p;
+  for (int it = 0; it < 12; ++it) {
+    std::vector<double> f = evaluate(seg, q, s), J = jacobian_q(seg, q, s);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
+                                                                                          static_cast<Eigen::Index>(n));
+    Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
+    if (!lu.isInvertible()) return p;
+    Eigen::Map<Eigen::VectorXd> F(f.data(), static_cast<Eigen::Index>(n));
+    Eigen::VectorXd dx = lu.solve(F);
+    for (std::size_t i = 0; i < n; ++i) q[i] -= dx(static_cast<Eigen::Index>(i));
+    if (dx.cwiseAbs().maxCoeff() <= 1e-15 * scale) break;
+  }
+  std::vector<double> J = jacobian_q(seg, q, s), gs = derivative_s(seg, q);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
+                                                                                        static_cast<Eigen::Index>(n));
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
+  if (!lu.isInvertible()) return p;
+  Eigen::Map<Eigen::VectorXd> G(gs.data(), static_cast<Eigen::Index>(n));
+  Eigen::VectorXd t = -lu.solve(G);
+  p.q = q;
+  p.t.assign(t.data(), t.data() + n);
+  p.ok = std::isfinite(max_abs(p.t)) && max_abs(evaluate(seg, q, s)) <= 1e-10 * scale * scale;
+  return p;
+}
+
+std::optional<RationalMatrix> preconditioner_at(const PathSegment& seg, const std::vector<double>& q, double s) {
+  const std::size_t n = q.size();
+  std::vector<double> J = jacobian_q(seg, q, s);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
+                                                                                        static_cast<Eigen::Index>(n));
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
+  if (!lu.isInvertible() || lu.rcond() < 1e-14) return std::nullopt;
+  Eigen::MatrixXd inv = lu.inverse();
+  RationalMatrix Y{n, {}, {}};
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) {
+      Y.doubles.push_back(inv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
+      Y.a.push_back(exact(Y.doubles.back()));
+    }
+  return Y;
+}
+
+bool box_inside(const Box& inner, const Box& outer) {
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
+  return true;
+}
+
+// Where q at the start of a segment is known to lie: a box with a unique zero
+// of the same system (state box or previous enclosure), or an exact point.
+struct StartKnowledge {
+  std::optional<Box> box;                   // the zero lies in this box ...
+  bool box_has_unique_zero = false;         // ... which is a certified unique-zero box of G(., 0)
+  std::optional<std::vector<Rational>> point;  // an exact zero of G(., 0)
+};
+
+bool chains_into(const StartKnowledge& k, const TubePiece& piece) {
+  const Box tube0 = tube_at(piece, piece.s_lo);
+  if (k.point) return tube0.contains(*k.point);
+  if (!k.box) return false;
+  // The enclosure of the incoming zero lies in the tube: the tube's unique
+  // zero at s_lo is that zero. Or the tube's enclosure lies in a box with a
+  // unique zero of the same system: the same conclusion.
+  if (box_inside(*k.box, tube0)) return true;
+  return k.box_has_unique_zero && box_inside(enclosure_at(piece, piece.s_lo), *k.box);
+}
+
+bool piece_touches_end(const PathSegment& seg, const TubePiece& p) {
+  return (seg.end_side > 0 && p.s_hi == 1) || (seg.end_side < 0 && p.s_lo == 0);
+}
+
+// Classification of a piece: the segment's CF over the whole piece (mean
+// value form next to a changing end), and freeness.
+std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
+                           const std::optional<IncidenceStructure>& end, CertifiedPiece& piece) {
+  const Box hull = tube_hull(piece.tube);
+  BoxClassification bc;
+  if (end && piece_touches_end(seg, piece.tube)) {
+    piece.velocity = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, piece.tube.Y);
+    if (!piece.velocity) return "no derivative enclosure next to the changing end";
+    bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side);
+  } else {
+    bc = classify_box_double(scene, holds, hull);
+  }
+  const Classification& c = bc.classification;
+  if (!c.decided) return "undecided: " + c.undecided_at;
+  if (!c.free) return "not free: " + describe(c.violations[0], scene);
+  if (c.cf != seg.holds) return "CF " + to_string(c.cf) + " instead of " + to_string(seg.holds);
+  piece.predicates = std::move(bc.tally);
+  return {};
+}
+
+struct SegmentCertification {
+  bool ok = false;
+  std::string reason;
+  CertifiedSegment certified;
+  Box end_enclosure;
+  bool end_tightened = false;  // end_enclosure is a unique-zero box of G(., 1)
+  std::vector<Rational> end_centre;
+  RationalMatrix end_preconditioner;
+};
+
+SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg, const TrackResult& track,
+                                     const StartKnowledge& start) {
+  SegmentCertification out;
+  out.certified.segment = seg;
+  const std::size_t n = seg.size();
+  const IncidenceStructure holds(scene, seg.holds);
+  std::optional<IncidenceStructure> end;
+  if (seg.end_cf) end.emplace(scene, *seg.end_cf);
+  double scale = 1;
+  for (const auto& q : track.q)
+    for (double v : q) scale = std::max(scale, std::fabs(v));
+  auto guess_at = [&](double s) {
+    // The tracked sample nearest below s.
+    std::size_t k = 0;
+    while (k + 1 < track.s.size() && track.s[k + 1] <= s) ++k;
+    return track.q[k];
+  };
+  Rational s_a(0);
+  double h = 0.25;
+  const double h_min = 1.0 / 65536;
+  StartKnowledge incoming = start;
+  while (s_a < 1) {
+    if (h < h_min) {
+      out.reason += " (pieces down to 2^-16 near s = " + std::to_string(to_double(s_a)) + ")";
+      return out;
+    }
+    Rational s_b = s_a + exact(h);
+    if (s_b > 1) s_b = 1;
+    Rational s_mid = (s_a + s_b) / 2;
+    const double sa = to_double(s_a), sb = to_double(s_b), sm = to_double(s_mid);
+    PointOnPath mid = point_on(seg, guess_at(sm), sm);
+    PointOnPath pa = point_on(seg, guess_at(sa), sa), pb = point_on(seg, guess_at(sb), sb);
+    if (!mid.ok || !pa.ok || !pb.ok) {
+      out.reason = "Newton lost the path near s = " + std::to_string(sm);
+      h /= 2;
+      continue;
+    }
+    std::optional<RationalMatrix> Y = preconditioner_at(seg, mid.q, sm);
+    if (!Y) {
+      out.reason = "singular segment system near s = " + std::to_string(sm);
+      return out;
+    }
+    TubePiece tube;
+    tube.s_lo = s_a;
+    tube.s_hi = s_b;
+    tube.s_mid = s_mid;
+    tube.Y = *Y;
+    // The centre line is the secant through the path's points at both ends,
+    // so consecutive pieces meet on the path; the tube covers the path's
+    // deviation from the secant (measured at the middle) and the incoming
+    // enclosure at s_a.
+    for (std::size_t i = 0; i < n; ++i) {
+      const double c = 0.5 * (pa.q[i] + pb.q[i]);
+      const double t = (pb.q[i] - pa.q[i]) / (sb - sa);
+      tube.centre.push_back(exact(c));
+      tube.tangent.push_back(exact(t));
+      double need = 3 * std::fabs(mid.q[i] - c) + 1e-9 * scale;
+      if (incoming.box) {
+        const double line_a = c + (sa - sm) * t;
+        need = std::max(need, 1.5 * std::max(line_a - to_double(incoming.box->lo[i]), to_double(incoming.box->hi[i]) - line_a));
+      }
+      tube.radius.push_back(exact(need));
+    }
+    // Thin tubes keep enclosures (and the predicates over them) tight: a
+    // path that strays from its secant by more than 1e-4 of the scale gets
+    // shorter pieces instead of a fatter tube.
+    bool too_fat = false;
+    for (const auto& r : tube.radius) too_fat = too_fat || to_double(r) > 1e-4 * scale;
+    if (too_fat && h > h_min) {
+      h /= 2;
+      continue;
+    }
+    static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
+    ParametricResult pr;
+    bool passed = false;
+    for (int inflate = 0; inflate < 4 && !passed; ++inflate) {
+      pr = parametric_krawczyk_double(seg, tube);
+      if (pr.passed) {
+        tube.k_lo = pr.k_lo;
+        tube.k_hi = pr.k_hi;
+        passed = chains_into(incoming, tube);
+        if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(sa);
+      } else {
+        out.reason = "parametric Krawczyk failed near s = " + std::to_string(sm);
+      }
+      if (debug) {
+        std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d chain %d contraction %g fail %d R0 %g K0 [%g %g]\n", sa, sb, pr.passed, passed,
+                     pr.contraction, pr.failing_component, to_double(tube.radius[0]), pr.k_lo.empty() ? 0.0 : to_double(pr.k_lo[0]),
+                     pr.k_hi.empty() ? 0.0 : to_double(pr.k_hi[0]));
+      }
+      if (passed) break;
+      // epsilon-inflation: widen the tube where K or the incoming enclosure did not fit.
+      for (std::size_t i = 0; i < n; ++i) {
+        Rational need = tube.radius[i] * 2;
+        if (pr.passed || !pr.k_lo.empty()) {
+          Rational kmag = std::max(abs(pr.k_lo[i]), abs(pr.k_hi[i]));
+          need = std::max(need, Rational(kmag * 2));
+        }
+        tube.radius[i] = need;
+      }
+    }
+    if (!passed) {
+      h /= 2;
+      continue;
+    }
+    CertifiedPiece piece{tube, std::nullopt, {}};
+    std::string problem = classify_piece(scene, seg, holds, end, piece);
+    if (!problem.empty()) {
+      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", sa, sb, problem.c_str());
+      out.reason = problem + " on s in [" + std::to_string(sa) + ", " + std::to_string(sb) + "]";
+      h /= 2;
+      continue;
+    }
+    out.certified.pieces.push_back(std::move(piece));
+    incoming = StartKnowledge{enclosure_at(tube, s_b), false, std::nullopt};
+    s_a = s_b;
+    h = std::min(2 * h, 0.5);
+  }
+  out.end_enclosure = *incoming.box;
+  // A tight enclosure of q(1) for the next segment: a point Krawczyk test of
+  // G(., 1) in a small box inside the last tube (its unique zero is q(1)).
+  const TubePiece& last = out.certified.pieces.back().tube;
+  const Box tube1 = tube_at(last, Rational(1));
+  PointOnPath p = point_on(seg, track.q.back(), 1.0);
+  if (p.ok) {
+    const SquareSystem g1 = at(seg, Rational(1));
+    if (auto Y1 = double_preconditioner(g1, p.q)) {
+      std::vector<Rational> centre;
+      for (double v : p.q) centre.push_back(exact(v));
+      for (double rel : {1e-10, 1e-12}) {
+        Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
+        if (box_inside(small, tube1) && krawczyk_test_double(g1, small, centre, *Y1).passed) {
+          out.end_enclosure = small;
+          out.end_tightened = true;
+          out.end_centre = centre;
+          out.end_preconditioner = *Y1;
+          break;
+        }
+      }
+    }
+  }
+  out.ok = true;
+  return out;
+}
+
+CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const PathCandidate& cand) {
+  CertifyPathResult out;
+  StartKnowledge start;
+  if (from.certificate->kind == StateCertificate::Kind::Exact) {
+    std::vector<Rational> point;
+    for (const auto& p : from.certificate->exact_vertices) {
+      point.push_back(p.x);
+      point.push_back(p.y);
+    }
+    // The exact configuration must be an exact zero of the first segment at s = 0.
+    for (const auto& row : cand.segments[0].rows) {
+      if (row.p0.evaluate_exact(point) != 0) {
+        out.reason = "the exact start is not a zero of the path's system (" + row.label + ")";
+        return out;
+      }
+    }
+    start.point = point;
+  } else {
+    start.box = from.certificate->box;
+    start.box_has_unique_zero = true;
+  }
+  for (std::size_t k = 0; k < cand.segments.size(); ++k) {
+    SegmentCertification sc = certify_segment(scene, cand.segments[k], cand.tracks[k], start);
+    if (!sc.ok) {
+      out.reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + sc.reason;
+      return out;
+    }
+    for (const auto& p : sc.certified.pieces) {
+      ++out.pieces;
+      if (p.tube.precision_bits > 53) ++out.mpfi_pieces;
+    }
+    sc.certified.end_box = sc.end_enclosure;
+    sc.certified.end_tightened = sc.end_tightened;
+    sc.certified.end_centre = sc.end_centre;
+    sc.certified.end_preconditioner = sc.end_preconditioner;
+    out.path.segments.push_back(std::move(sc.certified));
+    start = StartKnowledge{sc.end_enclosure, sc.end_tightened, std::nullopt};
+  }
+  // The endpoint: a certified configuration of CF_j.
+  const PathSegment& last = cand.segments.back();
+  const ContactFormation cf_end = last.end_side > 0 ? *last.end_cf : last.holds;
+  const IncidenceStructure end_structure(scene, cf_end);
+  Box endpoint = *start.box;
+  BoxClassification bc = classify_box_double(scene, end_structure, endpoint);
+  if (!bc.classification.decided) {
+    // Tighten: a point Krawczyk test of G(., 1) in a small box inside the last tube.
+    const TubePiece& t = out.path.segments.back().pieces.back().tube;
+    const Box tube1 = tube_at(t, Rational(1));
+    PointOnPath p = point_on(last, cand.tracks.back().q.back(), 1.0);
+    if (p.ok) {
+      double scale = 1;
+      for (double v : p.q) scale = std::max(scale, std::fabs(v));
+      const SquareSystem g1 = at(last, Rational(1));
+      if (auto Y = double_preconditioner(g1, p.q)) {
+        for (double rel : {1e-11, 1e-13}) {
+          Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
+          std::vector<Rational> centre;
+          for (double v : p.q) centre.push_back(exact(v));
+          if (!box_inside(small, tube1) || !krawczyk_test_double(g1, small, centre, *Y).passed) continue;
+          BoxClassification tight = classify_box_double(scene, end_structure, small);
+          if (tight.classification.decided) {
+            endpoint = small;
+            bc = std::move(tight);
+            out.path.endpoint_tightened = true;
+            out.path.endpoint_centre = centre;
+            out.path.endpoint_preconditioner = *Y;
+            break;
+          }
+        }
+      }
+    }
+  }
+  const Classification& c = bc.classification;
+  if (!c.decided) {
+    out.reason = "the endpoint's CF is undecided: " + c.undecided_at;
+    return out;
+  }
+  if (!c.free) {
+    out.reason = "the endpoint is not free: " + describe(c.violations[0], scene);
+    return out;
+  }
+  if (c.cf != cf_end) {
+    out.reason = "the endpoint has CF " + to_string(c.cf) + ", not " + to_string(cf_end);
+    return out;
+  }
+  out.path.endpoint = endpoint;
+  out.ok = true;
+  return out;
+}
+
+// -------------------------------------------------------------- the search
+
+struct SearchContext {
+  const Scene& scene;
+  const StateAnchor& from;
+  const ContactFormation& cf_i;
+  const ContactFormation& cf_j;
+  const ChangeAssignment& assignment;
+  const TransitionOptions& options;
+  double size;
+  std::vector<double> q_start;
+};
+
+// Numerically tracks the candidate's segments one after another.
+bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reason) {
+  std::vector<double> q = ctx.q_start;
+  cand.tracks.clear();
+  for (std::size_t k = 0; k < cand.segments.size(); ++k) {
+    TrackResult tr = track_segment(ctx.scene, cand.segments[k], q);
+    if (!tr.reached) {
+      reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + tr.stop_reason;
+      return false;
+    }
+    q = tr.q.back();
+    cand.tracks.push_back(std::move(tr));
+  }
+  return true;
+}
+
+// Slice rows that move from the start values to a waypoint's values.
+std::vector<PathRow> moving_slices(const std::vector<int>& vars, const std::vector<Rational>& from,
+                                   const std::vector<Rational>& to) {
+  std::vector<PathRow> rows;
+  for (std::size_t m = 0; m < vars.size(); ++m) {
+    rows.push_back(moving_row(coordinate(vars[m]), from[m], coordinate(vars[m]), to[m], "slice " + var_name(vars[m])));
+  }
+  return rows;
+}
+
+std::vector<Rational> values_at(const std::vector<int>& vars, const std::vector<double>& q) {
+  std::vector<Rational> v;
+  for (int x : vars) v.push_back(exact(q[std::size_t(x)]));
+  return v;
+}
+
+// Approach segments within CF_i through the given waypoints (slices follow them).
+std::vector<PathSegment> approach_segments(const SearchContext& ctx, const StartSlices& slices,
+                                           const std::vector<std::vector<double>>& waypoints,
+                                           std::vector<Rational>& values) {
+  std::vector<PathSegment> segs;
+  for (const auto& w : waypoints) {
+    PathSegment seg;
+    seg.kind = PathSegment::Kind::Approach;
+    seg.holds = ctx.cf_i;
+    seg.rows = constant_rows(*ctx.from.system);
+    std::vector<Rational> next = values_at(slices.variables, w);
+    for (auto& r : moving_slices(slices.variables, values, next)) seg.rows.push_back(std::move(r));
+    values = next;
+    segs.push_back(std::move(seg));
+  }
+  return segs;
+}
+
+// ---- arrival: every change gains a constraint, reached at s = 1.
+//
+// Rows: CF_i's equations, one progress row per change (its target reached
+// exactly at s = 1) and d_i - r coordinate slices that follow the waypoints.
+// The slice coordinates are chosen so that the square system is well
+// conditioned at the endpoint (where the new contacts fix some coordinates)
+// and at the start. A box state's own slices first switch into these rows in
+// a short switch segment, so that the path starts with the state's system.
+std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& path,
+                                               std::size_t segments, const std::vector<ArrivalProgress>& progress,
+                                               std::string& reason) {
+  const ConstraintSystem& sys = *ctx.from.system;
+  const std::size_t r = progress.size(), N = sys.variable_count();
+  std::vector<QuadraticPolynomial> phis, base;
+  for (const auto& p : progress) phis.push_back(p.phi);
+  for (const auto& e : sys.equations()) base.push_back(e.poly);
+  const int d = sys.dimension();
+  if (d < int(r)) {
+    reason = "CF_i has " + std::to_string(d) + " degrees of freedom, the changes need " + std::to_string(r);
+    return std::nullopt;
+  }
+  std::vector<QuadraticPolynomial> with_phi = base;
+  for (const auto& p : phis) with_phi.push_back(p);
+  const std::vector<double>& q_end = path.back();
+  auto conditioning = [&](const std::vector<int>& coords, const std::vector<double>& q) {
+    std::vector<QuadraticPolynomial> rows = with_phi;
+    for (int v : coords) rows.push_back(coordinate(v));
+    return smallest_singular(rows, q);
+  };
+  // Candidate slice sets: the best-conditioned coordinates at a few points of
+  // the path; keep the set whose worst conditioning along the path is best
+  // (a slice set that turns singular half-way stalls the certification).
+  std::vector<std::vector<int>> candidates;
+  for (std::size_t k : subsample(path.size(), 4)) {
+    std::vector<int> c = best_coordinate_slices(tangent_basis(with_phi, path[k], N));
+    std::sort(c.begin(), c.end());
+    if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
+  }
+  const std::vector<std::size_t> probes = subsample(path.size(), 12);
+  std::vector<int> coords;
+  double best = 0;
+  for (const auto& c : candidates) {
+    double worst = conditioning(c, ctx.q_start);
+    for (std::size_t k : probes) worst = std::min(worst, conditioning(c, path[k]));
+    if (worst > best) {
+      best = worst;
+      coords = c;
+    }
+  }
+  if (best < 1e-9) {
+    reason = "no coordinate slices keep the change's system regular from start to end";
+    return std::nullopt;
+  }
+  std::sort(coords.begin(), coords.end());
+  // The path's slice functions g (coordinates, then progress) with their current values.
+  std::vector<QuadraticPolynomial> g;
+  std::vector<std::string> labels;
+  std::vector<Rational> values;
+  std::vector<Rational> exact_start;
+  const bool exact_state = ctx.from.certificate->kind == StateCertificate::Kind::Exact;
+  if (exact_state) {
+    for (const auto& p : ctx.from.certificate->exact_vertices) {
+      exact_start.push_back(p.x);
+      exact_start.push_back(p.y);
+    }
+  }
+  for (int v : coords) {
+    g.push_back(coordinate(v));
+    labels.push_back("slice " + var_name(v));
+    values.push_back(exact_state ? exact_start[std::size_t(v)] : exact(ctx.q_start[std::size_t(v)]));
+  }
+  for (std::size_t c = 0; c < r; ++c) {
+    g.push_back(phis[c]);
+    labels.push_back(progress[c].label);
+    values.push_back(exact_state ? phis[c].evaluate_exact(exact_start) : exact(phis[c].evaluate(ctx.q_start.data())));
+  }
+  PathCandidate cand;
+  if (!exact_state) {
+    // Switch segment: the state's slice m turns into g's row order[m];
+    // slices on coordinates the path keeps stay in place.
+    const auto& own = ctx.from.certificate->slices;
+    std::vector<int> order(own.size(), -1);
+    std::vector<bool> taken(g.size(), false);
+    for (std::size_t m = 0; m < own.size(); ++m) {
+      auto it = std::find(coords.begin(), coords.end(), own[m].variable);
+      if (it != coords.end()) {
+        order[m] = int(it - coords.begin());
+        taken[std::size_t(order[m])] = true;
+      }
+    }
+    std::size_t next = 0;
+    for (std::size_t m = 0; m < own.size(); ++m) {
+      if (order[m] >= 0) continue;
+      while (taken[next]) ++next;
+      order[m] = int(next);
+      taken[next] = true;
+    }
+    PathSegment sw;
+    sw.kind = PathSegment::Kind::Approach;
+    sw.holds = ctx.cf_i;
+    sw.rows = constant_rows(sys);
+    std::vector<std::size_t> row_of(g.size());
+    for (std::size_t m = 0; m < own.size(); ++m) {
+      const std::size_t k = std::size_t(order[m]);
+      row_of[k] = m;
+      sw.rows.push_back(moving_row(coordinate(own[m].variable), own[m].value, g[k], values[k],
+                                   own[m].variable == (k < coords.size() ? coords[k] : -1) ? labels[k] : "switch to " + labels[k]));
+    }
+    // Later segments keep this row order.
+    std::vector<QuadraticPolynomial> g2(g.size());
+    std::vector<std::string> l2(g.size());
+    std::vector<Rational> v2(g.size());
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      g2[row_of[k]] = g[k];
+      l2[row_of[k]] = labels[k];
+      v2[row_of[k]] = values[k];
+    }
+    g = std::move(g2);
+    labels = std::move(l2);
+    values = std::move(v2);
+    cand.segments.push_back(std::move(sw));
+  }
+  // Change segments through the waypoints; the last ends exactly at the targets.
+  const std::vector<std::size_t> idx = subsample(path.size(), segments);
+  for (std::size_t w = 1; w < idx.size(); ++w) {
+    const bool last = w + 1 == idx.size();
+    const std::vector<double>& q = path[idx[w]];
+    PathSegment seg;
+    seg.kind = PathSegment::Kind::Change;
+    seg.holds = ctx.cf_i;
+    seg.rows = constant_rows(sys);
+    if (last) {
+      seg.end_cf = ctx.cf_j;
+      seg.end_side = +1;
+    }
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      Rational next = exact(g[k].evaluate(q.data()));
+      if (last) {
+        for (std::size_t c = 0; c < r; ++c) {
+          if (g[k] == phis[c]) next = progress[c].target;
+        }
+      }
+      seg.rows.push_back(moving_row(g[k], values[k], g[k], next, labels[k]));
+      values[k] = next;
+    }
+    cand.segments.push_back(std::move(seg));
+  }
+  return cand;
+}
+
+// ---- departure: every change loses a constraint (or a PC is removed), at s = 0.
+std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
+                                                 const std::vector<int>& signs, std::string& reason) {
+  const ConstraintSystem& sys_i = *ctx.from.system;
+  const ConstraintSystem sys_j(ctx.scene, ctx.cf_j);
+  std::vector<DepartureProgress> dep;
+  std::size_t progress_rows = 0;
+  for (const auto& c : ctx.assignment.changes) {
+    if (!c.down()) continue;
+    dep.push_back(departure_progress(ctx.scene, c));
+    progress_rows += dep.back().phi.size();
+  }
+  if (sys_j.equations().size() + progress_rows != sys_i.equations().size()) {
+    reason = "the departure changes the number of independent constraints (" + std::to_string(sys_i.equations().size()) +
+             " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress_rows) + ")";
+    return std::nullopt;
+  }
+  StartSlices start = start_slices(ctx.from, ctx.q_start, {});
+  PathCandidate cand;
+  std::vector<Rational> values = start.values;
+  // Approach within CF_i (at least one segment, so that the path starts with
+  // state i's own system).
+  std::vector<std::vector<double>> waypoints = approach;
+  if (waypoints.empty()) waypoints.push_back(ctx.q_start);
+  // (The first segment starts at the state's own slice values exactly.)
+  cand.segments = approach_segments(ctx, start, waypoints, values);
+  const std::vector<double>& junction = waypoints.back();
+  PathSegment seg;
+  seg.kind = PathSegment::Kind::Departure;
+  seg.holds = ctx.cf_j;
+  seg.end_cf = ctx.cf_i;
+  seg.end_side = -1;
+  seg.rows = constant_rows(sys_j);
+  std::size_t sign_index = 0;
+  for (const auto& d : dep) {
+    for (std::size_t k = 0; k < d.phi.size(); ++k) {
+      // Move the progress by about departure_step * size in configuration space.
+      std::vector<double> g(junction.size(), 0.0);
+      d.phi[k].add_gradient(junction.data(), g.data());
+      double grad = 0;
+      for (double x : g) grad += x * x;
+      grad = std::sqrt(grad);
+      int dir = d.direction[k];
+      if (dir == 0) dir = signs[sign_index++ % std::max<std::size_t>(1, signs.size())];
+      if (grad == 0) {
+        reason = "a departure progress row has no gradient";
+        return std::nullopt;
+      }
+      Rational delta = approximate_rational(dir * ctx.options.departure_step * ctx.size * grad, 1e-3 * ctx.options.departure_step * ctx.size * grad);
+      seg.rows.push_back(moving_row(d.phi[k], d.start[k], d.phi[k], d.start[k] + delta, d.label));
+    }
+  }
+  for (auto& r : moving_slices(start.variables, values, values)) seg.rows.push_back(std::move(r));
+  cand.segments.push_back(std::move(seg));
+  return cand;
+}
+
+int free_sign_rows(const ChangeAssignment& a, const Scene& scene) {
+  int free_rows = 0;
+  for (const auto& c : a.changes) {
+    if (!c.down()) continue;
+    for (int dir : departure_progress(scene, c).direction) free_rows += dir == 0;
+  }
+  return free_rows;
+}
+
+}  // namespace
+
+TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
+                                  const TransitionOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  TransitionOutcome out;
+  auto finish = [&](TransitionOutcome o) {
+    o.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    TransitionStats& st = transition_stats();
+    if (o.status == TransitionOutcome::Status::Valid) {
+      ++st.valid;
+      ++st.found_by_variant[o.variant];
+    } else if (o.status == TransitionOutcome::Status::Uncertified) {
+      ++st.uncertified;
+    } else {
+      ++st.rejected;
+    }
+    return o;
+  };
+  const ContactFormation& cf_i = from.system->cf();
+  std::vector<ChangeAssignment> assignments = change_assignments(scene, cf_i, to_cf);
+  if (assignments.empty()) {
+    out.reason = to_string(to_cf) + " is not obtained from " + to_string(cf_i) + " by keep/change/remove";
+    return finish(out);
+  }
+  std::optional<TransitionOutcome> uncertified;
+  std::string rejection;
+  for (const auto& a : assignments) {
+    if (a.direction == ChangeAssignment::Direction::Mixed) {
+      ++transition_stats().mixed;
+      rejection = "mixes changes that gain and lose constraints: the motion passes through another CF";
+      continue;
+    }
+    SearchContext ctx{scene, from, cf_i, to_cf, a, options, scene_size(scene), start_configuration(from)};
+    // Candidate paths in the search order; each is tracked numerically, and
+    // the first that tracks is certified.
+    struct Attempt {
+      std::string variant;
+      std::function<std::optional<PathCandidate>(std::string&)> build;
+    };
+    std::vector<Attempt> attempts;
+    if (a.direction == ChangeAssignment::Direction::Arrival) {
+      std::vector<ArrivalProgress> progress;
+      std::vector<QuadraticPolynomial> phis;
+      std::vector<Rational> targets;
+      for (const auto& c : a.changes) {
+        if (!c.up()) continue;
+        progress.push_back(arrival_progress(scene, c));
+        phis.push_back(progress.back().phi);
+        targets.push_back(progress.back().target);
+      }
+      auto arrival_variant = [&, progress, phis, targets](std::string name, WiggleSpec w, int walk_seed) {
+        attempts.push_back({name, [&, progress, phis, targets, w, walk_seed, name](std::string& why) -> std::optional<PathCandidate> {
+                              std::vector<double> q0 = ctx.q_start;
+                              std::vector<std::vector<double>> prefix;
+                              if (walk_seed > 0) {
+                                q0 = random_walk(scene, *from.system, ctx.q_start, ctx.size, 8, 0.02,
+                                                 options.seed * 7919u + unsigned(walk_seed));
+                                prefix.push_back(q0);
+                              }
+                              NumericPath np = seek_targets(scene, *from.system, phis, targets, q0, ctx.size, w);
+                              if (!np.ok) {
+                                why = np.reason;
+                                return std::nullopt;
+                              }
+                              std::vector<std::vector<double>> pts{ctx.q_start};
+                              for (const auto& p : prefix) pts.push_back(p);
+                              for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
+                              if (pts.size() < 2) pts.push_back(pts.back());
+                              for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16)}) {
+                                std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
+                                if (!c) return std::nullopt;
+                                c->variant = name;
+                                if (track_all(ctx, *c, why)) return c;
+                                if (pts.size() <= segs + 1) break;
+                              }
+                              return std::nullopt;
+                            }});
+      };
+      arrival_variant("direct", {}, 0);
+      if (options.try_variants) {
+        arrival_variant("wiggle", {0.5, 1.0, 0}, 0);
+        arrival_variant("wiggle-other-side", {0.5, 1.0, 1}, 0);
+        arrival_variant("approach-walk", {}, 1);
+        arrival_variant("strong-wiggle", {1.0, 2.0, 0}, 0);
+        arrival_variant("approach-walk-2", {}, 2);
+      }
+    } else {
+      // Departure: the pivots some changes need (the link's vertex inside the
+      // link, the chain vertex inside the edge) give approach targets.
+      std::vector<QuadraticPolynomial> pivot_phi;
+      std::vector<Rational> pivot_target;
+      for (const auto& c : a.changes) {
+        if (c.action != PcChange::Action::Change) continue;
+        const Polygon& poly = scene.polygon;
+        if (c.category == 2) {
+          const std::size_t v = std::size_t(c.to.a.index), k = std::size_t(c.from.b.index);
+          pivot_phi.push_back(dot_polynomial(AffinePoint::chain_vertex(k),
+                                             AffinePoint::fixed(poly.vertex(v).x, poly.vertex(v).y),
+                                             AffinePoint::chain_vertex(k + 1)));
+          pivot_target.push_back(scene.chain.length_squared(k) / 2);
+        } else if (c.category == 5 || c.category == 8) {
+          // v-v departures: first turn the links at the pinned vertex so the
+          // motion is free. For 5 (slide into edge e) the link's other end
+          // goes well to e's exterior side; for 8 (slide along the link) the
+          // link becomes tangent at A's vertex (perpendicular to the bisector).
+          const std::size_t a = std::size_t(c.from.a.index), j = std::size_t(c.from.b.index);
+          const std::size_t k = c.category == 8 ? std::size_t(c.to.b.index) : (j < scene.chain.links() ? j : j - 1);
+          const std::size_t o = (j == k) ? k + 1 : k;
+          auto pt = [&](std::size_t i) { return std::array<double, 2>{to_double(poly.vertex(i).x), to_double(poly.vertex(i).y)}; };
+          const auto A = pt(a), An = pt(poly.next(a)), Ap = pt(poly.prev(a));
+          const AffinePoint fa = AffinePoint::fixed(poly.vertex(a).x, poly.vertex(a).y);
+          const AffinePoint po = AffinePoint::chain_vertex(o);
+          const double l = to_double(scene.chain.length(k));
+          if (c.category == 5) {
+            const std::size_t e = std::size_t(c.to.a.index);
+            const auto E0 = pt(e), E1 = pt(poly.next(e));
+            const double elen = std::hypot(E1[0] - E0[0], E1[1] - E0[1]);
+            const int outward = poly.orientation() > 0 ? -1 : 1;
+            pivot_phi.push_back(orientation_polynomial(AffinePoint::fixed(poly.vertex(e).x, poly.vertex(e).y),
+                                                       AffinePoint::fixed(poly.vertex(poly.next(e)).x, poly.vertex(poly.next(e)).y), po));
+            pivot_target.push_back(approximate_rational(outward * 0.7 * elen * l, 1e-6 * elen * l));
+          } else {
+            auto unit = [](std::array<double, 2> v) {
+              const double h = std::hypot(v[0], v[1]);
+              return std::array<double, 2>{v[0] / h, v[1] / h};
+            };
+            auto u1 = unit({An[0] - A[0], An[1] - A[1]}), u0 = unit({Ap[0] - A[0], Ap[1] - A[1]});
+            const AffinePoint bis = AffinePoint::fixed(poly.vertex(a).x + approximate_rational(u1[0] + u0[0], 1e-9),
+                                                       poly.vertex(a).y + approximate_rational(u1[1] + u0[1], 1e-9));
+            pivot_phi.push_back(dot_polynomial(fa, po, bis));
+            pivot_target.push_back(Rational(0));
+          }
+        } else if (c.category == 4) {
+          const std::size_t e = std::size_t(c.from.a.index), j = std::size_t(c.to.b.index);
+          pivot_phi.push_back(dot_polynomial(AffinePoint::fixed(poly.vertex(e).x, poly.vertex(e).y),
+                                             AffinePoint::chain_vertex(j),
+                                             AffinePoint::fixed(poly.vertex(e + 1).x, poly.vertex(e + 1).y)));
+          pivot_target.push_back(poly.edge_length_squared(e) / 2);
+        }
+      }
+      const int free_rows = free_sign_rows(a, scene);
+      const int combos = 1 << std::min(free_rows, 3);
+      auto departure_variant = [&](std::string name, int approach_kind) {
+        for (int combo = 0; combo < combos; ++combo) {
+          std::vector<int> signs;
+          for (int b = 0; b < std::max(free_rows, 1); ++b) signs.push_back((combo >> (b % 3)) & 1 ? -1 : 1);
+          attempts.push_back({name + (combos > 1 ? " signs " + std::to_string(combo) : ""),
+                              [&, signs, approach_kind, name, pivot_phi, pivot_target](std::string& why) -> std::optional<PathCandidate> {
+                                std::vector<std::vector<double>> approach;
+                                if (approach_kind == 1) {
+                                  if (pivot_phi.empty()) {
+                                    why = "no pivot to approach";
+                                    return std::nullopt;
+                                  }
+                                  NumericPath np = seek_targets(scene, *from.system, pivot_phi, pivot_target,
+                                                                ctx.q_start, ctx.size);
+                                  if (!np.ok) {
+                                    why = "approach: " + np.reason;
+                                    return std::nullopt;
+                                  }
+                                  for (std::size_t k : subsample(np.points.size(), 4)) {
+                                    if (k > 0) approach.push_back(np.points[k]);
+                                  }
+                                } else if (approach_kind >= 2) {
+                                  approach.push_back(random_walk(scene, *from.system, ctx.q_start, ctx.size, 8, 0.02,
+                                                                 options.seed * 7919u + unsigned(approach_kind)));
+                                }
+                                std::optional<PathCandidate> c = departure_candidate(ctx, approach, signs, why);
+                                if (!c) return std::nullopt;
+                                c->variant = name;
+                                if (track_all(ctx, *c, why)) return c;
+                                return std::nullopt;
+                              }});
+        }
+      };
+      departure_variant("direct", 0);
+      if (options.try_variants) {
+        departure_variant("approach-pivot", 1);
+        departure_variant("approach-walk", 2);
+        departure_variant("approach-walk-2", 3);
+      }
+    }
+    std::string first_reason;
+    for (auto& attempt : attempts) {
+      std::string why;
+      std::optional<PathCandidate> cand = attempt.build(why);
+      if (!cand) {
+        if (first_reason.empty()) first_reason = attempt.variant + ": " + why;
+        continue;
+      }
+      TransitionOutcome o;
+      o.assignment = a;
+      o.variant = cand->variant;
+      o.endpoint_float = cand->tracks.back().q.back();
+      for (const auto& tr : cand->tracks)
+        for (const auto& q : tr.q) o.samples.push_back(q);
+      if (!options.certify) {
+        o.status = TransitionOutcome::Status::Valid;
+        o.reason = "numeric motion found (float-only, not certified)";
+        return finish(o);
+      }
+      CertifyPathResult cp = certify_path(scene, from, *cand);
+      o.pieces = cp.pieces;
+      o.mpfi_pieces = cp.mpfi_pieces;
+      if (cp.ok) {
+        o.status = TransitionOutcome::Status::Valid;
+        o.reason = "certified witness path (" + attempt.variant + ")";
+        cp.path.samples = o.samples;
+        o.path = std::move(cp.path);
+        return finish(o);
+      }
+      o.status = TransitionOutcome::Status::Uncertified;
+      o.reason = "numeric motion found (" + attempt.variant + "), certification failed: " + cp.reason;
+      if (!uncertified) uncertified = o;
+    }
+    if (rejection.empty()) rejection = "no motion found; " + first_reason;
+  }
+  if (uncertified) return finish(*uncertified);
+  out.status = TransitionOutcome::Status::Rejected;
+  out.reason = rejection;
+  if (!assignments.empty()) out.assignment = assignments[0];
+  return finish(out);
+}
+
+}  // namespace csgen
