@@ -7,6 +7,8 @@
 #include <cstdio>
 #include <string>
 
+#include <unistd.h>
+
 namespace {
 
 struct CommandResult {
@@ -15,7 +17,10 @@ struct CommandResult {
 };
 
 CommandResult run(const std::string& args) {
-  const std::string err_file = ::testing::TempDir() + "/csgen_stderr.txt";
+  // One stderr file per process and call: ctest runs these tests in parallel.
+  static int calls = 0;
+  const std::string err_file =
+      ::testing::TempDir() + "/csgen_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
   const std::string cmd = std::string(CSGEN_BINARY) + " " + args + " 2>" + err_file;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
@@ -27,6 +32,7 @@ CommandResult run(const std::string& args) {
     while (std::fgets(buf.data(), buf.size(), f)) err += buf.data();
     std::fclose(f);
   }
+  std::remove(err_file.c_str());
   return {WEXITSTATUS(status), out, err};
 }
 
