@@ -218,20 +218,31 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
         delta += wiggle.amplitude * cap * std::sin(2 * M_PI * wiggle.frequency * progress_done) * w / w.norm();
       }
     }
-    std::vector<double> x(n);
-    for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + delta(static_cast<Eigen::Index>(i));
-    NewtonResult proj = project_onto(eqs, x);
-    if (!proj.converged) {
-      out.reason = "projection onto CF_i failed";
-      return out;
-    }
-    q = proj.q;
-    if (check_on_the_way && max_abs(residual(q)) > 1e-6 * h0_norm) {
-      FloatCheck check = check_configuration(scene, sys.incidences(), sys.cf(), q);
-      if (!check.ok) {
-        out.reason = check.problem;
-        return out;
+    // Take the step; when the result leaves CF_i (often an overshoot past the
+    // new contact, or a corner cut too short), halve it before giving up.
+    bool accepted = false;
+    std::string problem;
+    for (int halving = 0; halving < 10 && !accepted; ++halving, delta *= 0.5) {
+      std::vector<double> x(n);
+      for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + delta(static_cast<Eigen::Index>(i));
+      NewtonResult proj = project_onto(eqs, x);
+      if (!proj.converged) {
+        problem = "projection onto CF_i failed";
+        continue;
       }
+      if (check_on_the_way && max_abs(residual(proj.q)) > 1e-6 * h0_norm) {
+        FloatCheck check = check_configuration(scene, sys.incidences(), sys.cf(), proj.q);
+        if (!check.ok) {
+          problem = check.problem;
+          continue;
+        }
+      }
+      q = proj.q;
+      accepted = true;
+    }
+    if (!accepted) {
+      out.reason = problem;
+      return out;
     }
     out.points.push_back(q);
   }

@@ -529,6 +529,113 @@ std::vector<Rational> values_at(const std::vector<int>& vars, const std::vector<
 }
 
 // Approach segments within CF_i through the given waypoints (slices follow them).
+// Switch segments: a box state's own slice rows turn into the path's slice
+// functions g (at their current values b) while the configuration barely
+// moves. Slices on coordinates the path keeps stay put; the others switch one
+// row per segment, row(s) = (1 - s)(x_v - a) + s sigma (g - b). With one row
+// changing, the Jacobian's determinant is affine in s, so choosing the sign
+// sigma that gives it the same sign at both ends keeps the whole segment
+// regular. Returns the segments, the g index each row ends as, and the
+// signs (later segments use sigma * g).
+struct SwitchPlan {
+  std::vector<PathSegment> segments;
+  std::vector<std::size_t> order;  // row m ends as g[order[m]]
+  std::vector<int> sign;           // per row
+};
+
+double determinant(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
+  const std::size_t n = q.size();
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
+  std::vector<double> g(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    std::fill(g.begin(), g.end(), 0.0);
+    rows[i].add_gradient(q.data(), g.data());
+    for (std::size_t j = 0; j < n; ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
+  }
+  return J.determinant();
+}
+
+std::optional<SwitchPlan> switch_segments(const SearchContext& ctx, const std::vector<QuadraticPolynomial>& g,
+                                          const std::vector<std::string>& labels, const std::vector<Rational>& b) {
+  const auto& own = ctx.from.certificate->slices;
+  const std::size_t d = own.size();
+  SwitchPlan plan;
+  plan.order.assign(d, 0);
+  plan.sign.assign(d, 1);
+  std::vector<int> fixed(d, -1);
+  std::vector<bool> taken(g.size(), false);
+  for (std::size_t m = 0; m < d; ++m) {
+    for (std::size_t k = 0; k < g.size(); ++k) {
+      if (!taken[k] && g[k] == coordinate(own[m].variable)) {
+        fixed[m] = int(k);
+        taken[k] = true;
+        break;
+      }
+    }
+  }
+  std::vector<std::size_t> targets;
+  for (std::size_t k = 0; k < g.size(); ++k)
+    if (!taken[k]) targets.push_back(k);
+  // Current rows: the state's slices; switch the free ones one at a time,
+  // each to the target that keeps the system best conditioned.
+  std::vector<QuadraticPolynomial> base;
+  for (const auto& e : ctx.from.system->equations()) base.push_back(e.poly);
+  std::vector<QuadraticPolynomial> current_f;  // row functions now (without constants)
+  std::vector<Rational> current_c;
+  std::vector<std::string> current_l;
+  for (std::size_t m = 0; m < d; ++m) {
+    current_f.push_back(coordinate(own[m].variable));
+    current_c.push_back(own[m].value);
+    current_l.push_back("slice " + var_name(own[m].variable));
+    if (fixed[m] >= 0) plan.order[m] = std::size_t(fixed[m]);
+  }
+  auto rows_now = [&]() {
+    std::vector<QuadraticPolynomial> rows = base;
+    for (const auto& f : current_f) rows.push_back(f);
+    return rows;
+  };
+  for (std::size_t m = 0; m < d; ++m) {
+    if (fixed[m] >= 0) continue;
+    double best = -1;
+    std::size_t best_t = 0;
+    for (std::size_t t = 0; t < targets.size(); ++t) {
+      if (taken[targets[t]]) continue;
+      std::vector<QuadraticPolynomial> rows = rows_now();
+      rows[base.size() + m] = g[targets[t]];
+      double sv = smallest_singular(rows, ctx.q_start);
+      if (sv > best) {
+        best = sv;
+        best_t = t;
+      }
+    }
+    if (best < 1e-9) return std::nullopt;
+    const std::size_t k = targets[best_t];
+    taken[k] = true;
+    std::vector<QuadraticPolynomial> after = rows_now();
+    after[base.size() + m] = g[k];
+    const int sigma = determinant(rows_now(), ctx.q_start) * determinant(after, ctx.q_start) < 0 ? -1 : 1;
+    PathSegment seg;
+    seg.kind = PathSegment::Kind::Approach;
+    seg.holds = ctx.cf_i;
+    seg.rows = constant_rows(*ctx.from.system);
+    for (std::size_t r = 0; r < d; ++r) {
+      if (r == m) {
+        seg.rows.push_back(moving_row(current_f[r], current_c[r], scale(g[k], Rational(sigma)), b[k] * sigma,
+                                      "switch to " + labels[k]));
+      } else {
+        seg.rows.push_back(moving_row(current_f[r], current_c[r], current_f[r], current_c[r], current_l[r]));
+      }
+    }
+    plan.segments.push_back(std::move(seg));
+    current_f[m] = scale(g[k], Rational(sigma));
+    current_c[m] = b[k] * sigma;
+    current_l[m] = labels[k];
+    plan.order[m] = k;
+    plan.sign[m] = sigma;
+  }
+  return plan;
+}
+
 std::vector<PathSegment> approach_segments(const SearchContext& ctx, const StartSlices& slices,
                                            const std::vector<std::vector<double>>& waypoints,
                                            std::vector<Rational>& values) {
@@ -559,8 +666,25 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
                                                std::string& reason) {
   const ConstraintSystem& sys = *ctx.from.system;
   const std::size_t r = progress.size(), N = sys.variable_count();
+  // Progress rows scaled to unit gradient at the start (a rational factor),
+  // so that they switch in and mix with coordinate slices without spoiling
+  // the conditioning of the interpolated systems.
+  std::vector<ArrivalProgress> scaled = progress;
+  for (auto& p : scaled) {
+    std::vector<double> grad(ctx.q_start.size(), 0.0);
+    p.phi.add_gradient(ctx.q_start.data(), grad.data());
+    double norm = 0;
+    for (double x : grad) norm += x * x;
+    norm = std::sqrt(norm);
+    if (norm > 0) {
+      const Rational c = approximate_rational(1 / norm, 1e-3 / norm);
+      p.phi = scale(p.phi, c);
+      p.target *= c;
+    }
+  }
+  const std::vector<ArrivalProgress>& prog = scaled;
   std::vector<QuadraticPolynomial> phis, base;
-  for (const auto& p : progress) phis.push_back(p.phi);
+  for (const auto& p : prog) phis.push_back(p.phi);
   for (const auto& e : sys.equations()) base.push_back(e.poly);
   const int d = sys.dimension();
   if (d < int(r)) {
@@ -619,54 +743,36 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
   }
   for (std::size_t c = 0; c < r; ++c) {
     g.push_back(phis[c]);
-    labels.push_back(progress[c].label);
+    labels.push_back(prog[c].label);
     values.push_back(exact_state ? phis[c].evaluate_exact(exact_start) : exact(phis[c].evaluate(ctx.q_start.data())));
   }
   PathCandidate cand;
+  std::vector<int> phis_sign(r, 1);
   if (!exact_state) {
-    // Switch segment: the state's slice m turns into g's row order[m];
-    // slices on coordinates the path keeps stay in place.
-    const auto& own = ctx.from.certificate->slices;
-    std::vector<int> order(own.size(), -1);
-    std::vector<bool> taken(g.size(), false);
-    for (std::size_t m = 0; m < own.size(); ++m) {
-      auto it = std::find(coords.begin(), coords.end(), own[m].variable);
-      if (it != coords.end()) {
-        order[m] = int(it - coords.begin());
-        taken[std::size_t(order[m])] = true;
+    auto sw = switch_segments(ctx, g, labels, values);
+    if (!sw) {
+      reason = "no regular switch from the state's slices to the path's";
+      return std::nullopt;
+    }
+    // Later segments keep the switch's row order and signs.
+    std::vector<QuadraticPolynomial> g2;
+    std::vector<std::string> l2;
+    std::vector<Rational> v2;
+    for (std::size_t m = 0; m < sw->order.size(); ++m) {
+      const std::size_t k = sw->order[m];
+      g2.push_back(scale(g[k], Rational(sw->sign[m])));
+      l2.push_back(labels[k]);
+      v2.push_back(values[k] * sw->sign[m]);
+    }
+    for (std::size_t c = 0; c < prog.size(); ++c) {
+      for (std::size_t m = 0; m < sw->order.size(); ++m) {
+        if (g[sw->order[m]] == phis[c]) phis_sign[c] = sw->sign[m];
       }
-    }
-    std::size_t next = 0;
-    for (std::size_t m = 0; m < own.size(); ++m) {
-      if (order[m] >= 0) continue;
-      while (taken[next]) ++next;
-      order[m] = int(next);
-      taken[next] = true;
-    }
-    PathSegment sw;
-    sw.kind = PathSegment::Kind::Approach;
-    sw.holds = ctx.cf_i;
-    sw.rows = constant_rows(sys);
-    std::vector<std::size_t> row_of(g.size());
-    for (std::size_t m = 0; m < own.size(); ++m) {
-      const std::size_t k = std::size_t(order[m]);
-      row_of[k] = m;
-      sw.rows.push_back(moving_row(coordinate(own[m].variable), own[m].value, g[k], values[k],
-                                   own[m].variable == (k < coords.size() ? coords[k] : -1) ? labels[k] : "switch to " + labels[k]));
-    }
-    // Later segments keep this row order.
-    std::vector<QuadraticPolynomial> g2(g.size());
-    std::vector<std::string> l2(g.size());
-    std::vector<Rational> v2(g.size());
-    for (std::size_t k = 0; k < g.size(); ++k) {
-      g2[row_of[k]] = g[k];
-      l2[row_of[k]] = labels[k];
-      v2[row_of[k]] = values[k];
     }
     g = std::move(g2);
     labels = std::move(l2);
     values = std::move(v2);
-    cand.segments.push_back(std::move(sw));
+    for (auto& seg : sw->segments) cand.segments.push_back(std::move(seg));
   }
   // Change segments through the waypoints; the last ends exactly at the targets.
   const std::vector<std::size_t> idx = subsample(path.size(), segments);
@@ -685,7 +791,7 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
       Rational next = exact(g[k].evaluate(q.data()));
       if (last) {
         for (std::size_t c = 0; c < r; ++c) {
-          if (g[k] == phis[c]) next = progress[c].target;
+          if (g[k] == scale(phis[c], Rational(phis_sign[c]))) next = prog[c].target * phis_sign[c];
         }
       }
       seg.rows.push_back(moving_row(g[k], values[k], g[k], next, labels[k]));
