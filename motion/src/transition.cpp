@@ -870,6 +870,97 @@ int free_sign_rows(const ChangeAssignment& a, const Scene& scene) {
 
 }  // namespace
 
+WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
+                             const WitnessPath& path) {
+  WitnessCheck out;
+  auto fail = [&](std::string why) {
+    out.failure = std::move(why);
+    return out;
+  };
+  if (path.segments.empty()) return fail("no segments");
+  StartKnowledge start;
+  if (from.certificate->kind == StateCertificate::Kind::Exact) {
+    std::vector<Rational> point;
+    for (const auto& p : from.certificate->exact_vertices) {
+      point.push_back(p.x);
+      point.push_back(p.y);
+    }
+    for (const auto& row : path.segments[0].segment.rows) {
+      if (row.p0.evaluate_exact(point) != 0) return fail("segment 0: the exact start is not a zero of G(., 0)");
+    }
+    start.point = point;
+  } else {
+    // G(., 0) must be state i's own system.
+    SquareSystem own = make_square(*from.system, from.certificate->slices);
+    const PathSegment& first = path.segments[0].segment;
+    if (first.rows.size() != own.size()) return fail("segment 0: G(., 0) is not the state's system");
+    for (std::size_t i = 0; i < own.size(); ++i) {
+      if (!(first.rows[i].p0 == own.rows[i])) return fail("segment 0: G(., 0) is not the state's system (row " + std::to_string(i) + ")");
+    }
+    start.box = from.certificate->box;
+    start.box_has_unique_zero = true;
+  }
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    const CertifiedSegment& cs = path.segments[k];
+    const std::string where = "segment " + std::to_string(k);
+    if (k > 0 && cs.segment.kind != PathSegment::Kind::Departure) {
+      const PathSegment& prev = path.segments[k - 1].segment;
+      if (prev.rows.size() != cs.segment.rows.size()) return fail(where + ": rows do not continue the previous segment");
+      for (std::size_t i = 0; i < prev.rows.size(); ++i) {
+        if (!(prev.rows[i].p1 == cs.segment.rows[i].p0)) return fail(where + ": row " + std::to_string(i) + " does not continue the previous segment");
+      }
+    }
+    const IncidenceStructure holds(scene, cs.segment.holds);
+    std::optional<IncidenceStructure> end;
+    if (cs.segment.end_cf) end.emplace(scene, *cs.segment.end_cf);
+    Rational s_expected(0);
+    for (std::size_t p = 0; p < cs.pieces.size(); ++p) {
+      const std::string pw = where + " piece " + std::to_string(p);
+      CertifiedPiece piece = cs.pieces[p];
+      if (piece.tube.s_lo != s_expected) return fail(pw + ": pieces do not cover [0, 1] in order");
+      ParametricResult pr = piece.tube.precision_bits == 53 ? parametric_krawczyk_double(cs.segment, piece.tube)
+                                                            : parametric_krawczyk_mpfi(cs.segment, piece.tube, piece.tube.precision_bits);
+      if (!pr.passed) return fail(pw + ": parametric Krawczyk test fails");
+      piece.tube.k_lo = pr.k_lo;
+      piece.tube.k_hi = pr.k_hi;
+      if (!chains_into(start, piece.tube)) return fail(pw + ": does not chain with what precedes it");
+      std::string problem = classify_piece(scene, cs.segment, holds, end, piece);
+      if (!problem.empty()) return fail(pw + ": " + problem);
+      start = StartKnowledge{enclosure_at(piece.tube, piece.tube.s_hi), false, std::nullopt};
+      s_expected = piece.tube.s_hi;
+    }
+    if (s_expected != 1) return fail(where + ": pieces end before s = 1");
+    if (cs.end_tightened) {
+      const SquareSystem g1 = at(cs.segment, Rational(1));
+      if (!box_inside(cs.end_box, tube_at(cs.pieces.back().tube, Rational(1))) ||
+          !krawczyk_test_double(g1, cs.end_box, cs.end_centre, cs.end_preconditioner).passed) {
+        return fail(where + ": the tightened end box fails");
+      }
+      start = StartKnowledge{cs.end_box, true, std::nullopt};
+    }
+  }
+  const PathSegment& last = path.segments.back().segment;
+  const ContactFormation cf_end = last.end_side > 0 ? *last.end_cf : last.holds;
+  if (cf_end != to_cf) return fail("the path ends in " + to_string(cf_end) + ", not " + to_string(to_cf));
+  // q(1) must lie in the endpoint box: the final enclosure lies inside it, or
+  // the endpoint is a small unique-zero box of G(., 1) inside the last tube.
+  if (path.endpoint_tightened) {
+    const SquareSystem g1 = at(last, Rational(1));
+    if (!box_inside(path.endpoint, tube_at(path.segments.back().pieces.back().tube, Rational(1))) ||
+        !krawczyk_test_double(g1, path.endpoint, path.endpoint_centre, path.endpoint_preconditioner).passed) {
+      return fail("the tightened endpoint box fails");
+    }
+  } else if (!box_inside(*start.box, path.endpoint)) {
+    return fail("the endpoint box does not hold the path's end");
+  }
+  BoxClassification bc = classify_box_double(scene, IncidenceStructure(scene, cf_end), path.endpoint);
+  if (!bc.classification.decided || bc.classification.cf != cf_end || !bc.classification.free) {
+    return fail("the endpoint is not a certified configuration of " + to_string(cf_end));
+  }
+  out.ok = true;
+  return out;
+}
+
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                                   const TransitionOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();

@@ -84,6 +84,20 @@ struct StateAnchor {
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                                   const TransitionOptions& options = {});
 
+// Re-checks a witness path from its data: every piece's parametric Krawczyk
+// test (recomputed), the chaining of pieces and segments (the start in state
+// i's box or at its exact configuration, each enclosure inside the next
+// tube), identical rows at junctions other than into a departure, every
+// piece's certified classification, and the endpoint's CF. Not the
+// independent checker (proofs/), which shares none of this code; a
+// self-check for tests and for the mutation of paths.
+struct WitnessCheck {
+  bool ok = false;
+  std::string failure;  // the first failing item
+};
+WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
+                             const WitnessPath& path);
+
 // Statistics of the search variants (which variant found each motion).
 struct TransitionStats {
   std::map<std::string, int> found_by_variant;

@@ -1,0 +1,241 @@
+// Certified neighbouring transitions: known answers, every change category,
+// removals, keep-motions, failures with an obstacle, and soundness.
+
+#include <gtest/gtest.h>
+
+#include <set>
+
+#include "construct.h"
+#include "csgen/kernel/scene_io.h"
+#include "csgen/motion/tracking.h"
+#include "csgen/motion/transition.h"
+#include "csgen/topology/hypotheses.h"
+#include "csgen/topology/neighbours.h"
+
+namespace csgen {
+namespace {
+
+Scene scene(const std::string& file) { return read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/" + file); }
+ContactFormation cf(const Scene& s, const std::string& text) { return parse_contact_formation(text, s, "", ""); }
+
+// A certified state kept alive with its system, as a transition's start.
+struct State {
+  StateCertificate cert;
+  ConstraintSystem sys;
+  StateAnchor anchor() const { return {&cert, &sys}; }
+};
+State certified(const Scene& s, const ContactFormation& c, CertifyOptions o = {}) {
+  CertifyResult r = certify_state(s, c, o);
+  EXPECT_TRUE(r.certified) << to_string(c) << ": " << r.reason;
+  return State{*r.certificate, ConstraintSystem(s, c)};
+}
+
+TEST(Transitions, SegmentAgainstTriangleEveryNeighbourIsReachable) {
+  // segment_triangle: A = v0 (0,0), v1 (6,0), v2 (2,3), all convex; one link
+  // of 2.5, shorter than every edge (6, 5, 3.6). The 18 PCs are all
+  // realizable single-PC CFs (two PCs cannot coexist: rules 1, 2, 8 and the
+  // chord argument), so every hypothesis is a single neighbouring PC:
+  //   vi-e0 (3)  <-> vi-v0, vi-v1 (category 7/8) and e(i-1)-e0, ei-e0 (1/2)
+  //   ei-vj (6)  <-> ei-e0 (3/4) and vi-vj, v(i+1)-vj (6/5)
+  // i.e. 6 + 6 + 6 + 12 = 30 neighbouring pairs, 60 directed transitions.
+  // All are feasible: a link through a convex vertex can slide to either end
+  // and turn onto either edge there; a link end on an edge can slide to either
+  // end vertex and the link can lie down along the edge in both directions;
+  // and back, after a CF-compliant approach where needed (a link lying within
+  // an edge first slides to overhang the vertex it will tilt about; a v-v
+  // link first turns so the slide is free).
+  Scene s = scene("segment_triangle.json");
+  std::set<int> categories;
+  int directed = 0;
+  for (int i = 0; i < 3; ++i) {
+    for (const std::string& pc : {"v" + std::to_string(i) + "-e0", "v" + std::to_string(i) + "-v0",
+                                  "v" + std::to_string(i) + "-v1", "e" + std::to_string(i) + "-v0",
+                                  "e" + std::to_string(i) + "-v1", "e" + std::to_string(i) + "-e0"}) {
+      const ContactFormation from = cf(s, pc);
+      State st = certified(s, from);
+      HypothesisReport h = hypothesize(s, from);
+      EXPECT_EQ(h.hypotheses.size(), neighbouring_pcs(s, from.pcs()[0]).size()) << pc;
+      for (const auto& to : h.hypotheses) {
+        TransitionOutcome t = find_transition(s, st.anchor(), to);
+        EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << pc << " -> " << to_string(to) << ": " << t.reason;
+        ++directed;
+        if (t.assignment)
+          for (const auto& c : t.assignment->changes) categories.insert(c.category);
+        if (t.path) {
+          WitnessCheck w = recheck_witness(s, st.anchor(), to, *t.path);
+          EXPECT_TRUE(w.ok) << pc << " -> " << to_string(to) << ": " << w.failure;
+        }
+      }
+    }
+  }
+  EXPECT_EQ(directed, 60);
+  // Every one of the paper's eight categories occurs among them.
+  EXPECT_EQ(categories, (std::set<int>{1, 2, 3, 4, 5, 6, 7, 8}));
+}
+
+TEST(Transitions, ThePapersFigure8Transition) {
+  // From the seed {v0-e0, v1-e1, v2-e2}: v0-e0 -> v0-v0 (category 7, the end
+  // p0 slides to A's apex v0 along link 0) while v1-e1 and v2-e2 are kept.
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  State st = certified(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  const ContactFormation to = cf(s, "{v0-v0, v1-e1, v2-e2}");
+  TransitionOutcome t = find_transition(s, st.anchor(), to);
+  ASSERT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  ASSERT_TRUE(t.path.has_value());
+  EXPECT_EQ(t.assignment->direction, ChangeAssignment::Direction::Arrival);
+  EXPECT_EQ(t.path->segments.back().segment.kind, PathSegment::Kind::Change);
+  EXPECT_TRUE(recheck_witness(s, st.anchor(), to, *t.path).ok);
+  // The endpoint: p0 exactly at A's v0 (the endpoint box holds v0's coordinates).
+  EXPECT_TRUE(t.path->endpoint.lo[0] <= s.polygon.vertex(0).x && s.polygon.vertex(0).x <= t.path->endpoint.hi[0]);
+  EXPECT_TRUE(t.path->endpoint.lo[1] <= s.polygon.vertex(0).y && s.polygon.vertex(0).y <= t.path->endpoint.hi[1]);
+}
+
+TEST(Transitions, RemovingAContactFromThePapersSeed) {
+  // Lifting link 0 off A's v0 while links 1 and 2 keep their contacts.
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  State st = certified(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  const ContactFormation to = cf(s, "{v1-e1, v2-e2}");
+  TransitionOutcome t = find_transition(s, st.anchor(), to);
+  ASSERT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  EXPECT_EQ(t.assignment->direction, ChangeAssignment::Direction::Departure);
+  EXPECT_EQ(t.path->segments.back().segment.kind, PathSegment::Kind::Departure);
+  EXPECT_TRUE(recheck_witness(s, st.anchor(), to, *t.path).ok);
+}
+
+TEST(Transitions, KeepMotions) {
+  // Keeping a v-v: from {v0-v0, v1-e1, v2-e2} (link 0's end pinned at A's
+  // apex) lift link 2 off v2: the chain turns about the pinned vertex.
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = std::vector<std::array<double, 2>>{{1.996667, 2.99555}, {-2.69637, 1.98790}, {0.716398, -0.528164}, {6.27868, 0.0278573}};
+  State vv = certified(s, cf(s, "{v0-v0, v1-e1, v2-e2}"), o);
+  TransitionOutcome t = find_transition(s, vv.anchor(), cf(s, "{v0-v0, v1-e1}"));
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  // Keeping e-e: the rotation of link 1 about A's v1 in the DESIGN example
+  // {e1-e0, e1-e1, v1-v2} is impossible without passing through another CF:
+  // sliding the corner joint into e1 turns it convex first (e1-e1 then covers
+  // v1-v2), so that hypothesis is rejected.
+  CertifyOptions e;
+  e.guess = std::vector<std::array<double, 2>>{{9.04, 0}, {4.24, 0}, {0, 0}, {-3.354, 4.472}};
+  State ee = certified(s, cf(s, "{e1-e0, e1-e1, v1-v2}"), e);
+  TransitionOutcome u = find_transition(s, ee.anchor(), cf(s, "{e1-e0, e1-e1, e1-v2}"));
+  EXPECT_NE(u.status, TransitionOutcome::Status::Valid) << u.reason;
+}
+
+TEST(Transitions, MixedChangesPassThroughAnotherCf) {
+  // {v3-e0, v5-e1} -> {e2-e0} on the notch: v3-e0 -> e2-e0 gains a
+  // constraint while v5-e1 is removed: not a neighbouring transition.
+  Scene s = scene("notch_two_links.json");
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  State st = certified(s, cf(s, "{v3-e0, v5-e1}"), o);
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{e2-e0}"));
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Rejected);
+  EXPECT_NE(t.reason.find("passes through another CF"), std::string::npos) << t.reason;
+}
+
+// The V notch with rational walls (0,0) (8,0) (8,4) (5,4) (3.5,2) (2,4) (0,4):
+// its tip v4 = (3.5, 2) is reflex. A link through a reflex vertex always
+// enters A (the exterior there is a wedge narrower than 180 degrees, so no
+// line through the vertex stays outside): v4-e0 is not realizable, and every
+// transition to it must fail.
+Scene notch_scene(Rational link) { return testing::make_scene(testing::base_polygon(2), {link}); }
+
+TEST(Transitions, TiltingAboutAReflexCornerFails) {
+  // Category 2: the link along the right wall e3 (from (5,4) to the tip) must
+  // overhang the tip to tilt about it; the left wall e4 is in the way.
+  Scene s = notch_scene(Rational(1));
+  CertifyOptions o;
+  o.guess = std::vector<std::array<double, 2>>{{4.7, 3.6}, {4.1, 2.8}};
+  State st = certified(s, cf(s, "{e3-e0}"), o);
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{v4-e0}"));
+  EXPECT_NE(t.status, TransitionOutcome::Status::Valid) << t.reason;
+}
+
+TEST(Transitions, SlidingOffAReflexCornerIntoTheLinkFails) {
+  // Category 8: the link's end at the tip, the link up the V; sliding the tip
+  // into the open link would put the tip on a line through a reflex vertex.
+  Scene s = notch_scene(Rational(1));
+  CertifyOptions o;
+  o.guess = std::vector<std::array<double, 2>>{{3.5, 2}, {3.5, 3}};
+  State st = certified(s, cf(s, "{v4-v0}"), o);
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{v4-e0}"));
+  EXPECT_NE(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  // Sliding the end up a wall instead (category 5) works.
+  TransitionOutcome u = find_transition(s, st.anchor(), cf(s, "{e3-v0}"));
+  EXPECT_EQ(u.status, TransitionOutcome::Status::Valid) << u.reason;
+}
+
+TEST(Transitions, LiftingOffIntoAIsRejectedByTheTracker) {
+  // Removing e0-v0 on segment_triangle by moving p0 to A's interior side of
+  // e0 (cross(e0, p0 - v0) > 0): the tracker stops at the penetration.
+  Scene s = scene("segment_triangle.json");
+  CertifyOptions o;
+  o.guess = std::vector<std::array<double, 2>>{{3, 0}, {3, -2.5}};
+  State st = certified(s, cf(s, "{e0-v0}"), o);
+  PathSegment seg;
+  seg.kind = PathSegment::Kind::Departure;
+  seg.holds = ContactFormation{};
+  seg.end_cf = cf(s, "{e0-v0}");
+  seg.end_side = -1;
+  seg.rows = constant_rows(ConstraintSystem(s, ContactFormation{}));  // the link length
+  QuadraticPolynomial lift;  // cross((6,0), p0 - (0,0)) = 6 y0
+  lift.add_linear(y_var(0), Rational(6));
+  seg.rows.push_back({lift, lift + [] { QuadraticPolynomial c; c.add_constant(Rational(-3, 10)); return c; }(), "lift into A"});
+  seg.rows.push_back(moving_row([] { QuadraticPolynomial x; x.add_linear(x_var(0), Rational(1)); return x; }(), Rational(3),
+                                [] { QuadraticPolynomial x; x.add_linear(x_var(0), Rational(1)); return x; }(), Rational(3), "x0"));
+  seg.rows.push_back(moving_row([] { QuadraticPolynomial x; x.add_linear(x_var(1), Rational(1)); return x; }(), Rational(3),
+                                [] { QuadraticPolynomial x; x.add_linear(x_var(1), Rational(1)); return x; }(), Rational(3), "x1"));
+  std::vector<double> q0;
+  for (const auto& v : st.cert.vertices_float) {
+    q0.push_back(v[0]);
+    q0.push_back(v[1]);
+  }
+  TrackResult tr = track_segment(s, seg, q0);
+  EXPECT_FALSE(tr.reached);
+  EXPECT_NE(tr.stop_reason.find("not free"), std::string::npos) << tr.stop_reason;
+  // The search itself lifts off to the exterior side (the complete loss of
+  // contact is no LN hypothesis, but the motion exists).
+  TransitionOutcome t = find_transition(s, st.anchor(), ContactFormation{});
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+}
+
+TEST(WitnessSoundness, MutatedPathsAreRejected) {
+  Scene s = scene("segment_triangle.json");
+  State st = certified(s, cf(s, "{v2-e0}"));
+  const ContactFormation to = cf(s, "{v2-v0}");
+  TransitionOutcome t = find_transition(s, st.anchor(), to);
+  ASSERT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  ASSERT_TRUE(recheck_witness(s, st.anchor(), to, *t.path).ok);
+  ASSERT_GE(t.path->segments.back().pieces.size(), 2u);
+  {  // Pieces that do not chain: move one piece's centre line off the path by 10 tube radii.
+    WitnessPath w = *t.path;
+    auto& tube = w.segments.back().pieces[1].tube;
+    for (std::size_t i = 0; i < tube.centre.size(); ++i) tube.centre[i] += 10 * tube.radius[i];
+    EXPECT_FALSE(recheck_witness(s, st.anchor(), to, w).ok);
+  }
+  {  // A gap in s: drop a piece.
+    WitnessPath w = *t.path;
+    auto& pieces = w.segments.back().pieces;
+    pieces.erase(pieces.begin() + 1);
+    WitnessCheck c = recheck_witness(s, st.anchor(), to, w);
+    EXPECT_FALSE(c.ok);
+    EXPECT_NE(c.failure.find("in order"), std::string::npos) << c.failure;
+  }
+  {  // A different end CF claimed.
+    EXPECT_FALSE(recheck_witness(s, st.anchor(), cf(s, "{v2-v1}"), *t.path).ok);
+  }
+  {  // A tube too thin to hold the path.
+    WitnessPath w = *t.path;
+    auto& tube = w.segments.back().pieces[0].tube;
+    for (auto& r : tube.radius) r /= 1000000;
+    EXPECT_FALSE(recheck_witness(s, st.anchor(), to, w).ok);
+  }
+}
+
+}  // namespace
+}  // namespace csgen
