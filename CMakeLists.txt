@@ -32,6 +32,7 @@ find_library(MPFI_LIB mpfi REQUIRED)
 add_subdirectory(kernel)
 add_subdirectory(topology)
 add_subdirectory(motion)
+add_subdirectory(graph)
 add_subdirectory(cli)
 
 option(CSGEN_BUILD_BENCH "Build the benchmarks (bench/)" ON)

@@ -5,6 +5,7 @@ add_executable(csgen
   cmd_hypothesize.cpp
   cmd_certify.cpp
   cmd_transition.cpp
+  cmd_generate.cpp
 )
-target_link_libraries(csgen PRIVATE csgen_motion CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(csgen PRIVATE csgen_graph CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -7,6 +7,7 @@
 #include <random>
 
 #include "csgen/motion/newton.h"
+#include "csgen/motion/tracking.h"
 
 namespace csgen {
 
@@ -460,6 +461,25 @@ class CandidateGenerator {
 };
 
 }  // namespace
+
+std::optional<std::vector<double>> find_float_state(const Scene& scene, const ContactFormation& cf,
+                                                    const CertifyOptions& options) {
+  ConstraintSystem sys(scene, cf);
+  if (!sys.incidences().contradictions().empty() || sys.dimension() < 0) return std::nullopt;
+  std::vector<QuadraticPolynomial> eqs = polys(sys);
+  auto try_from = [&](const std::vector<double>& q0) -> std::optional<std::vector<double>> {
+    NewtonResult proj = project_onto(eqs, q0);
+    if (!proj.converged) return std::nullopt;
+    if (!check_configuration(scene, sys.incidences(), cf, proj.q).ok) return std::nullopt;
+    return proj.q;
+  };
+  if (options.guess) return try_from(flatten(*options.guess));
+  CandidateGenerator gen(scene, cf, options.seed);
+  for (int attempt = 0; attempt < options.max_candidates; ++attempt) {
+    if (auto q = try_from(gen.next(attempt))) return q;
+  }
+  return std::nullopt;
+}
 
 CertifyResult certify_state(const Scene& scene, const ContactFormation& cf, const CertifyOptions& options) {
   ConstraintSystem sys(scene, cf);

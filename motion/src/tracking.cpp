@@ -174,6 +174,10 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   const std::vector<double> h0 = residual(q0);
   const double h0_norm = std::max(max_abs(h0), 1e-300);
   const double cap = 0.01 * size;
+  // Long way: momentum phase state.
+  bool momentum = wiggle.long_way;
+  bool grown = false;
+  Vector last_step;
   for (int step = 0; step < 600; ++step) {
     std::vector<double> h = residual(q);
     const double hn = max_abs(h);
@@ -200,6 +204,20 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
     auto cod = A.completeOrthogonalDecomposition();
     Vector alpha = -cod.solve(hv);
     Vector delta = Tm * alpha;
+    if (momentum && last_step.size() > 0 && delta.dot(last_step) > 0) {
+      momentum = false;  // descending now continues the motion: descend
+    }
+    (void)grown;
+    if (momentum) {
+      // Against the descent at first, then along the tangent nearest the last step.
+      Vector dir = last_step.size() == 0 ? Vector(-delta) : Vector(Tm * (Tm.transpose() * last_step));
+      if (dir.norm() == 0) dir = -delta;
+      delta = dir * (cap / std::max(dir.norm(), 1e-300));
+      if (step > 400) {
+        out.reason = "the long way did not come back";
+        return out;
+      }
+    }
     double norm = delta.norm();
     if (!std::isfinite(norm) || norm == 0) {
       out.reason = "the progress cannot be reduced within CF_i (singular)";
@@ -237,6 +255,9 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
           continue;
         }
       }
+      Vector moved(static_cast<Eigen::Index>(n));
+      for (std::size_t i = 0; i < n; ++i) moved(static_cast<Eigen::Index>(i)) = proj.q[i] - q[i];
+      last_step = moved;
       q = proj.q;
       accepted = true;
     }

@@ -268,6 +268,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
   Rational s_a(0);
   double h = 0.25;
   const double h_min = 1.0 / 65536;
+  double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
   while (s_a < 1) {
     if (h < h_min) {
@@ -355,6 +356,15 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     }
     CertifiedPiece piece{tube, std::nullopt, {}};
     std::string problem = classify_piece(scene, seg, holds, end, piece);
+    if (!problem.empty() && seg.end_side > 0 && s_b < 1 && to_double(Rational(1) - s_a) <= end_span / 4) {
+      // Near an arrival's end the predicates that vanish there are tiny but
+      // certified only by the mean value form on the piece that reaches the
+      // end: try one piece from here to s = 1 (again each time the
+      // remaining span has shrunk fourfold).
+      end_span = to_double(Rational(1) - s_a);
+      h = end_span;
+      continue;
+    }
     if (!problem.empty()) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", sa, sb, problem.c_str());
       out.reason = problem + " on s in [" + std::to_string(sa) + ", " + std::to_string(sb) + "]";
@@ -512,35 +522,24 @@ bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reaso
   return true;
 }
 
-// Slice rows that move from the start values to a waypoint's values.
-std::vector<PathRow> moving_slices(const std::vector<int>& vars, const std::vector<Rational>& from,
-                                   const std::vector<Rational>& to) {
-  std::vector<PathRow> rows;
-  for (std::size_t m = 0; m < vars.size(); ++m) {
-    rows.push_back(moving_row(coordinate(vars[m]), from[m], coordinate(vars[m]), to[m], "slice " + var_name(vars[m])));
-  }
-  return rows;
-}
 
-std::vector<Rational> values_at(const std::vector<int>& vars, const std::vector<double>& q) {
-  std::vector<Rational> v;
-  for (int x : vars) v.push_back(exact(q[std::size_t(x)]));
-  return v;
-}
 
 // Approach segments within CF_i through the given waypoints (slices follow them).
-// Switch segments: a box state's own slice rows turn into the path's slice
-// functions g (at their current values b) while the configuration barely
-// moves. Slices on coordinates the path keeps stay put; the others switch one
-// row per segment, row(s) = (1 - s)(x_v - a) + s sigma (g - b). With one row
-// changing, the Jacobian's determinant is affine in s, so choosing the sign
-// sigma that gives it the same sign at both ends keeps the whole segment
-// regular. Returns the segments, the g index each row ends as, and the
-// signs (later segments use sigma * g).
-struct SwitchPlan {
-  std::vector<PathSegment> segments;
-  std::vector<std::size_t> order;  // row m ends as g[order[m]]
-  std::vector<int> sign;           // per row
+// ---- slices along a path
+//
+// A segment's rows are CF_i's equations (or CF_j's, in a departure) plus
+// slice rows "f - value". The slice functions are coordinates (re-chosen
+// where the path needs others to stay regular) and, in an arrival, the
+// progress rows. Between segments the functions may switch: one row per
+// switch segment, row(s) = (1 - s)(f - a) + s sigma (g - b), at a fixed
+// configuration; with one row changing, the Jacobian's determinant is affine
+// in s, so the sign sigma that gives it the same sign at both ends keeps the
+// switch regular.
+struct SliceSet {
+  std::vector<QuadraticPolynomial> f;
+  std::vector<std::string> label;
+  std::vector<Rational> value;
+  std::size_t size() const { return f.size(); }
 };
 
 double determinant(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
@@ -555,249 +554,353 @@ double determinant(const std::vector<QuadraticPolynomial>& rows, const std::vect
   return J.determinant();
 }
 
-std::optional<SwitchPlan> switch_segments(const SearchContext& ctx, const std::vector<QuadraticPolynomial>& g,
-                                          const std::vector<std::string>& labels, const std::vector<Rational>& b) {
-  const auto& own = ctx.from.certificate->slices;
-  const std::size_t d = own.size();
-  SwitchPlan plan;
-  plan.order.assign(d, 0);
-  plan.sign.assign(d, 1);
-  std::vector<int> fixed(d, -1);
-  std::vector<bool> taken(g.size(), false);
+std::vector<QuadraticPolynomial> equation_rows(const ConstraintSystem& sys) {
+  std::vector<QuadraticPolynomial> rows;
+  for (const auto& e : sys.equations()) rows.push_back(e.poly);
+  return rows;
+}
+
+double conditioning_of(const ConstraintSystem& sys, const std::vector<QuadraticPolynomial>& slices,
+                       const std::vector<double>& q) {
+  std::vector<QuadraticPolynomial> rows = equation_rows(sys);
+  for (const auto& f : slices) rows.push_back(f);
+  return smallest_singular(rows, q);
+}
+
+PathSegment base_segment(const SearchContext& ctx, PathSegment::Kind kind) {
+  PathSegment seg;
+  seg.kind = kind;
+  seg.holds = ctx.cf_i;
+  seg.rows = constant_rows(*ctx.from.system);
+  return seg;
+}
+
+// Switches `current` to the functions of `target` at configuration q (values
+// from q, exact where the target gives them). Rows with the same function
+// stay put. On success `current` holds the target's (signed) functions.
+bool switch_slices(const SearchContext& ctx, SliceSet& current, const SliceSet& target, const std::vector<double>& q,
+                   std::vector<PathSegment>& out) {
+  const std::size_t d = current.size();
+  std::vector<int> match(d, -1);
+  std::vector<bool> taken(target.size(), false);
   for (std::size_t m = 0; m < d; ++m) {
-    for (std::size_t k = 0; k < g.size(); ++k) {
-      if (!taken[k] && g[k] == coordinate(own[m].variable)) {
-        fixed[m] = int(k);
+    for (std::size_t k = 0; k < target.size(); ++k) {
+      if (!taken[k] && (target.f[k] == current.f[m] || scale(target.f[k], Rational(-1)) == current.f[m])) {
+        match[m] = int(k);
         taken[k] = true;
         break;
       }
     }
   }
-  std::vector<std::size_t> targets;
-  for (std::size_t k = 0; k < g.size(); ++k)
-    if (!taken[k]) targets.push_back(k);
-  // Current rows: the state's slices; switch the free ones one at a time,
-  // each to the target that keeps the system best conditioned.
-  std::vector<QuadraticPolynomial> base;
-  for (const auto& e : ctx.from.system->equations()) base.push_back(e.poly);
-  std::vector<QuadraticPolynomial> current_f;  // row functions now (without constants)
-  std::vector<Rational> current_c;
-  std::vector<std::string> current_l;
   for (std::size_t m = 0; m < d; ++m) {
-    current_f.push_back(coordinate(own[m].variable));
-    current_c.push_back(own[m].value);
-    current_l.push_back("slice " + var_name(own[m].variable));
-    if (fixed[m] >= 0) plan.order[m] = std::size_t(fixed[m]);
-  }
-  auto rows_now = [&]() {
-    std::vector<QuadraticPolynomial> rows = base;
-    for (const auto& f : current_f) rows.push_back(f);
-    return rows;
-  };
-  for (std::size_t m = 0; m < d; ++m) {
-    if (fixed[m] >= 0) continue;
+    if (match[m] >= 0) continue;
+    // The free target that keeps the system best conditioned here.
     double best = -1;
-    std::size_t best_t = 0;
-    for (std::size_t t = 0; t < targets.size(); ++t) {
-      if (taken[targets[t]]) continue;
-      std::vector<QuadraticPolynomial> rows = rows_now();
-      rows[base.size() + m] = g[targets[t]];
-      double sv = smallest_singular(rows, ctx.q_start);
-      if (sv > best) {
-        best = sv;
-        best_t = t;
+    std::size_t best_k = 0;
+    for (std::size_t k = 0; k < target.size(); ++k) {
+      if (taken[k]) continue;
+      std::vector<QuadraticPolynomial> fs = current.f;
+      fs[m] = target.f[k];
+      const double c = conditioning_of(*ctx.from.system, fs, q);
+      if (c > best) {
+        best = c;
+        best_k = k;
       }
     }
-    if (best < 1e-9) return std::nullopt;
-    const std::size_t k = targets[best_t];
-    taken[k] = true;
-    std::vector<QuadraticPolynomial> after = rows_now();
-    after[base.size() + m] = g[k];
-    const int sigma = determinant(rows_now(), ctx.q_start) * determinant(after, ctx.q_start) < 0 ? -1 : 1;
-    PathSegment seg;
-    seg.kind = PathSegment::Kind::Approach;
-    seg.holds = ctx.cf_i;
-    seg.rows = constant_rows(*ctx.from.system);
+    if (best < 1e-9) return false;
+    taken[best_k] = true;
+    std::vector<QuadraticPolynomial> before = equation_rows(*ctx.from.system), after;
+    for (const auto& f : current.f) before.push_back(f);
+    after = before;
+    after[before.size() - d + m] = target.f[best_k];
+    const int sigma = determinant(before, q) * determinant(after, q) < 0 ? -1 : 1;
+    const QuadraticPolynomial g = scale(target.f[best_k], Rational(sigma));
+    const Rational b = exact(g.evaluate(q.data()));
+    PathSegment seg = base_segment(ctx, PathSegment::Kind::Approach);
     for (std::size_t r = 0; r < d; ++r) {
-      if (r == m) {
-        seg.rows.push_back(moving_row(current_f[r], current_c[r], scale(g[k], Rational(sigma)), b[k] * sigma,
-                                      "switch to " + labels[k]));
-      } else {
-        seg.rows.push_back(moving_row(current_f[r], current_c[r], current_f[r], current_c[r], current_l[r]));
-      }
+      if (r == m) seg.rows.push_back(moving_row(current.f[r], current.value[r], g, b, "switch to " + target.label[best_k]));
+      else seg.rows.push_back(moving_row(current.f[r], current.value[r], current.f[r], current.value[r], current.label[r]));
     }
-    plan.segments.push_back(std::move(seg));
-    current_f[m] = scale(g[k], Rational(sigma));
-    current_c[m] = b[k] * sigma;
-    current_l[m] = labels[k];
-    plan.order[m] = k;
-    plan.sign[m] = sigma;
+    out.push_back(std::move(seg));
+    current.f[m] = g;
+    current.value[m] = b;
+    current.label[m] = target.label[best_k];
   }
-  return plan;
+  return true;
 }
 
-std::vector<PathSegment> approach_segments(const SearchContext& ctx, const StartSlices& slices,
-                                           const std::vector<std::vector<double>>& waypoints,
-                                           std::vector<Rational>& values) {
-  std::vector<PathSegment> segs;
-  for (const auto& w : waypoints) {
-    PathSegment seg;
-    seg.kind = PathSegment::Kind::Approach;
-    seg.holds = ctx.cf_i;
-    seg.rows = constant_rows(*ctx.from.system);
-    std::vector<Rational> next = values_at(slices.variables, w);
-    for (auto& r : moving_slices(slices.variables, values, next)) seg.rows.push_back(std::move(r));
-    values = next;
-    segs.push_back(std::move(seg));
+// The best-conditioned coordinate slices next to the `fixed` slice functions
+// at a few configurations; the set whose worst conditioning is best, keeping
+// the current coordinates unless another set is much better.
+std::vector<int> choose_coordinates(const SearchContext& ctx, const std::vector<QuadraticPolynomial>& fixed,
+                                    const std::vector<std::vector<double>>& points, const std::vector<int>& current,
+                                    double& worst_out) {
+  const std::size_t N = ctx.from.system->variable_count();
+  std::vector<QuadraticPolynomial> with_fixed = equation_rows(*ctx.from.system);
+  for (const auto& f : fixed) with_fixed.push_back(f);
+  auto worst_of = [&](const std::vector<int>& coords) {
+    std::vector<QuadraticPolynomial> fs = fixed;
+    for (int v : coords) fs.push_back(coordinate(v));
+    double w = 1e300;
+    for (const auto& p : points) w = std::min(w, conditioning_of(*ctx.from.system, fs, p));
+    return w;
+  };
+  std::vector<std::vector<int>> candidates;
+  if (!current.empty()) candidates.push_back(current);
+  for (const auto& p : points) {
+    std::vector<int> c = best_coordinate_slices(tangent_basis(with_fixed, p, N));
+    std::sort(c.begin(), c.end());
+    if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
   }
-  return segs;
+  std::vector<int> best;
+  double best_w = -1;
+  for (const auto& c : candidates) {
+    const double w = worst_of(c);
+    if (w > best_w) {
+      best_w = w;
+      best = c;
+    }
+  }
+  if (!current.empty()) {
+    const double cw = worst_of(current);
+    if (cw >= 0.25 * best_w && cw > 1e-9) {
+      best = current;
+      best_w = cw;
+    }
+  }
+  worst_out = best_w;
+  return best;
+}
+
+// Segments through the waypoints, slices re-chosen per segment (switching
+// where needed). The first `fixed` rows of `current` are progress rows that
+// stay; at the last waypoint they take `final_values` exactly (an arrival's
+// targets), and that segment carries the changing end.
+bool follow_waypoints(const SearchContext& ctx, SliceSet& current, std::size_t fixed, const std::vector<double>& from,
+                      const std::vector<std::vector<double>>& waypoints, const std::vector<Rational>* final_values,
+                      PathSegment::Kind kind, std::vector<PathSegment>& out, std::string& reason) {
+  std::vector<double> here = from;
+  std::vector<int> coords;
+  for (std::size_t m = fixed; m < current.size(); ++m) {
+    // Only plain coordinate rows count as coordinates.
+    const auto& t = current.f[m].terms();
+    if (t.size() >= 1 && t.back().j < 0 && t.back().i >= 0 && t.back().c == 1) {
+      bool plain = true;
+      for (const auto& term : t) plain = plain && (term.i < 0 || term.i == t.back().i);
+      if (plain) coords.push_back(t.back().i);
+    }
+  }
+  if (coords.size() != current.size() - fixed) coords.clear();
+  std::sort(coords.begin(), coords.end());
+  std::vector<QuadraticPolynomial> fixed_f(current.f.begin(), current.f.begin() + long(fixed));
+  for (std::size_t w = 0; w < waypoints.size(); ++w) {
+    const bool last = w + 1 == waypoints.size();
+    const std::vector<double>& to = waypoints[w];
+    double worst = 0;
+    std::vector<int> chosen = choose_coordinates(ctx, fixed_f, {here, to}, coords, worst);
+    if (worst < 1e-9) {
+      reason = "no regular slices along the path";
+      return false;
+    }
+    if (chosen != coords) {
+      SliceSet target;
+      for (std::size_t m = 0; m < fixed; ++m) {
+        target.f.push_back(current.f[m]);
+        target.label.push_back(current.label[m]);
+        target.value.push_back(current.value[m]);
+      }
+      for (int v : chosen) {
+        target.f.push_back(coordinate(v));
+        target.label.push_back("slice " + var_name(v));
+        target.value.push_back(exact(here[std::size_t(v)]));
+      }
+      if (!switch_slices(ctx, current, target, here, out)) {
+        reason = "no regular switch of slices along the path";
+        return false;
+      }
+      coords = chosen;
+    }
+    PathSegment seg = base_segment(ctx, kind);
+    if (last && final_values) {
+      seg.end_cf = ctx.cf_j;
+      seg.end_side = +1;
+    }
+    for (std::size_t m = 0; m < current.size(); ++m) {
+      Rational next = exact(current.f[m].evaluate(to.data()));
+      if (last && final_values && m < fixed) next = (*final_values)[m];
+      seg.rows.push_back(moving_row(current.f[m], current.value[m], current.f[m], next, current.label[m]));
+      current.value[m] = next;
+    }
+    out.push_back(std::move(seg));
+    here = to;
+  }
+  return true;
+}
+
+// The slices a path starts with: a box state's own, or (exact state)
+// well-conditioned coordinates at the exact configuration's exact values.
+SliceSet initial_slices(const SearchContext& ctx) {
+  SliceSet s;
+  if (ctx.from.certificate->kind == StateCertificate::Kind::Box) {
+    for (const auto& sl : ctx.from.certificate->slices) {
+      s.f.push_back(coordinate(sl.variable));
+      s.label.push_back("slice " + var_name(sl.variable));
+      s.value.push_back(sl.value);
+    }
+    return s;
+  }
+  StartSlices st = start_slices(ctx.from, ctx.q_start, {});
+  for (std::size_t m = 0; m < st.variables.size(); ++m) {
+    s.f.push_back(coordinate(st.variables[m]));
+    s.label.push_back("slice " + var_name(st.variables[m]));
+    s.value.push_back(st.values[m]);
+  }
+  return s;
 }
 
 // ---- arrival: every change gains a constraint, reached at s = 1.
 //
 // Rows: CF_i's equations, one progress row per change (its target reached
-// exactly at s = 1) and d_i - r coordinate slices that follow the waypoints.
-// The slice coordinates are chosen so that the square system is well
-// conditioned at the endpoint (where the new contacts fix some coordinates)
-// and at the start. A box state's own slices first switch into these rows in
-// a short switch segment, so that the path starts with the state's system.
+// exactly at s = 1) and d_i - r coordinate slices following the waypoints.
+// The path starts with the state's own slices, which switch (in place, one
+// row at a time) into the progress rows and the chosen coordinates.
 std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& path,
                                                std::size_t segments, const std::vector<ArrivalProgress>& progress,
                                                std::string& reason) {
   const ConstraintSystem& sys = *ctx.from.system;
-  const std::size_t r = progress.size(), N = sys.variable_count();
-  // Progress rows scaled to unit gradient at the start (a rational factor),
-  // so that they switch in and mix with coordinate slices without spoiling
-  // the conditioning of the interpolated systems.
-  std::vector<ArrivalProgress> scaled = progress;
-  for (auto& p : scaled) {
-    std::vector<double> grad(ctx.q_start.size(), 0.0);
-    p.phi.add_gradient(ctx.q_start.data(), grad.data());
-    double norm = 0;
-    for (double x : grad) norm += x * x;
-    norm = std::sqrt(norm);
-    if (norm > 0) {
-      const Rational c = approximate_rational(1 / norm, 1e-3 / norm);
-      p.phi = scale(p.phi, c);
-      p.target *= c;
-    }
-  }
-  const std::vector<ArrivalProgress>& prog = scaled;
-  std::vector<QuadraticPolynomial> phis, base;
-  for (const auto& p : prog) phis.push_back(p.phi);
-  for (const auto& e : sys.equations()) base.push_back(e.poly);
+  const std::size_t r = progress.size();
   const int d = sys.dimension();
   if (d < int(r)) {
     reason = "CF_i has " + std::to_string(d) + " degrees of freedom, the changes need " + std::to_string(r);
     return std::nullopt;
   }
-  std::vector<QuadraticPolynomial> with_phi = base;
-  for (const auto& p : phis) with_phi.push_back(p);
-  const std::vector<double>& q_end = path.back();
-  auto conditioning = [&](const std::vector<int>& coords, const std::vector<double>& q) {
-    std::vector<QuadraticPolynomial> rows = with_phi;
-    for (int v : coords) rows.push_back(coordinate(v));
-    return smallest_singular(rows, q);
-  };
-  // Candidate slice sets: the best-conditioned coordinates at a few points of
-  // the path; keep the set whose worst conditioning along the path is best
-  // (a slice set that turns singular half-way stalls the certification).
-  std::vector<std::vector<int>> candidates;
-  for (std::size_t k : subsample(path.size(), 4)) {
-    std::vector<int> c = best_coordinate_slices(tangent_basis(with_phi, path[k], N));
-    std::sort(c.begin(), c.end());
-    if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
+  // Progress rows scaled to unit gradient at the start (a rational factor),
+  // so that they switch in and mix with coordinate slices without spoiling
+  // the conditioning of the interpolated systems.
+  SliceSet target;
+  std::vector<Rational> targets;
+  for (const auto& p : progress) {
+    std::vector<double> grad(ctx.q_start.size(), 0.0);
+    p.phi.add_gradient(ctx.q_start.data(), grad.data());
+    double norm = 0;
+    for (double x : grad) norm += x * x;
+    norm = std::sqrt(norm);
+    const Rational c = norm > 0 ? approximate_rational(1 / norm, 1e-3 / norm) : Rational(1);
+    target.f.push_back(scale(p.phi, c));
+    target.label.push_back(p.label);
+    targets.push_back(p.target * c);
   }
-  const std::vector<std::size_t> probes = subsample(path.size(), 12);
-  std::vector<int> coords;
-  double best = 0;
-  for (const auto& c : candidates) {
-    double worst = conditioning(c, ctx.q_start);
-    for (std::size_t k : probes) worst = std::min(worst, conditioning(c, path[k]));
-    if (worst > best) {
-      best = worst;
-      coords = c;
-    }
-  }
-  if (best < 1e-9) {
-    reason = "no coordinate slices keep the change's system regular from start to end";
-    return std::nullopt;
-  }
-  std::sort(coords.begin(), coords.end());
-  // The path's slice functions g (coordinates, then progress) with their current values.
-  std::vector<QuadraticPolynomial> g;
-  std::vector<std::string> labels;
-  std::vector<Rational> values;
-  std::vector<Rational> exact_start;
   const bool exact_state = ctx.from.certificate->kind == StateCertificate::Kind::Exact;
+  std::vector<Rational> exact_start;
   if (exact_state) {
     for (const auto& p : ctx.from.certificate->exact_vertices) {
       exact_start.push_back(p.x);
       exact_start.push_back(p.y);
     }
   }
-  for (int v : coords) {
-    g.push_back(coordinate(v));
-    labels.push_back("slice " + var_name(v));
-    values.push_back(exact_state ? exact_start[std::size_t(v)] : exact(ctx.q_start[std::size_t(v)]));
-  }
   for (std::size_t c = 0; c < r; ++c) {
-    g.push_back(phis[c]);
-    labels.push_back(prog[c].label);
-    values.push_back(exact_state ? phis[c].evaluate_exact(exact_start) : exact(phis[c].evaluate(ctx.q_start.data())));
+    target.value.push_back(exact_state ? target.f[c].evaluate_exact(exact_start) : exact(target.f[c].evaluate(ctx.q_start.data())));
+  }
+  // The progress rows serve as slices only where the residual falls
+  // monotonically (after its last local maximum): before that, on a path
+  // that goes the long way round, a progress row would turn back and fold.
+  // (Switched in a little after that maximum, where the residual is
+  // already falling: at the maximum itself the progress row is singular
+  // along the path.)
+  std::size_t monotone_from = 0;
+  {
+    std::vector<double> hs;
+    for (std::size_t k = 0; k < path.size(); ++k) {
+      double h = 0;
+      for (std::size_t c = 0; c < r; ++c) h += std::fabs(target.f[c].evaluate(path[k].data()) - to_double(targets[c]));
+      hs.push_back(h);
+    }
+    std::size_t peak = 0;
+    for (std::size_t k = 1; k < hs.size(); ++k)
+      if (hs[k] > hs[k - 1]) peak = k;
+    monotone_from = peak;
+    if (peak > 0) {
+      while (monotone_from + 2 < hs.size() && hs[monotone_from] > 0.9 * hs[peak]) ++monotone_from;
+    }
+  }
+  std::vector<std::vector<double>> before_points(path.begin(), path.begin() + long(monotone_from) + 1);
+  std::vector<std::vector<double>> after_points(path.begin() + long(monotone_from), path.end());
+  auto waypoints_of = [&](const std::vector<std::vector<double>>& pts) {
+    std::vector<std::vector<double>> w;
+    if (pts.size() < 2) return w;
+    const std::vector<std::size_t> idx = subsample(pts.size(), segments);
+    for (std::size_t k = 1; k < idx.size(); ++k) w.push_back(pts[idx[k]]);
+    return w;
+  };
+  const std::vector<std::vector<double>> approach_w = waypoints_of(before_points);
+  std::vector<std::vector<double>> waypoints = waypoints_of(after_points);
+  if (waypoints.empty()) {
+    reason = "no path";
+    return std::nullopt;
+  }
+  const std::vector<double>& switch_at = after_points.front();
+  for (std::size_t c = 0; c < r; ++c) {
+    target.value[c] = exact_state && monotone_from == 0 ? target.f[c].evaluate_exact(exact_start)
+                                                        : exact(target.f[c].evaluate(switch_at.data()));
+  }
+  double worst = 0;
+  std::vector<int> coords = choose_coordinates(ctx, target.f, {switch_at, waypoints.front()}, {}, worst);
+  if (worst < 1e-9) {
+    reason = "no coordinate slices keep the change's system regular at the start";
+    return std::nullopt;
+  }
+  for (int v : coords) {
+    target.f.push_back(coordinate(v));
+    target.label.push_back("slice " + var_name(v));
+    target.value.push_back(exact_state && monotone_from == 0 ? exact_start[std::size_t(v)] : exact(switch_at[std::size_t(v)]));
   }
   PathCandidate cand;
-  std::vector<int> phis_sign(r, 1);
-  if (!exact_state) {
-    auto sw = switch_segments(ctx, g, labels, values);
-    if (!sw) {
-      reason = "no regular switch from the state's slices to the path's";
+  SliceSet current;
+  if (exact_state && monotone_from == 0) {
+    current = target;  // the exact state satisfies these rows exactly at s = 0
+  } else {
+    current = initial_slices(ctx);
+    if (!approach_w.empty() &&
+        !follow_waypoints(ctx, current, 0, ctx.q_start, approach_w, nullptr, PathSegment::Kind::Approach, cand.segments,
+                          reason)) {
       return std::nullopt;
     }
-    // Later segments keep the switch's row order and signs.
-    std::vector<QuadraticPolynomial> g2;
-    std::vector<std::string> l2;
-    std::vector<Rational> v2;
-    for (std::size_t m = 0; m < sw->order.size(); ++m) {
-      const std::size_t k = sw->order[m];
-      g2.push_back(scale(g[k], Rational(sw->sign[m])));
-      l2.push_back(labels[k]);
-      v2.push_back(values[k] * sw->sign[m]);
+    if (!switch_slices(ctx, current, target, switch_at, cand.segments)) {
+      reason = "no regular switch to the progress rows";
+      return std::nullopt;
     }
-    for (std::size_t c = 0; c < prog.size(); ++c) {
-      for (std::size_t m = 0; m < sw->order.size(); ++m) {
-        if (g[sw->order[m]] == phis[c]) phis_sign[c] = sw->sign[m];
-      }
-    }
-    g = std::move(g2);
-    labels = std::move(l2);
-    values = std::move(v2);
-    for (auto& seg : sw->segments) cand.segments.push_back(std::move(seg));
-  }
-  // Change segments through the waypoints; the last ends exactly at the targets.
-  const std::vector<std::size_t> idx = subsample(path.size(), segments);
-  for (std::size_t w = 1; w < idx.size(); ++w) {
-    const bool last = w + 1 == idx.size();
-    const std::vector<double>& q = path[idx[w]];
-    PathSegment seg;
-    seg.kind = PathSegment::Kind::Change;
-    seg.holds = ctx.cf_i;
-    seg.rows = constant_rows(sys);
-    if (last) {
-      seg.end_cf = ctx.cf_j;
-      seg.end_side = +1;
-    }
-    for (std::size_t k = 0; k < g.size(); ++k) {
-      Rational next = exact(g[k].evaluate(q.data()));
-      if (last) {
-        for (std::size_t c = 0; c < r; ++c) {
-          if (g[k] == scale(phis[c], Rational(phis_sign[c]))) next = prog[c].target * phis_sign[c];
+    // Progress rows first (the order follow_waypoints expects; row order
+    // within a segment does not matter: junctions compare rows as sets).
+    SliceSet ordered;
+    std::vector<Rational> signed_targets;
+    for (std::size_t c = 0; c < r; ++c) {
+      for (std::size_t m = 0; m < current.size(); ++m) {
+        if (current.f[m] == target.f[c] || current.f[m] == scale(target.f[c], Rational(-1))) {
+          const int sigma = current.f[m] == target.f[c] ? 1 : -1;
+          signed_targets.push_back(targets[c] * sigma);
+          ordered.f.push_back(current.f[m]);
+          ordered.label.push_back(current.label[m]);
+          ordered.value.push_back(current.value[m]);
         }
       }
-      seg.rows.push_back(moving_row(g[k], values[k], g[k], next, labels[k]));
-      values[k] = next;
     }
-    cand.segments.push_back(std::move(seg));
+    if (ordered.size() != r) {
+      reason = "progress rows lost in the switch";
+      return std::nullopt;
+    }
+    for (std::size_t m = 0; m < current.size(); ++m) {
+      if (std::find(ordered.f.begin(), ordered.f.end(), current.f[m]) == ordered.f.end()) {
+        ordered.f.push_back(current.f[m]);
+        ordered.label.push_back(current.label[m]);
+        ordered.value.push_back(current.value[m]);
+      }
+    }
+    current = std::move(ordered);
+    targets = signed_targets;
+  }
+  // Progress rows lead `current` now (exact state: by construction).
+  if (!follow_waypoints(ctx, current, r, switch_at, waypoints, &targets, PathSegment::Kind::Change, cand.segments, reason)) {
+    return std::nullopt;
   }
   return cand;
 }
@@ -819,15 +922,16 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
              " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress_rows) + ")";
     return std::nullopt;
   }
-  StartSlices start = start_slices(ctx.from, ctx.q_start, {});
   PathCandidate cand;
-  std::vector<Rational> values = start.values;
   // Approach within CF_i (at least one segment, so that the path starts with
-  // state i's own system).
+  // state i's own system), slices re-chosen along it where needed.
   std::vector<std::vector<double>> waypoints = approach;
   if (waypoints.empty()) waypoints.push_back(ctx.q_start);
-  // (The first segment starts at the state's own slice values exactly.)
-  cand.segments = approach_segments(ctx, start, waypoints, values);
+  SliceSet current = initial_slices(ctx);
+  if (!follow_waypoints(ctx, current, 0, ctx.q_start, waypoints, nullptr, PathSegment::Kind::Approach, cand.segments,
+                        reason)) {
+    return std::nullopt;
+  }
   const std::vector<double>& junction = waypoints.back();
   PathSegment seg;
   seg.kind = PathSegment::Kind::Departure;
@@ -854,7 +958,9 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
       seg.rows.push_back(moving_row(d.phi[k], d.start[k], d.phi[k], d.start[k] + delta, d.label));
     }
   }
-  for (auto& r : moving_slices(start.variables, values, values)) seg.rows.push_back(std::move(r));
+  for (std::size_t m = 0; m < current.size(); ++m) {
+    seg.rows.push_back(moving_row(current.f[m], current.value[m], current.f[m], current.value[m], current.label[m]));
+  }
   cand.segments.push_back(std::move(seg));
   return cand;
 }
@@ -904,11 +1010,15 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
     const CertifiedSegment& cs = path.segments[k];
     const std::string where = "segment " + std::to_string(k);
     if (k > 0 && cs.segment.kind != PathSegment::Kind::Departure) {
+      // The system at the junction is the same set of rows on both sides.
       const PathSegment& prev = path.segments[k - 1].segment;
       if (prev.rows.size() != cs.segment.rows.size()) return fail(where + ": rows do not continue the previous segment");
-      for (std::size_t i = 0; i < prev.rows.size(); ++i) {
-        if (!(prev.rows[i].p1 == cs.segment.rows[i].p0)) return fail(where + ": row " + std::to_string(i) + " does not continue the previous segment");
-      }
+      std::vector<std::string> ends, starts;
+      for (const auto& r : prev.rows) ends.push_back(r.p1.to_string());
+      for (const auto& r : cs.segment.rows) starts.push_back(r.p0.to_string());
+      std::sort(ends.begin(), ends.end());
+      std::sort(starts.begin(), starts.end());
+      if (ends != starts) return fail(where + ": its rows at s = 0 are not the previous segment's rows at s = 1");
     }
     const IncidenceStructure holds(scene, cs.segment.holds);
     std::optional<IncidenceStructure> end;
@@ -1015,7 +1125,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
                               std::vector<double> q0 = ctx.q_start;
                               std::vector<std::vector<double>> prefix;
                               if (walk_seed > 0) {
-                                q0 = random_walk(scene, *from.system, ctx.q_start, ctx.size, 8, 0.02,
+                                q0 = random_walk(scene, *from.system, ctx.q_start, ctx.size, 10, 0.04,
                                                  options.seed * 7919u + unsigned(walk_seed));
                                 prefix.push_back(q0);
                               }
@@ -1028,7 +1138,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
                               for (const auto& p : prefix) pts.push_back(p);
                               for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
                               if (pts.size() < 2) pts.push_back(pts.back());
-                              for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16)}) {
+                              for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16), std::size_t(64)}) {
                                 std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
                                 if (!c) return std::nullopt;
                                 c->variant = name;
@@ -1045,6 +1155,10 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
         arrival_variant("approach-walk", {}, 1);
         arrival_variant("strong-wiggle", {1.0, 2.0, 0}, 0);
         arrival_variant("approach-walk-2", {}, 2);
+        arrival_variant("approach-walk-3", {}, 3);
+        WiggleSpec long_way;
+        long_way.long_way = true;
+        arrival_variant("long-way", long_way, 0);
       }
     } else {
       // Departure: the pivots some changes need (the link's vertex inside the
@@ -1059,7 +1173,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
           pivot_phi.push_back(dot_polynomial(AffinePoint::chain_vertex(k),
                                              AffinePoint::fixed(poly.vertex(v).x, poly.vertex(v).y),
                                              AffinePoint::chain_vertex(k + 1)));
-          pivot_target.push_back(scene.chain.length_squared(k) / 2);
+          pivot_target.push_back(scene.chain.length_squared(k) * ratio(7, 16));
         } else if (c.category == 5 || c.category == 8) {
           // v-v departures: first turn the links at the pinned vertex so the
           // motion is free. For 5 (slide into edge e) the link's other end
@@ -1097,7 +1211,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
           pivot_phi.push_back(dot_polynomial(AffinePoint::fixed(poly.vertex(e).x, poly.vertex(e).y),
                                              AffinePoint::chain_vertex(j),
                                              AffinePoint::fixed(poly.vertex(e + 1).x, poly.vertex(e + 1).y)));
-          pivot_target.push_back(poly.edge_length_squared(e) / 2);
+          pivot_target.push_back(poly.edge_length_squared(e) * ratio(7, 16));
         }
       }
       const int free_rows = free_sign_rows(a, scene);
@@ -1109,22 +1223,36 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
           attempts.push_back({name + (combos > 1 ? " signs " + std::to_string(combo) : ""),
                               [&, signs, approach_kind, name, pivot_phi, pivot_target](std::string& why) -> std::optional<PathCandidate> {
                                 std::vector<std::vector<double>> approach;
-                                if (approach_kind == 1) {
+                                if (approach_kind == 1 || approach_kind == 5) {
                                   if (pivot_phi.empty()) {
                                     why = "no pivot to approach";
                                     return std::nullopt;
                                   }
+                                  WiggleSpec w;
+                                  w.long_way = approach_kind == 5;
                                   NumericPath np = seek_targets(scene, *from.system, pivot_phi, pivot_target,
-                                                                ctx.q_start, ctx.size);
+                                                                ctx.q_start, ctx.size, w);
                                   if (!np.ok) {
                                     why = "approach: " + np.reason;
                                     return std::nullopt;
                                   }
-                                  for (std::size_t k : subsample(np.points.size(), 4)) {
-                                    if (k > 0) approach.push_back(np.points[k]);
+                                  // Follow the numeric approach closely enough: more waypoints
+                                  // when sparse ones cut a corner through A.
+                                  for (std::size_t count : {std::size_t(4), std::size_t(16), std::size_t(64)}) {
+                                    approach.clear();
+                                    for (std::size_t k : subsample(np.points.size(), count)) {
+                                      if (k > 0) approach.push_back(np.points[k]);
+                                    }
+                                    std::optional<PathCandidate> c = departure_candidate(ctx, approach, signs, why);
+                                    if (!c) return std::nullopt;
+                                    c->variant = name;
+                                    if (track_all(ctx, *c, why)) return c;
+                                    if (np.points.size() <= count + 1) break;
                                   }
-                                } else if (approach_kind >= 2) {
-                                  approach.push_back(random_walk(scene, *from.system, ctx.q_start, ctx.size, 8, 0.02,
+                                  return std::nullopt;
+                                }
+                                if (approach_kind >= 2) {
+                                  approach.push_back(random_walk(scene, *from.system, ctx.q_start, ctx.size, 10, 0.04,
                                                                  options.seed * 7919u + unsigned(approach_kind)));
                                 }
                                 std::optional<PathCandidate> c = departure_candidate(ctx, approach, signs, why);
@@ -1140,12 +1268,16 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
         departure_variant("approach-pivot", 1);
         departure_variant("approach-walk", 2);
         departure_variant("approach-walk-2", 3);
+        departure_variant("approach-walk-3", 4);
+        departure_variant("approach-pivot-long-way", 5);
       }
     }
     std::string first_reason;
+    static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
     for (auto& attempt : attempts) {
       std::string why;
       std::optional<PathCandidate> cand = attempt.build(why);
+      if (debug_variants) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), cand ? "tracked" : why.c_str());
       if (!cand) {
         if (first_reason.empty()) first_reason = attempt.variant + ": " + why;
         continue;

@@ -69,6 +69,12 @@ CertifyResult certify_near(const Scene& scene, const ConstraintSystem& system, c
 std::optional<Configuration> find_exact_configuration(const Scene& scene, const ContactFormation& cf,
                                                       const std::vector<double>& q);
 
+// The float-only counterpart of certify_state (no certificate): a
+// configuration with the CF's incidences whose classification (a tiny box
+// around it) gives the CF and freedom; from the guess, else by search.
+std::optional<std::vector<double>> find_float_state(const Scene& scene, const ContactFormation& cf,
+                                                    const CertifyOptions& options = {});
+
 // Best rational approximation with |r - v| <= tolerance (continued fractions).
 Rational approximate_rational(double v, double tolerance);
 

@@ -46,6 +46,12 @@ struct WiggleSpec {
   double amplitude = 0;  // sideways step, as a fraction of the step cap
   double frequency = 0;  // oscillations over the path
   int direction = 0;     // which orthogonal tangent direction
+  // Go the long way: first keep moving against the descent direction (with
+  // momentum, the tangent direction nearest the last step) until descending
+  // would continue the motion instead of reversing it, then descend. A
+  // rotation blocked on the short way by A itself reaches its target the
+  // other way round.
+  bool long_way = false;
 };
 struct NumericPath {
   bool ok = false;

@@ -1,0 +1,95 @@
+// csgen generate [SCENE] [-o graph.json] [--float-only] [--threads N] [--auto-seeds]
+//                [--graphml FILE] [--dot FILE] [--keep-uncertified] [--seed N] [--quiet]
+
+#include <nlohmann/json.hpp>
+
+#include <unistd.h>
+
+#include <cstdio>
+#include <fstream>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "csgen/graph/graph_io.h"
+
+namespace csgen::cli {
+namespace {
+
+struct GenerateCliOptions {
+  std::string scene;
+  std::string output, graphml, dot, log;
+  bool float_only = false, auto_seeds = false, keep_uncertified = false, quiet = false;
+  int threads = 1;
+  std::uint64_t seed = 1;
+};
+
+// Fails early (before a long run) when an output file cannot be written.
+void check_writable(const std::string& path, const char* option) {
+  if (path.empty()) return;
+  const std::string probe = path + ".tmp-csgen";
+  std::ofstream out(probe);
+  if (!out) throw ArgumentError(option, path + ": cannot write file");
+  out.close();
+  std::remove(probe.c_str());
+}
+
+int run_generate(const GenerateCliOptions& o) {
+  Scene scene = load_scene(o.scene);
+  if (o.threads < 1 || o.threads > 256) throw ArgumentError("--threads", "must be between 1 and 256");
+  check_writable(o.output, "-o");
+  check_writable(o.graphml, "--graphml");
+  check_writable(o.dot, "--dot");
+  check_writable(o.log, "--log");
+  GenerateOptions go;
+  go.certify = !o.float_only;
+  go.threads = o.threads;
+  go.auto_seeds = o.auto_seeds;
+  go.keep_uncertified = o.keep_uncertified;
+  go.seed = o.seed;
+  const bool tty = isatty(STDERR_FILENO) && !o.quiet;
+  if (tty) {
+    go.progress = [](const GenerateProgress& p) {
+      std::fprintf(stderr, "\r  states %zu, frontier %zu, hypotheses checked %zu (%.0f/s)   ", p.states, p.frontier,
+                   p.hypotheses_checked, p.seconds > 0 ? double(p.hypotheses_checked) / p.seconds : 0.0);
+      std::fflush(stderr);
+    };
+  }
+  std::string log;
+  if (!o.log.empty()) {
+    go.on_outcome = [&log](const ContactState& from, const ContactFormation& to, const TransitionOutcome& t) {
+      log += to_string(from.cf) + " -> " + to_string(to) + ": " + to_string(t.status) + ": " + t.reason + "\n";
+    };
+  }
+  ContactStateGraph g = generate_graph(scene, go);
+  if (!o.log.empty()) write_text_file(o.log, log);
+  if (tty) std::fprintf(stderr, "\r%80s\r", "");
+  if (!o.output.empty()) write_text_file(o.output, graph_to_json(g).dump(1) + "\n");
+  if (!o.graphml.empty()) write_text_file(o.graphml, graph_to_graphml(g));
+  if (!o.dot.empty()) write_text_file(o.dot, graph_to_dot(g));
+  if (!o.quiet) {
+    std::cout << summary_table(g);
+    if (!o.output.empty()) std::cout << "  graph file                         " << o.output << "\n";
+  }
+  return 0;
+}
+
+}  // namespace
+
+Runner add_generate(CLI::App& app) {
+  auto o = std::make_shared<GenerateCliOptions>();
+  app.add_option("scene", o->scene, "scene file (JSON); default: the built-in paper example");
+  app.add_option("-o,--output", o->output, "write the graph file (csgen-graph/1, every certificate included)");
+  app.add_option("--graphml", o->graphml, "also write GraphML (NetworkX, yEd, Gephi)");
+  app.add_option("--dot", o->dot, "also write Graphviz DOT");
+  app.add_flag("--float-only", o->float_only, "the same search with numeric checks only: no certificates");
+  app.add_option("--threads", o->threads, "worker threads for the hypotheses of a state (default 1)");
+  app.add_flag("--auto-seeds", o->auto_seeds, "also seed from every realizable CF of the highest cardinality found");
+  app.add_option("--log", o->log, "write one line per hypothesis checked: its outcome and why");
+  app.add_flag("--keep-uncertified", o->keep_uncertified, "keep transitions found numerically but not certified (marked)");
+  app.add_option("--seed", o->seed, "random seed of the searches (deterministic)");
+  app.add_flag("-q,--quiet", o->quiet, "print nothing");
+  return [o] { return run_generate(*o); };
+}
+
+}  // namespace csgen::cli

@@ -1,0 +1,7 @@
+add_library(csgen_graph
+  src/contact_state_graph.cpp
+  src/graph_io.cpp
+)
+target_include_directories(csgen_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+find_package(Threads REQUIRED)
+target_link_libraries(csgen_graph PUBLIC csgen_motion Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

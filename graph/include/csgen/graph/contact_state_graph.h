@@ -1,0 +1,109 @@
+#pragma once
+// The LN contact state graph (paper §V): states identified by their CF, each
+// with a certificate; transitions with their witness paths; statistics
+// comparable with the paper's raw / hypothesised / valid counts.
+//
+// A state is identified by its CF: one node may stand for several
+// CF-connected regions of configurations (the paper's contact state is one
+// region; telling regions apart needs a connectivity test we do not do).
+
+#include <array>
+#include <functional>
+#include <map>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "csgen/motion/transition.h"
+
+namespace csgen {
+
+struct ContactState {
+  int id = 0;
+  ContactFormation cf;
+  int dimension = 0;
+  bool seed = false;
+  int found_from_seed = -1;  // index of the seed whose BFS reached it first
+  std::optional<StateCertificate> certificate;     // certified mode
+  std::vector<std::array<double, 2>> vertices;    // float view of the representative configuration
+};
+
+struct Transition {
+  int id = 0;
+  int from = 0, to = 0;
+  ChangeAssignment assignment;
+  std::string variant;                    // search variant that found it
+  std::optional<WitnessPath> witness;     // certified mode
+  std::vector<std::vector<double>> samples;  // a few configurations along the path, for drawing
+  bool certified = false;                 // false: float-only, or kept uncertified on request
+  std::string kind() const { return to_string(assignment.direction); }
+  std::string motion() const;             // "v0-e0 -> v0-v0 (category 7); keep v1-e1; ..."
+  std::vector<int> categories() const;
+};
+
+// Counts, defined precisely in docs/statistics.md.
+struct GraphStats {
+  std::uint64_t raw_combinations = 0;   // keep/change/remove assignments over all expanded states
+  std::uint64_t candidates = 0;         // distinct merged CFs per expanded state, before pruning
+  std::array<std::uint64_t, 10> rule_pruned{};
+  std::uint64_t hypothesized = 0;       // surviving hypotheses, summed over expanded states
+  std::uint64_t geometrically_valid = 0;  // hypotheses with a certified (or, float-only, numeric) motion
+  std::uint64_t rejected = 0;           // no motion found
+  std::uint64_t mixed = 0;              // of the rejected: up and down changes at once
+  std::uint64_t uncertified = 0;        // numeric motion found, certification failed
+  std::uint64_t state_certificate_failed = 0;  // valid motion, but the new state's certificate failed
+  std::uint64_t states = 0, transitions = 0;
+  std::map<std::size_t, std::uint64_t> states_by_cardinality;
+  std::map<std::string, std::uint64_t> found_by_variant;
+  struct SeedInfo {
+    std::string cf;
+    bool certified = false;
+    std::string reason;
+    std::uint64_t states_contributed = 0;
+    bool automatic = false;
+  };
+  std::vector<SeedInfo> seeds;
+  double seconds_seeds = 0, seconds_hypothesize = 0, seconds_transitions = 0, seconds_states = 0, seconds_total = 0;
+  KrawczykStats krawczyk;
+};
+
+struct ContactStateGraph {
+  Scene scene;
+  bool certified = true;  // false: float-only mode
+  std::vector<ContactState> states;
+  std::vector<Transition> transitions;
+  GraphStats stats;
+
+  int find(const ContactFormation& cf) const;  // state id, or -1
+  // Undirected adjacency: neighbours of each state.
+  std::vector<std::vector<int>> adjacency() const;
+};
+
+struct GenerateProgress {
+  std::size_t states = 0, frontier = 0, hypotheses_checked = 0;
+  double seconds = 0;
+};
+
+struct GenerateOptions {
+  bool certify = true;         // false: --float-only (numeric checks only, no certificates)
+  int threads = 1;
+  bool auto_seeds = false;     // also seed from every realizable max-cardinality CF (see generate_graph)
+  int auto_seed_candidates = 40;  // search budget per automatic seed
+  bool keep_uncertified = false;  // keep uncertified transitions (marked) instead of leaving them out
+  std::uint64_t seed = 1;      // random seed of searches
+  std::size_t max_states = 100000;
+  std::function<void(const GenerateProgress&)> progress;  // called now and then
+  // Called for every hypothesis checked, in BFS order (for --log).
+  std::function<void(const ContactState& from, const ContactFormation& to, const TransitionOutcome&)> on_outcome;
+};
+
+// BFS from each seed (paper §V): certify the seed state, hypothesise its LN
+// CFs, check each with the transition search, add each valid one (a new state
+// gets its own certificate), continue until no new state appears; subgraphs
+// of several seeds merge. With auto_seeds, after the scene's seeds every
+// hypothesised CF of the highest cardinality found that survives the rules
+// (all CFs of that many PCs, pruned) and is not yet a state is certified by
+// search and, if realizable, seeds another BFS.
+ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& options = {});
+
+}  // namespace csgen

@@ -1,0 +1,27 @@
+#pragma once
+// Graph files (DESIGN.md §6, "csgen-graph/1") and exports: GraphML (NetworkX,
+// yEd, Gephi) and DOT (Graphviz).
+
+#include <nlohmann/json_fwd.hpp>
+
+#include <string>
+
+#include "csgen/graph/contact_state_graph.h"
+
+namespace csgen {
+
+nlohmann::json graph_to_json(const ContactStateGraph& graph);
+nlohmann::json witness_to_json(const WitnessPath& path);
+nlohmann::json stats_to_json(const GraphStats& stats);
+
+// Writes atomically (a temporary file renamed into place), so a failure
+// leaves no partial output. Throws InputError naming the file.
+void write_text_file(const std::string& path, const std::string& text);
+
+std::string graph_to_graphml(const ContactStateGraph& graph);
+std::string graph_to_dot(const ContactStateGraph& graph);
+
+// The summary table printed by csgen generate.
+std::string summary_table(const ContactStateGraph& graph);
+
+}  // namespace csgen

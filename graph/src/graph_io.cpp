@@ -1,0 +1,302 @@
+#include "csgen/graph/graph_io.h"
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <sstream>
+#include <stdexcept>
+
+#include "csgen/kernel/input_error.h"
+#include "csgen/kernel/scene_io.h"
+#include "csgen/motion/certificate_json.h"
+
+namespace csgen {
+namespace {
+
+using json = nlohmann::json;
+
+json exact_vector(const std::vector<Rational>& v) {
+  json a = json::array();
+  for (const auto& x : v) a.push_back(to_exact_string(x));
+  return a;
+}
+
+json box_json(const Box& b) {
+  json a = json::array();
+  for (std::size_t i = 0; i < b.size(); ++i) a.push_back({to_exact_string(b.lo[i]), to_exact_string(b.hi[i])});
+  return a;
+}
+
+json matrix_json(const RationalMatrix& m) {
+  json rows = json::array();
+  for (std::size_t r = 0; r < m.n; ++r) {
+    json row = json::array();
+    for (std::size_t c = 0; c < m.n; ++c) row.push_back(to_exact_string(m.at(r, c)));
+    rows.push_back(row);
+  }
+  return rows;
+}
+
+json cf_json(const ContactFormation& cf) {
+  json a = json::array();
+  for (const auto& pc : cf) a.push_back(to_string(pc));
+  return a;
+}
+
+json assignment_json(const ChangeAssignment& a) {
+  json changes = json::array();
+  for (const auto& c : a.changes) {
+    json j = {{"from", to_string(c.from)}};
+    switch (c.action) {
+      case PcChange::Action::Keep: j["action"] = "keep"; break;
+      case PcChange::Action::Remove: j["action"] = "remove"; break;
+      case PcChange::Action::Change:
+        j["action"] = "change";
+        j["to"] = to_string(c.to);
+        j["category"] = c.category;
+        break;
+    }
+    changes.push_back(j);
+  }
+  return changes;
+}
+
+std::string xml_escape(const std::string& s) {
+  std::string out;
+  for (char c : s) {
+    switch (c) {
+      case '&': out += "&amp;"; break;
+      case '<': out += "&lt;"; break;
+      case '>': out += "&gt;"; break;
+      case '"': out += "&quot;"; break;
+      default: out += c;
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+json witness_to_json(const WitnessPath& path) {
+  json segs = json::array();
+  for (const auto& cs : path.segments) {
+    const PathSegment& seg = cs.segment;
+    json rows = json::array();
+    for (const auto& r : seg.rows) {
+      rows.push_back({{"label", r.label}, {"p0", polynomial_to_json(r.p0)}, {"p1", polynomial_to_json(r.p1)}});
+    }
+    json pieces = json::array();
+    for (const auto& p : cs.pieces) {
+      json pj = {{"s", {to_exact_string(p.tube.s_lo), to_exact_string(p.tube.s_hi)}},
+                 {"s_mid", to_exact_string(p.tube.s_mid)},
+                 {"centre", exact_vector(p.tube.centre)},
+                 {"tangent", exact_vector(p.tube.tangent)},
+                 {"radius", exact_vector(p.tube.radius)},
+                 {"preconditioner", matrix_json(p.tube.Y)},
+                 {"precision_bits", p.tube.precision_bits},
+                 {"enclosure", {exact_vector(p.tube.k_lo), exact_vector(p.tube.k_hi)}}};
+      if (p.velocity) pj["derivative_enclosure"] = box_json(*p.velocity);
+      pieces.push_back(pj);
+    }
+    json sj = {{"kind", to_string(seg.kind)},
+               {"holds", cf_json(seg.holds)},
+               {"rows", rows},
+               {"pieces", pieces},
+               {"end_box", box_json(cs.end_box)},
+               {"end_tightened", cs.end_tightened}};
+    if (seg.end_cf) {
+      sj["end_cf"] = cf_json(*seg.end_cf);
+      sj["end_side"] = seg.end_side > 0 ? "s=1" : "s=0";
+    }
+    if (cs.end_tightened) {
+      sj["end_centre"] = exact_vector(cs.end_centre);
+      sj["end_preconditioner"] = matrix_json(cs.end_preconditioner);
+    }
+    segs.push_back(sj);
+  }
+  json j = {{"segments", segs}, {"endpoint", {{"box", box_json(path.endpoint)}, {"tightened", path.endpoint_tightened}}}};
+  if (path.endpoint_tightened) {
+    j["endpoint"]["centre"] = exact_vector(path.endpoint_centre);
+    j["endpoint"]["preconditioner"] = matrix_json(path.endpoint_preconditioner);
+  }
+  return j;
+}
+
+json stats_to_json(const GraphStats& st) {
+  json rules = json::object();
+  for (std::size_t r = 0; r < 10; ++r) rules[std::to_string(r + 1)] = st.rule_pruned[r];
+  json by_card = json::object();
+  for (const auto& [k, v] : st.states_by_cardinality) by_card[std::to_string(k)] = v;
+  json seeds = json::array();
+  for (const auto& s : st.seeds) {
+    json sj = {{"cf", s.cf}, {"certified", s.certified}, {"states_contributed", s.states_contributed}, {"automatic", s.automatic}};
+    if (!s.reason.empty()) sj["reason"] = s.reason;
+    seeds.push_back(sj);
+  }
+  json variants = json::object();
+  for (const auto& [k, v] : st.found_by_variant) variants[k] = v;
+  return {{"raw_combinations", st.raw_combinations},
+          {"candidates", st.candidates},
+          {"hypothesized", st.hypothesized},
+          {"rule_pruned", rules},
+          {"geometrically_valid", st.geometrically_valid},
+          {"rejected", st.rejected},
+          {"mixed", st.mixed},
+          {"uncertified", st.uncertified},
+          {"state_certificate_failed", st.state_certificate_failed},
+          {"states", st.states},
+          {"transitions", st.transitions},
+          {"states_by_cardinality", by_card},
+          {"found_by_variant", variants},
+          {"seeds", seeds},
+          {"krawczyk", {{"double_tests", st.krawczyk.double_tests}, {"double_passes", st.krawczyk.double_passes},
+                        {"mpfi_tests", st.krawczyk.mpfi_tests}, {"mpfi_passes", st.krawczyk.mpfi_passes},
+                        {"escalations", st.krawczyk.escalations}}},
+          {"seconds", {{"seeds", st.seconds_seeds}, {"hypothesize", st.seconds_hypothesize},
+                       {"transitions", st.seconds_transitions}, {"new_states", st.seconds_states},
+                       {"total", st.seconds_total}}}};
+}
+
+json graph_to_json(const ContactStateGraph& g) {
+  json j;
+  j["format"] = "csgen-graph/1";
+  j["generator"] = {{"name", "csgen"}, {"version", "0.1.0"}, {"mode", g.certified ? "certified" : "float-only"}};
+  j["scene"] = scene_to_json(g.scene);
+  json states = json::array();
+  for (const auto& s : g.states) {
+    json sj = {{"id", s.id}, {"cf", cf_json(s.cf)}, {"dimension", s.dimension}, {"seed", s.seed}, {"vertices", s.vertices}};
+    if (s.certificate) sj["certificate"] = state_certificate_to_json(*s.certificate, ConstraintSystem(g.scene, s.cf));
+    states.push_back(sj);
+  }
+  j["states"] = states;
+  json transitions = json::array();
+  for (const auto& t : g.transitions) {
+    json tj = {{"id", t.id},         {"from", t.from},         {"to", t.to},
+               {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
+               {"changes", assignment_json(t.assignment)}, {"variant", t.variant},
+               {"certified", t.certified}, {"samples", t.samples}};
+    if (t.witness) tj["certificate"] = witness_to_json(*t.witness);
+    transitions.push_back(tj);
+  }
+  j["transitions"] = transitions;
+  j["stats"] = stats_to_json(g.stats);
+  return j;
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  const std::string tmp = path + ".tmp-csgen";
+  {
+    std::ofstream out(tmp, std::ios::binary);
+    if (!out) throw InputError(path, "", "cannot write file");
+    out << text;
+    if (!out.flush()) {
+      std::remove(tmp.c_str());
+      throw InputError(path, "", "cannot write file");
+    }
+  }
+  if (std::rename(tmp.c_str(), path.c_str()) != 0) {
+    std::remove(tmp.c_str());
+    throw InputError(path, "", "cannot write file");
+  }
+}
+
+std::string graph_to_graphml(const ContactStateGraph& g) {
+  std::ostringstream o;
+  o << R"(<?xml version="1.0" encoding="UTF-8"?>
+<graphml xmlns="http://graphml.graphdrawing.org/xmlns" xmlns:xsi="http://www.w3.org/2001/XMLSchema-instance"
+  xsi:schemaLocation="http://graphml.graphdrawing.org/xmlns http://graphml.graphdrawing.org/xmlns/1.0/graphml.xsd">
+  <key id="cf" for="node" attr.name="cf" attr.type="string"/>
+  <key id="card" for="node" attr.name="cardinality" attr.type="int"/>
+  <key id="dim" for="node" attr.name="dimension" attr.type="int"/>
+  <key id="seed" for="node" attr.name="seed" attr.type="boolean"/>
+  <key id="label" for="node" attr.name="label" attr.type="string"/>
+  <key id="kind" for="edge" attr.name="kind" attr.type="string"/>
+  <key id="category" for="edge" attr.name="category" attr.type="string"/>
+  <key id="motion" for="edge" attr.name="motion" attr.type="string"/>
+  <key id="certified" for="edge" attr.name="certified" attr.type="boolean"/>
+  <graph id="G" edgedefault="undirected">
+)";
+  for (const auto& s : g.states) {
+    o << "    <node id=\"s" << s.id << "\"><data key=\"cf\">" << xml_escape(to_string(s.cf)) << "</data><data key=\"card\">"
+      << s.cf.cardinality() << "</data><data key=\"dim\">" << s.dimension << "</data><data key=\"seed\">"
+      << (s.seed ? "true" : "false") << "</data><data key=\"label\">" << xml_escape(to_string(s.cf)) << "</data></node>\n";
+  }
+  for (const auto& t : g.transitions) {
+    std::string cats;
+    for (int c : t.categories()) cats += (cats.empty() ? "" : ",") + std::to_string(c);
+    o << "    <edge id=\"t" << t.id << "\" source=\"s" << t.from << "\" target=\"s" << t.to << "\"><data key=\"kind\">"
+      << t.kind() << "</data><data key=\"category\">" << cats << "</data><data key=\"motion\">" << xml_escape(t.motion())
+      << "</data><data key=\"certified\">" << (t.certified ? "true" : "false") << "</data></edge>\n";
+  }
+  o << "  </graph>\n</graphml>\n";
+  return o.str();
+}
+
+std::string graph_to_dot(const ContactStateGraph& g) {
+  std::ostringstream o;
+  o << "graph csgen {\n  graph [overlap=false, splines=true, rankdir=TB];\n"
+       "  node [shape=box, style=\"rounded,filled\", fillcolor=\"#eef3fb\", fontname=\"Helvetica\", fontsize=10];\n"
+       "  edge [fontname=\"Helvetica\", fontsize=8];\n";
+  std::map<std::size_t, std::vector<int>> by_card;
+  for (const auto& s : g.states) by_card[s.cf.cardinality()].push_back(s.id);
+  for (const auto& [card, ids] : by_card) {
+    o << "  subgraph cluster_card" << card << " {\n    label=\"cardinality " << card << "\"; style=dashed; color=\"#9aa8bd\";\n";
+    for (int id : ids) {
+      const ContactState& s = g.states[std::size_t(id)];
+      o << "    s" << id << " [label=\"" << to_string(s.cf) << "\\ndim " << s.dimension << "\"";
+      if (s.seed) o << ", fillcolor=\"#ffe4a8\", penwidth=2";
+      o << "];\n";
+    }
+    o << "  }\n";
+  }
+  for (const auto& t : g.transitions) {
+    std::string cats;
+    for (int c : t.categories()) cats += (cats.empty() ? "" : ",") + std::to_string(c);
+    o << "  s" << t.from << " -- s" << t.to << " [label=\"" << (cats.empty() ? "remove" : cats) << "\", "
+      << (t.kind() == "arrival" ? "color=\"#2b6cb0\"" : "color=\"#c05621\", style=dashed");
+    if (!t.certified) o << ", penwidth=0.5";
+    o << "];\n";
+  }
+  o << "}\n";
+  return o.str();
+}
+
+std::string summary_table(const ContactStateGraph& g) {
+  const GraphStats& st = g.stats;
+  std::ostringstream o;
+  char line[200];
+  auto row = [&](const char* name, const std::string& value) {
+    std::snprintf(line, sizeof line, "  %-34s %s\n", name, value.c_str());
+    o << line;
+  };
+  o << "csgen generate: " << (g.scene.name.empty() ? g.scene.source : g.scene.name) << " ("
+    << (g.certified ? "certified" : "float-only, nothing certified") << ")\n";
+  std::string by_card;
+  for (const auto& [k, v] : st.states_by_cardinality) {
+    by_card += (by_card.empty() ? "" : ", ") + std::to_string(v) + " of card " + std::to_string(k);
+  }
+  row("states", std::to_string(st.states) + "  (" + by_card + ")");
+  row("transitions", std::to_string(st.transitions));
+  row("raw keep/change/remove assignments", std::to_string(st.raw_combinations));
+  row("hypothesized (after the rules)", std::to_string(st.hypothesized) + "  (" + std::to_string(st.candidates) +
+                                            " distinct CFs before pruning)");
+  std::string rules;
+  for (std::size_t r = 0; r < 10; ++r) rules += (r ? " " : "") + std::to_string(st.rule_pruned[r]);
+  row("pruned by rule 1..10", rules);
+  row(g.certified ? "geometrically valid (certified)" : "geometrically valid (numeric)", std::to_string(st.geometrically_valid));
+  row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes)");
+  row("uncertified (numeric motion only)", std::to_string(st.uncertified));
+  if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));
+  std::string seeds;
+  for (const auto& s : st.seeds) {
+    seeds += (seeds.empty() ? "" : "; ") + s.cf + " -> " + std::to_string(s.states_contributed) + (s.automatic ? " (auto)" : "");
+  }
+  row("seeds (states contributed)", seeds);
+  std::snprintf(line, sizeof line, "%.3f s (transitions %.3f, new states %.3f, hypotheses %.3f, seeds %.3f)", st.seconds_total,
+                st.seconds_transitions, st.seconds_states, st.seconds_hypothesize, st.seconds_seeds);
+  row("time", line);
+  return o.str();
+}
+
+}  // namespace csgen
