@@ -198,6 +198,7 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
       }
       std::lock_guard<std::mutex> lock(stats_mutex);
       st.krawczyk.merge(krawczyk_stats());
+      st.search.merge(transition_stats());
     };
     const auto t_t = Clock::now();
     const int threads = std::max(1, std::min<int>(options.threads, int(results.size())));

@@ -153,6 +153,8 @@ json stats_to_json(const GraphStats& st) {
           {"krawczyk", {{"double_tests", st.krawczyk.double_tests}, {"double_passes", st.krawczyk.double_passes},
                         {"mpfi_tests", st.krawczyk.mpfi_tests}, {"mpfi_passes", st.krawczyk.mpfi_passes},
                         {"escalations", st.krawczyk.escalations}}},
+          {"witness", {{"segments", st.search.segments}, {"pieces", st.search.pieces},
+                       {"seconds_search", st.search.seconds_search}, {"seconds_certify", st.search.seconds_certify}}},
           {"seconds", {{"seeds", st.seconds_seeds}, {"hypothesize", st.seconds_hypothesize},
                        {"transitions", st.seconds_transitions}, {"new_states", st.seconds_states},
                        {"total", st.seconds_total}}}};

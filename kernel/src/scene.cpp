@@ -1,6 +1,7 @@
 #include "csgen/kernel/scene.h"
 
 #include "csgen/kernel/input_error.h"
+#include "csgen/kernel/interval.h"
 
 namespace csgen {
 namespace {
@@ -64,6 +65,10 @@ Polygon::Polygon(std::vector<ExactPoint> vertices, const std::string& file, cons
     twice_area += vertex(i).x * vertex(i + 1).y - vertex(i + 1).x * vertex(i).y;
   }
   orientation_ = sgn(twice_area) > 0 ? 1 : -1;
+  for (const auto& p : vertices_) {
+    Interval x = to_interval(p.x), y = to_interval(p.y);
+    bounds_.push_back({x.inf(), x.sup(), y.inf(), y.sup()});
+  }
   convex_.resize(m);
   all_convex_ = true;
   for (std::size_t i = 0; i < m; ++i) {

@@ -19,8 +19,8 @@ std::string describe(const detail::ForcedFact& f) {
 
 template <class NT>
 BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits,
-                      const detail::MeanValueEnd<NT>* end = nullptr) {
-  detail::BoxSigns<NT> signs(scene, inc, box, bits, end);
+                      const detail::MeanValueEnd<NT>* end = nullptr, bool record_facts = true) {
+  detail::BoxSigns<NT> signs(scene, inc, box, bits, end, record_facts);
   BoxClassification out{classify(signs), {}};
   out.tally = signs.tally();
   for (const auto& f : signs.facts()) out.tally.forced.push_back(describe(f));
@@ -29,9 +29,22 @@ BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const B
 
 }  // namespace
 
-BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& inc, const Box& box) {
+BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& inc, const Box& box,
+                                      bool record_facts) {
   RoundingGuard guard;  // one rounding-mode switch for the whole classification
-  return run<Interval>(scene, inc, box, 53);
+  return run<Interval>(scene, inc, box, 53, nullptr, record_facts);
+}
+
+Classification classify_near_point(const Scene& scene, const IncidenceStructure& inc, const std::vector<double>& q,
+                                   double radius) {
+  RoundingGuard guard;  // rounding towards +inf: q + r rounds up, -((-q) + r) rounds down
+  std::vector<Point2<Interval>> chain;
+  for (std::size_t j = 0; 2 * j + 1 < q.size(); ++j) {
+    chain.push_back({Interval(-((-q[2 * j]) + radius), q[2 * j] + radius),
+                     Interval(-((-q[2 * j + 1]) + radius), q[2 * j + 1] + radius)});
+  }
+  detail::BoxSigns<Interval> signs(scene, inc, std::move(chain), false);
+  return classify(signs);
 }
 
 BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& inc, const Box& box,
@@ -44,7 +57,7 @@ BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStr
     mv.velocity.push_back({detail::NumberOps<Interval>::hull(velocity.lo[2 * j], velocity.hi[2 * j], 53),
                            detail::NumberOps<Interval>::hull(velocity.lo[2 * j + 1], velocity.hi[2 * j + 1], 53)});
   }
-  return run<Interval>(scene, inc, box, 53, &mv);
+  return run<Interval>(scene, inc, box, 53, &mv, false);
 }
 
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {

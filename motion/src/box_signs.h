@@ -3,6 +3,7 @@
 // MpfiInterval). Includes CGAL through interval.h; keep it in motion/src.
 
 #include <algorithm>
+#include <type_traits>
 #include <set>
 #include <tuple>
 
@@ -52,13 +53,18 @@ template <class NT>
 class BoxSigns {
  public:
   BoxSigns(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits,
-           const MeanValueEnd<NT>* end = nullptr)
-      : scene_(&scene), inc_(&inc), end_(end) {
-    for (const auto& p : scene.polygon.vertices()) a_.push_back({NumberOps<NT>::make(p.x, bits), NumberOps<NT>::make(p.y, bits)});
+           const MeanValueEnd<NT>* end = nullptr, bool record_facts = true)
+      : scene_(&scene), inc_(&inc), end_(end), record_facts_(record_facts) {
+    set_a(bits);
     for (std::size_t j = 0; j < scene.chain.vertex_count(); ++j) {
       b_.push_back({NumberOps<NT>::hull(box.lo[2 * j], box.hi[2 * j], bits),
                     NumberOps<NT>::hull(box.lo[2 * j + 1], box.hi[2 * j + 1], bits)});
     }
+  }
+  // Chain vertices given directly as intervals (a float configuration's tiny box).
+  BoxSigns(const Scene& scene, const IncidenceStructure& inc, std::vector<Point2<NT>> chain, bool record_facts)
+      : scene_(&scene), inc_(&inc), end_(nullptr), record_facts_(record_facts), b_(std::move(chain)) {
+    set_a(53);
   }
 
   const Polygon& polygon() const { return scene_->polygon; }
@@ -144,6 +150,17 @@ class BoxSigns {
   }
 
  private:
+  void set_a(int bits) {
+    const Polygon& poly = scene_->polygon;
+    for (std::size_t i = 0; i < poly.size(); ++i) {
+      if constexpr (std::is_same_v<NT, Interval>) {
+        const auto& b = poly.vertex_bounds(i);
+        a_.push_back({Interval(b[0], b[1]), Interval(b[2], b[3])});
+      } else {
+        a_.push_back({NumberOps<NT>::make(poly.vertex(i).x, bits), NumberOps<NT>::make(poly.vertex(i).y, bits)});
+      }
+    }
+  }
   const Point2<NT>& at(PointRef p) const {
     if (p.body == PointRef::Body::B) {
       int pin = inc_->located_at(static_cast<std::size_t>(p.index));
@@ -169,7 +186,7 @@ class BoxSigns {
   }
   Sign forced(ForcedFact f, Sign s) const {
     ++tally_.from_equations;
-    facts_.insert(f);
+    if (record_facts_) facts_.insert(f);
     return s;
   }
   Sign certified(Sign s) const {
@@ -181,6 +198,7 @@ class BoxSigns {
   const Scene* scene_;
   const IncidenceStructure* inc_;
   const MeanValueEnd<NT>* end_;
+  bool record_facts_ = true;
   Point2<NT> zero_{NT(0), NT(0)};
   std::vector<Point2<NT>> a_, b_;
   mutable PredicateTally tally_;  // bookkeeping of how each query was decided

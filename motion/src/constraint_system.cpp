@@ -133,6 +133,16 @@ IncidenceStructure::IncidenceStructure(const Scene& scene, const ContactFormatio
       }
     }
   }
+  // Every query is a table lookup (the box classification asks thousands).
+  a_count_ = poly.size();
+  points_ = a_count_ + pinned_.size();
+  if (points_ > 40) return;  // large scenes: no table, each query walks the lines
+  collinear_.assign(points_ * points_ * points_, 0);
+  auto ref = [&](std::size_t id) { return id < a_count_ ? PointRef::a(id) : PointRef::b(id - a_count_); };
+  for (std::size_t x = 0; x < points_; ++x)
+    for (std::size_t y = 0; y < points_; ++y)
+      for (std::size_t z = 0; z < points_; ++z)
+        collinear_[(x * points_ + y) * points_ + z] = collinear_from_lines(ref(x), ref(y), ref(z)) ? 1 : 0;
 }
 
 PointRef IncidenceStructure::canonical(PointRef p) const {
@@ -152,6 +162,11 @@ bool IncidenceStructure::on_line(const Line& l, PointRef p) const {
 bool IncidenceStructure::forces_coincident(PointRef p, PointRef q) const { return canonical(p) == canonical(q); }
 
 bool IncidenceStructure::forces_collinear(PointRef p, PointRef q, PointRef r) const {
+  if (collinear_.empty()) return collinear_from_lines(p, q, r);
+  return collinear_[(point_id(p) * points_ + point_id(q)) * points_ + point_id(r)] != 0;
+}
+
+bool IncidenceStructure::collinear_from_lines(PointRef p, PointRef q, PointRef r) const {
   PointRef cp = canonical(p), cq = canonical(q), cr = canonical(r);
   if (cp == cq || cq == cr || cp == cr) return true;
   for (const auto& l : lines_) {

@@ -150,6 +150,8 @@ std::vector<double> jacobian(const SquareSystem& sys, const std::vector<double>&
 std::optional<RationalMatrix> double_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
   const std::size_t n = sys.size();
   std::vector<double> J = jacobian(sys, q);
+  for (double v : J)
+    if (!std::isfinite(v)) return std::nullopt;  // (pivoting on NaN is undefined)
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), Eigen::Index(n),
                                                                                         Eigen::Index(n));
   Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);

@@ -45,9 +45,14 @@ NewtonResult project_onto(const std::vector<QuadraticPolynomial>& eqs, std::vect
       r.converged = true;
       break;
     }
-    Vector step = J.completeOrthogonalDecomposition().solve(F);
+    // Minimum-norm step J^T (J J^T)^-1 F (Cholesky of the small m x m
+    // Gram matrix; the CF's rows are independent where it matters).
+    Eigen::LLT<Matrix> llt(J * J.transpose());
+    Vector step = llt.info() == Eigen::Success ? Vector(J.transpose() * llt.solve(F))
+                                               : Vector(J.completeOrthogonalDecomposition().solve(F));
     // Damp huge steps: they leave the region where the linearisation helps.
     double norm = step.norm(), cap = 0.5 * scale_of(q);
+    if (!std::isfinite(norm)) break;
     if (norm > cap) step *= cap / norm;
     for (std::size_t i = 0; i < q.size(); ++i) q[i] -= step(Eigen::Index(i));
   }
@@ -58,6 +63,10 @@ NewtonResult project_onto(const std::vector<QuadraticPolynomial>& eqs, std::vect
 NewtonResult solve_square(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
                           double tolerance) {
   NewtonResult r;
+  if (eqs.size() != q.size()) {
+    r.q = std::move(q);
+    return r;
+  }
   Vector F;
   Matrix J;
   const double tol = tolerance * scale_of(q) * scale_of(q);
@@ -65,9 +74,10 @@ NewtonResult solve_square(const std::vector<QuadraticPolynomial>& eqs, std::vect
     evaluate(eqs, q, F, J);
     r.residual = F.cwiseAbs().maxCoeff();
     if (!std::isfinite(r.residual)) break;
-    Eigen::FullPivLU<Matrix> lu(J);
-    if (!lu.isInvertible()) break;
+    Eigen::PartialPivLU<Matrix> lu(J);
+    if (!std::isfinite(lu.determinant()) || lu.determinant() == 0) break;
     Vector step = lu.solve(F);
+    if (!step.allFinite()) break;
     for (std::size_t i = 0; i < q.size(); ++i) q[i] -= step(Eigen::Index(i));
     if (r.residual <= tol && step.cwiseAbs().maxCoeff() <= 1e-15 * scale_of(q)) {
       r.converged = true;
@@ -88,13 +98,21 @@ std::vector<std::vector<double>> tangent_basis(const std::vector<QuadraticPolyno
   Vector F;
   Matrix J;
   evaluate(eqs, q, F, J);
-  if (eqs.empty()) J.setZero(0, Eigen::Index(variables));
-  Eigen::JacobiSVD<Matrix> svd(J, Eigen::ComputeFullV);
-  const Eigen::Index rank = eqs.empty() ? 0 : svd.rank();
-  const Matrix& V = svd.matrixV();
   std::vector<std::vector<double>> basis(variables);
+  if (eqs.empty()) {
+    for (std::size_t i = 0; i < variables; ++i) {
+      basis[i].assign(variables, 0.0);
+      basis[i][i] = 1.0;
+    }
+    return basis;
+  }
+  // The null space of J: the trailing columns of Q in a column-pivoted QR of
+  // J^T (orthonormal, and much cheaper than an SVD).
+  Eigen::ColPivHouseholderQR<Matrix> qr(J.transpose());
+  const Eigen::Index rank = qr.rank();
+  const Matrix Q = qr.householderQ();
   for (std::size_t i = 0; i < variables; ++i) {
-    for (Eigen::Index c = rank; c < Eigen::Index(variables); ++c) basis[i].push_back(V(Eigen::Index(i), c));
+    for (Eigen::Index c = rank; c < Eigen::Index(variables); ++c) basis[i].push_back(Q(Eigen::Index(i), c));
   }
   return basis;
 }

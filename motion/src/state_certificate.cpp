@@ -344,6 +344,11 @@ CertifyResult certify_near(const Scene& scene, const ConstraintSystem& sys, cons
   }
   // Slices: d coordinates, chosen for conditioning, fixed at the projected values.
   std::vector<int> sliced = best_coordinate_slices(tangent_basis(polys(sys), qs, N));
+  if (int(sliced.size()) != sys.dimension()) {
+    // The Jacobian loses rank here: a singular point of the CF's equations.
+    return failure("the CF's equations are singular at the configuration found (rank below " +
+                   std::to_string(sys.equations().size()) + ")");
+  }
   std::sort(sliced.begin(), sliced.end());
   auto slices_at = [&](const std::vector<double>& values) {
     std::vector<Slice> out;

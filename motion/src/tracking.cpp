@@ -51,10 +51,8 @@ FloatCheck check_configuration(const Scene& scene, const IncidenceStructure& str
                                const std::vector<double>& q) {
   double scale = 1;
   for (double v : q) scale = std::max(scale, std::fabs(v));
-  Box box = Box::around(q, std::vector<double>(q.size(), 1e-10 * scale));
-  BoxClassification bc = classify_box_double(scene, structure, box);
+  const Classification c = classify_near_point(scene, structure, q, 1e-10 * scale);
   FloatCheck out;
-  const Classification& c = bc.classification;
   out.decided = c.decided;
   if (!c.decided) {
     out.problem = "undecided: " + c.undecided_at;
@@ -94,6 +92,7 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
   auto tangent = [&](const std::vector<double>& x, double at) -> std::optional<Vector> {
     Matrix J = as_matrix(jacobian_q(seg, x, at), n, n);
     std::vector<double> gs = derivative_s(seg, x);
+    if (!J.allFinite()) return std::nullopt;
     Eigen::FullPivLU<Matrix> lu(J);
     if (!lu.isInvertible()) return std::nullopt;
     Vector b(static_cast<Eigen::Index>(n));
@@ -117,8 +116,8 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
       Matrix J = as_matrix(jacobian_q(seg, x, s1), n, n);
       Vector F(static_cast<Eigen::Index>(n));
       for (std::size_t i = 0; i < n; ++i) F(static_cast<Eigen::Index>(i)) = f[i];
-      Eigen::FullPivLU<Matrix> lu(J);
-      if (!lu.isInvertible()) break;
+      Eigen::PartialPivLU<Matrix> lu(J);
+      if (!(std::fabs(lu.determinant()) > 0)) break;
       Vector dx = lu.solve(F);
       for (std::size_t i = 0; i < n; ++i) x[i] -= dx(static_cast<Eigen::Index>(i));
       if (dx.cwiseAbs().maxCoeff() <= 1e-14 * scale) {
@@ -178,7 +177,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   bool momentum = wiggle.long_way;
   bool grown = false;
   Vector last_step;
-  for (int step = 0; step < 600; ++step) {
+  for (int step = 0; step < 250; ++step) {
     std::vector<double> h = residual(q);
     const double hn = max_abs(h);
     if (hn <= 1e-9 * h0_norm || hn <= 1e-13 * size * size) break;
@@ -213,7 +212,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
       Vector dir = last_step.size() == 0 ? Vector(-delta) : Vector(Tm * (Tm.transpose() * last_step));
       if (dir.norm() == 0) dir = -delta;
       delta = dir * (cap / std::max(dir.norm(), 1e-300));
-      if (step > 400) {
+      if (step > 200) {
         out.reason = "the long way did not come back";
         return out;
       }

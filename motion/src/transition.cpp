@@ -28,6 +28,10 @@ void TransitionStats::merge(const TransitionStats& o) {
   for (const auto& [k, v] : o.found_by_variant) found_by_variant[k] += v;
   mixed += o.mixed;
   rejected += o.rejected;
+  seconds_search += o.seconds_search;
+  seconds_certify += o.seconds_certify;
+  pieces += o.pieces;
+  segments += o.segments;
   uncertified += o.uncertified;
   valid += o.valid;
 }
@@ -68,8 +72,12 @@ double smallest_singular(const std::vector<QuadraticPolynomial>& rows, const std
     rows[i].add_gradient(q.data(), g.data());
     for (std::size_t j = 0; j < n; ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
   }
-  Eigen::JacobiSVD<Eigen::MatrixXd> svd(J);
-  return svd.singularValues()(static_cast<Eigen::Index>(n) - 1);
+  // A cheap estimate of the smallest singular value: the last pivot of a
+  // column-pivoted QR (exact up to a modest factor; a guide only).
+  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
+  const Eigen::MatrixXd& R = qr.matrixR();
+  double last = std::fabs(R(static_cast<Eigen::Index>(n) - 1, static_cast<Eigen::Index>(n) - 1));
+  return last;
 }
 
 // The slice rows a path starts with: the state's own slices (box state), or
@@ -151,8 +159,8 @@ PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
     std::vector<double> f = evaluate(seg, q, s), J = jacobian_q(seg, q, s);
     Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
                                                                                           static_cast<Eigen::Index>(n));
-    Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
-    if (!lu.isInvertible()) return p;
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jm);
+    if (!(std::fabs(lu.determinant()) > 0)) return p;
     Eigen::Map<Eigen::VectorXd> F(f.data(), static_cast<Eigen::Index>(n));
     Eigen::VectorXd dx = lu.solve(F);
     for (std::size_t i = 0; i < n; ++i) q[i] -= dx(static_cast<Eigen::Index>(i));
@@ -161,8 +169,8 @@ PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
   std::vector<double> J = jacobian_q(seg, q, s), gs = derivative_s(seg, q);
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
                                                                                         static_cast<Eigen::Index>(n));
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
-  if (!lu.isInvertible()) return p;
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jm);
+  if (!(std::fabs(lu.determinant()) > 0)) return p;
   Eigen::Map<Eigen::VectorXd> G(gs.data(), static_cast<Eigen::Index>(n));
   Eigen::VectorXd t = -lu.solve(G);
   p.q = q;
@@ -174,6 +182,8 @@ PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
 std::optional<RationalMatrix> preconditioner_at(const PathSegment& seg, const std::vector<double>& q, double s) {
   const std::size_t n = q.size();
   std::vector<double> J = jacobian_q(seg, q, s);
+  for (double v : J)
+    if (!std::isfinite(v)) return std::nullopt;
   Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
                                                                                         static_cast<Eigen::Index>(n));
   Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
@@ -228,7 +238,7 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
     if (!piece.velocity) return "no derivative enclosure next to the changing end";
     bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side);
   } else {
-    bc = classify_box_double(scene, holds, hull);
+    bc = classify_box_double(scene, holds, hull, /*record_facts=*/false);
   }
   const Classification& c = bc.classification;
   if (!c.decided) return "undecided: " + c.undecided_at;
@@ -252,6 +262,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
                                      const StartKnowledge& start) {
   SegmentCertification out;
   out.certified.segment = seg;
+  out.certified.pieces.reserve(128);
   const std::size_t n = seg.size();
   const IncidenceStructure holds(scene, seg.holds);
   std::optional<IncidenceStructure> end;
@@ -260,11 +271,17 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
   for (const auto& q : track.q)
     for (double v : q) scale = std::max(scale, std::fabs(v));
   auto guess_at = [&](double s) {
-    // The tracked sample nearest below s.
+    // Linear interpolation between the tracked samples around s (Newton
+    // then needs a step or two).
     std::size_t k = 0;
     while (k + 1 < track.s.size() && track.s[k + 1] <= s) ++k;
-    return track.q[k];
+    if (k + 1 >= track.s.size()) return track.q[k];
+    const double w = (s - track.s[k]) / (track.s[k + 1] - track.s[k]);
+    std::vector<double> q(track.q[k].size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = (1 - w) * track.q[k][i] + w * track.q[k + 1][i];
+    return q;
   };
+  int successes_at_h = 0;  // double the step only after two successes in a row
   Rational s_a(0);
   double h = 0.25;
   const double h_min = 1.0 / 65536;
@@ -284,6 +301,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     if (!mid.ok || !pa.ok || !pb.ok) {
       out.reason = "Newton lost the path near s = " + std::to_string(sm);
       h /= 2;
+      successes_at_h = 0;
       continue;
     }
     std::optional<RationalMatrix> Y = preconditioner_at(seg, mid.q, sm);
@@ -316,15 +334,16 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     // path that strays from its secant by more than 1e-4 of the scale gets
     // shorter pieces instead of a fatter tube.
     bool too_fat = false;
-    for (const auto& r : tube.radius) too_fat = too_fat || to_double(r) > 1e-4 * scale;
+    for (const auto& r : tube.radius) too_fat = too_fat || to_double(r) > 1e-3 * scale;
     if (too_fat && h > h_min) {
       h /= 2;
+      successes_at_h = 0;
       continue;
     }
     static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
     ParametricResult pr;
     bool passed = false;
-    for (int inflate = 0; inflate < 4 && !passed; ++inflate) {
+    for (int inflate = 0; inflate < 2 && !passed; ++inflate) {
       pr = parametric_krawczyk_double(seg, tube);
       if (pr.passed) {
         tube.k_lo = pr.k_lo;
@@ -352,6 +371,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     }
     if (!passed) {
       h /= 2;
+      successes_at_h = 0;
       continue;
     }
     CertifiedPiece piece{tube, std::nullopt, {}};
@@ -369,12 +389,16 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", sa, sb, problem.c_str());
       out.reason = problem + " on s in [" + std::to_string(sa) + ", " + std::to_string(sb) + "]";
       h /= 2;
+      successes_at_h = 0;
       continue;
     }
     out.certified.pieces.push_back(std::move(piece));
     incoming = StartKnowledge{enclosure_at(tube, s_b), false, std::nullopt};
     s_a = s_b;
-    h = std::min(2 * h, 0.5);
+    if (++successes_at_h >= 2) {
+      h = std::min(2 * h, 0.5);
+      successes_at_h = 0;
+    }
   }
   out.end_enclosure = *incoming.box;
   // A tight enclosure of q(1) for the next segment: a point Krawczyk test of
@@ -1276,7 +1300,9 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
     for (auto& attempt : attempts) {
       std::string why;
+      const auto t_search = std::chrono::steady_clock::now();
       std::optional<PathCandidate> cand = attempt.build(why);
+      transition_stats().seconds_search += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
       if (debug_variants) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), cand ? "tracked" : why.c_str());
       if (!cand) {
         if (first_reason.empty()) first_reason = attempt.variant + ": " + why;
@@ -1293,7 +1319,11 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
         o.reason = "numeric motion found (float-only, not certified)";
         return finish(o);
       }
+      const auto t_cert = std::chrono::steady_clock::now();
       CertifyPathResult cp = certify_path(scene, from, *cand);
+      transition_stats().seconds_certify += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
+      transition_stats().pieces += cp.pieces;
+      transition_stats().segments += long(cand->segments.size());
       o.pieces = cp.pieces;
       o.mpfi_pieces = cp.mpfi_pieces;
       if (cp.ok) {

@@ -65,6 +65,7 @@ struct GraphStats {
   std::vector<SeedInfo> seeds;
   double seconds_seeds = 0, seconds_hypothesize = 0, seconds_transitions = 0, seconds_states = 0, seconds_total = 0;
   KrawczykStats krawczyk;
+  TransitionStats search;  // time in search vs certification, pieces, segments
 };
 
 struct ContactStateGraph {

@@ -36,9 +36,12 @@ class Polygon {
   std::size_t next(std::size_t i) const { return (i + 1) % size(); }
   std::size_t prev(std::size_t i) const { return (i + size() - 1) % size(); }
   Rational edge_length_squared(std::size_t i) const;
+  // Tight double enclosures of the vertices: {x_lo, x_hi, y_lo, y_hi}.
+  const std::array<double, 4>& vertex_bounds(std::size_t i) const { return bounds_[i % bounds_.size()]; }
 
  private:
   std::vector<ExactPoint> vertices_;
+  std::vector<std::array<double, 4>> bounds_;
   int orientation_ = 0;
   std::vector<bool> convex_;
   bool all_convex_ = false;

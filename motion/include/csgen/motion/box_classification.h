@@ -30,8 +30,15 @@ struct BoxClassification {
 };
 
 // In double intervals (one rounding-mode switch) or MPFI at `bits`.
-BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& incidences, const Box& box);
+BoxClassification classify_box_double(const Scene& scene, const IncidenceStructure& incidences, const Box& box,
+                                      bool record_facts = true);
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& incidences, const Box& box, int bits);
+
+// Classification of a float configuration q: the box q +- radius (outward
+// rounded) in double intervals, without building rational endpoints and
+// without recording forced facts (the numeric search's quick check).
+Classification classify_near_point(const Scene& scene, const IncidenceStructure& incidences, const std::vector<double>& q,
+                                   double radius);
 
 // The same over a path piece next to a changing end: predicates that vanish
 // at that end (forced by `end`, the CF there) are certified by the mean value

@@ -60,6 +60,12 @@ class IncidenceStructure {
  private:
   PointRef canonical(PointRef p) const;
   bool on_line(const Line& l, PointRef p) const;
+  bool collinear_from_lines(PointRef p, PointRef q, PointRef r) const;
+  std::size_t point_id(PointRef p) const {
+    return p.body == PointRef::Body::A ? static_cast<std::size_t>(p.index) : a_count_ + static_cast<std::size_t>(p.index);
+  }
+  std::size_t a_count_ = 0, points_ = 0;
+  std::vector<unsigned char> collinear_;  // forces_collinear for every triple of point ids (a lookup table)
   std::size_t line_through(const Polygon& polygon, std::size_t a, std::size_t b);  // finds or adds
 
   std::vector<int> pinned_;

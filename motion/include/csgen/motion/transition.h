@@ -102,6 +102,8 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
 struct TransitionStats {
   std::map<std::string, int> found_by_variant;
   int mixed = 0, rejected = 0, uncertified = 0, valid = 0;
+  double seconds_search = 0, seconds_certify = 0;
+  long pieces = 0, segments = 0;
   void merge(const TransitionStats& o);
 };
 TransitionStats& transition_stats();
