@@ -28,15 +28,12 @@ json box_json(const Box& b) {
   return a;
 }
 
-json matrix_json(const RationalMatrix& m) {
-  json rows = json::array();
-  for (std::size_t r = 0; r < m.n; ++r) {
-    json row = json::array();
-    for (std::size_t c = 0; c < m.n; ++c) row.push_back(to_exact_string(m.at(r, c)));
-    rows.push_back(row);
-  }
-  return rows;
+json exact_vector(const std::vector<double>& v) {
+  json a = json::array();
+  for (double x : v) a.push_back(to_exact_string(x));
+  return a;
 }
+
 
 json cf_json(const ContactFormation& cf) {
   json a = json::array();
@@ -88,15 +85,13 @@ json witness_to_json(const WitnessPath& path) {
     }
     json pieces = json::array();
     for (const auto& p : cs.pieces) {
+      // The tube only: the checker recomputes the preconditioner (the float
+      // inverse of G_q at the centre), the Krawczyk image and the velocity.
       json pj = {{"s", {to_exact_string(p.tube.s_lo), to_exact_string(p.tube.s_hi)}},
-                 {"s_mid", to_exact_string(p.tube.s_mid)},
                  {"centre", exact_vector(p.tube.centre)},
                  {"tangent", exact_vector(p.tube.tangent)},
-                 {"radius", exact_vector(p.tube.radius)},
-                 {"preconditioner", matrix_json(p.tube.Y)},
-                 {"precision_bits", p.tube.precision_bits},
-                 {"enclosure", {exact_vector(p.tube.k_lo), exact_vector(p.tube.k_hi)}}};
-      if (p.velocity) pj["derivative_enclosure"] = box_json(*p.velocity);
+                 {"radius", exact_vector(p.tube.radius)}};
+      if (p.precision_bits > 53) pj["precision_bits"] = p.precision_bits;
       pieces.push_back(pj);
     }
     json sj = {{"kind", to_string(seg.kind)},
@@ -109,17 +104,11 @@ json witness_to_json(const WitnessPath& path) {
       sj["end_cf"] = cf_json(*seg.end_cf);
       sj["end_side"] = seg.end_side > 0 ? "s=1" : "s=0";
     }
-    if (cs.end_tightened) {
-      sj["end_centre"] = exact_vector(cs.end_centre);
-      sj["end_preconditioner"] = matrix_json(cs.end_preconditioner);
-    }
+    if (cs.end_tightened) sj["end_centre"] = exact_vector(cs.end_centre);
     segs.push_back(sj);
   }
   json j = {{"segments", segs}, {"endpoint", {{"box", box_json(path.endpoint)}, {"tightened", path.endpoint_tightened}}}};
-  if (path.endpoint_tightened) {
-    j["endpoint"]["centre"] = exact_vector(path.endpoint_centre);
-    j["endpoint"]["preconditioner"] = matrix_json(path.endpoint_preconditioner);
-  }
+  if (path.endpoint_tightened) j["endpoint"]["centre"] = exact_vector(path.endpoint_centre);
   return j;
 }
 
@@ -158,6 +147,27 @@ json stats_to_json(const GraphStats& st) {
           {"seconds", {{"seeds", st.seconds_seeds}, {"hypothesize", st.seconds_hypothesize},
                        {"transitions", st.seconds_transitions}, {"new_states", st.seconds_states},
                        {"total", st.seconds_total}}}};
+}
+
+std::string graph_file_text(const json& g) {
+  std::string out = "{\n";
+  bool first_key = true;
+  for (auto it = g.begin(); it != g.end(); ++it) {
+    if (!first_key) out += ",\n";
+    first_key = false;
+    out += " " + json(it.key()).dump() + ": ";
+    if (it->is_array() && (it.key() == "states" || it.key() == "transitions")) {
+      out += "[";
+      for (std::size_t i = 0; i < it->size(); ++i) out += (i ? ",\n  " : "\n  ") + (*it)[i].dump();
+      out += it->empty() ? "]" : "\n ]";
+    } else {
+      std::string block = it->dump(1);
+      // Indent the nested block by one more space so it sits under its key.
+      for (std::size_t p = 0; (p = block.find('\n', p)) != std::string::npos; p += 2) block.insert(p + 1, " ");
+      out += block;
+    }
+  }
+  return out + "\n}\n";
 }
 
 json graph_to_json(const ContactStateGraph& g) {

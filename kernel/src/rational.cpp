@@ -2,6 +2,8 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdint>
+#include <stdexcept>
 #include <string>
 
 #include <mpfr.h>
@@ -131,6 +133,50 @@ std::string to_exact_string(const Rational& q) {
   if (digits.size() <= places) digits = std::string(places - digits.size() + 1, '0') + digits;
   std::string out = digits.substr(0, digits.size() - places) + "." + digits.substr(digits.size() - places);
   return negative ? "-" + out : out;
+}
+
+namespace {
+std::string u128_to_string(unsigned __int128 v) {
+  if (v == 0) return "0";
+  char buf[48];
+  int i = 48;
+  while (v > 0) {
+    buf[--i] = char('0' + int(v % 10));
+    v /= 10;
+  }
+  return std::string(buf + i, buf + 48);
+}
+}  // namespace
+
+std::string to_exact_string(double v) {
+  if (!std::isfinite(v)) throw std::invalid_argument("to_exact_string: not a finite number");
+  if (v == 0) return "0";
+  int e = 0;
+  // v = m 2^(e - 53) with |m| < 2^53 an integer; strip m's factors of two.
+  std::int64_t m = static_cast<std::int64_t>(std::ldexp(std::frexp(v, &e), 53));
+  e -= 53;
+  while (m % 2 == 0) {
+    m /= 2;
+    ++e;
+  }
+  const bool negative = m < 0;
+  const std::uint64_t um = negative ? std::uint64_t(-m) : std::uint64_t(m);
+  const std::string sign = negative ? "-" : "";
+  if (e >= 0) {
+    if (e <= 10) return sign + std::to_string(um << e);
+    return to_exact_string(rational_from_double(v));
+  }
+  const int k = -e;
+  if (k > 63) return to_exact_string(rational_from_double(v));  // (rare: tiny values)
+  const std::string fraction = sign + std::to_string(um) + "/" + std::to_string(std::uint64_t(1) << k);
+  if (k > 22) return fraction;
+  // m / 2^k = m 5^k / 10^k, and m 5^k < 2^53 5^22 < 2^105 fits in 128 bits.
+  unsigned __int128 scaled = um;
+  for (int i = 0; i < k; ++i) scaled *= 5;
+  std::string digits = u128_to_string(scaled);
+  if (digits.size() <= std::size_t(k)) digits = std::string(std::size_t(k) - digits.size() + 1, '0') + digits;
+  const std::string decimal = sign + digits.substr(0, digits.size() - k) + "." + digits.substr(digits.size() - k);
+  return decimal.size() <= fraction.size() ? decimal : fraction;
 }
 
 std::string to_decimal_string(const Rational& q, int digits) {

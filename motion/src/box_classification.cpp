@@ -47,17 +47,36 @@ Classification classify_near_point(const Scene& scene, const IncidenceStructure&
   return classify(signs);
 }
 
-BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& inc, const Box& box,
-                                          const IncidenceStructure& end, const Box& velocity, int side) {
+namespace {
+std::vector<Point2<Interval>> chain_of(const DoubleBox& b) {
+  std::vector<Point2<Interval>> chain;
+  for (std::size_t j = 0; 2 * j + 1 < b.size(); ++j) {
+    chain.push_back({Interval(b.lo[2 * j], b.hi[2 * j]), Interval(b.lo[2 * j + 1], b.hi[2 * j + 1])});
+  }
+  return chain;
+}
+BoxClassification run_piece(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box,
+                            const detail::MeanValueEnd<Interval>* end) {
+  detail::BoxSigns<Interval> signs(scene, inc, chain_of(box), false, end);
+  BoxClassification out{classify(signs), {}};
+  out.tally = signs.tally();
+  return out;
+}
+}  // namespace
+
+BoxClassification classify_piece_box(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box) {
+  RoundingGuard guard;
+  return run_piece(scene, inc, box, nullptr);
+}
+
+BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box,
+                                          const IncidenceStructure& end, const DoubleBox& velocity, int side) {
   RoundingGuard guard;
   detail::MeanValueEnd<Interval> mv;
   mv.structure = &end;
   mv.side = side;
-  for (std::size_t j = 0; 2 * j + 1 < velocity.size(); ++j) {
-    mv.velocity.push_back({detail::NumberOps<Interval>::hull(velocity.lo[2 * j], velocity.hi[2 * j], 53),
-                           detail::NumberOps<Interval>::hull(velocity.lo[2 * j + 1], velocity.hi[2 * j + 1], 53)});
-  }
-  return run<Interval>(scene, inc, box, 53, &mv, false);
+  mv.velocity = chain_of(velocity);
+  return run_piece(scene, inc, box, &mv);
 }
 
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {

@@ -62,8 +62,9 @@ class BoxSigns {
     }
   }
   // Chain vertices given directly as intervals (a float configuration's tiny box).
-  BoxSigns(const Scene& scene, const IncidenceStructure& inc, std::vector<Point2<NT>> chain, bool record_facts)
-      : scene_(&scene), inc_(&inc), end_(nullptr), record_facts_(record_facts), b_(std::move(chain)) {
+  BoxSigns(const Scene& scene, const IncidenceStructure& inc, std::vector<Point2<NT>> chain, bool record_facts,
+           const MeanValueEnd<NT>* end = nullptr)
+      : scene_(&scene), inc_(&inc), end_(end), record_facts_(record_facts), b_(std::move(chain)) {
     set_a(53);
   }
 

@@ -147,23 +147,35 @@ std::vector<double> jacobian(const SquareSystem& sys, const std::vector<double>&
   return J;
 }
 
-std::optional<RationalMatrix> double_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
-  const std::size_t n = sys.size();
-  std::vector<double> J = jacobian(sys, q);
+Box DoubleBox::exact() const {
+  Box out;
+  for (double v : lo) out.lo.push_back(rational_from_double(v));
+  for (double v : hi) out.hi.push_back(rational_from_double(v));
+  return out;
+}
+
+std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, std::size_t n) {
   for (double v : J)
     if (!std::isfinite(v)) return std::nullopt;  // (pivoting on NaN is undefined)
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), Eigen::Index(n),
-                                                                                        Eigen::Index(n));
+  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), Eigen::Index(n),
+                                                                                              Eigen::Index(n));
   Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
   if (!lu.isInvertible() || lu.rcond() < 1e-14) return std::nullopt;
   Eigen::MatrixXd inv = lu.inverse();
-  RationalMatrix Y{n, {}, {}};
-  for (std::size_t i = 0; i < n; ++i) {
-    for (std::size_t j = 0; j < n; ++j) {
-      Y.doubles.push_back(inv(Eigen::Index(i), Eigen::Index(j)));
-      Y.a.push_back(rational_from_double(Y.doubles.back()));
-    }
-  }
+  std::vector<double> out(n * n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::size_t j = 0; j < n; ++j) out[i * n + j] = inv(Eigen::Index(i), Eigen::Index(j));
+  for (double v : out)
+    if (!std::isfinite(v)) return std::nullopt;
+  return out;
+}
+
+std::optional<RationalMatrix> double_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
+  const std::size_t n = sys.size();
+  std::optional<std::vector<double>> inv = float_inverse(jacobian(sys, q), n);
+  if (!inv) return std::nullopt;
+  RationalMatrix Y{n, {}, std::move(*inv)};
+  for (double y : Y.doubles) Y.a.push_back(rational_from_double(y));
   return Y;
 }
 

@@ -12,31 +12,19 @@ template <class NT>
 struct Ops;
 template <>
 struct Ops<Interval> {
-  static Interval make(const Rational& q, int) { return to_interval(q); }
-  static Interval hull(const Rational& lo, const Rational& hi, int) {
-    return Interval(to_interval(lo).inf(), to_interval(hi).sup());
-  }
+  static Interval make(double v, int) { return Interval(v); }
+  static Interval hull(double lo, double hi, int) { return Interval(lo, hi); }
   static Interval coef(const Term& t, int) { return Interval(t.c_lo, t.c_hi); }
-  // Strictly inside (-R, R), R an exact rational.
-  static bool strictly_inside(const Interval& k, const Rational& R) {
-    Interval r = to_interval(R);
-    return k.inf() > -r.inf() && k.sup() < r.inf();
-  }
-  static Rational lo(const Interval& v) { return rational_from_double(v.inf()); }
-  static Rational hi(const Interval& v) { return rational_from_double(v.sup()); }
-  static double magnitude(const Interval& v) { return std::max(std::fabs(v.inf()), std::fabs(v.sup())); }
+  static double lo(const Interval& v) { return v.inf(); }
+  static double hi(const Interval& v) { return v.sup(); }
 };
 template <>
 struct Ops<MpfiInterval> {
-  static MpfiInterval make(const Rational& q, int bits) { return MpfiInterval(q, bits); }
-  static MpfiInterval hull(const Rational& lo, const Rational& hi, int bits) { return MpfiInterval(lo, hi, bits); }
+  static MpfiInterval make(double v, int bits) { return MpfiInterval(v, v, bits); }  // exact: bits >= 53
+  static MpfiInterval hull(double lo, double hi, int bits) { return MpfiInterval(lo, hi, bits); }
   static MpfiInterval coef(const Term& t, int bits) { return MpfiInterval(t.c, bits); }
-  static bool strictly_inside(const MpfiInterval& k, const Rational& R) {
-    return k.lower_exact() > -R && k.upper_exact() < R;
-  }
-  static Rational lo(const MpfiInterval& v) { return v.lower_exact(); }
-  static Rational hi(const MpfiInterval& v) { return v.upper_exact(); }
-  static double magnitude(const MpfiInterval& v) { return std::max(std::fabs(v.lower()), std::fabs(v.upper())); }
+  static double lo(const MpfiInterval& v) { return v.lower(); }
+  static double hi(const MpfiInterval& v) { return v.upper(); }
 };
 
 // p(c + sigma t) = alpha + beta sigma + gamma sigma^2 at the point (c, t).
@@ -63,23 +51,19 @@ void expand_along(const QuadraticPolynomial& p, const std::vector<NT>& c, const 
 }
 
 template <class NT>
-ParametricResult parametric_core(const PathSegment& seg, const TubePiece& piece, int bits) {
+ParametricResult parametric_core(const PathSegment& seg, const Tube& tube, const std::vector<double>& Yd, int bits) {
   const std::size_t n = seg.size();
+  const NT one(1);
   std::vector<NT> c, t, R, Y;
   for (std::size_t i = 0; i < n; ++i) {
-    c.push_back(Ops<NT>::make(piece.centre[i], bits));
-    t.push_back(Ops<NT>::make(piece.tangent[i], bits));
-    R.push_back(Ops<NT>::hull(-piece.radius[i], piece.radius[i], bits));
+    c.push_back(Ops<NT>::make(tube.centre[i], bits));
+    t.push_back(Ops<NT>::make(tube.tangent[i], bits));
+    R.push_back(Ops<NT>::hull(-tube.radius[i], tube.radius[i], bits));
   }
-  if (!piece.Y.doubles.empty() && bits == 53) {
-    for (double y : piece.Y.doubles) Y.push_back(NT(y));
-  } else {
-    for (const auto& y : piece.Y.a) Y.push_back(Ops<NT>::make(y, bits));
-  }
-  const NT sm = Ops<NT>::make(piece.s_mid, bits);
-  const NT one(1);
-  const NT sigma = Ops<NT>::hull(piece.s_lo - piece.s_mid, piece.s_hi - piece.s_mid, bits);
-  const NT S = Ops<NT>::hull(piece.s_lo, piece.s_hi, bits);
+  for (double y : Yd) Y.push_back(Ops<NT>::make(y, bits));
+  const NT sm = Ops<NT>::make(tube.s_mid(), bits);
+  const NT S = Ops<NT>::hull(tube.s_lo, tube.s_hi, bits);
+  const NT sigma = S - sm;
   // H(0, S): cubic in sigma per row.
   std::vector<NT> H0(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -105,6 +89,7 @@ ParametricResult parametric_core(const PathSegment& seg, const TubePiece& piece,
     for (std::size_t j = 0; j < n; ++j) J[i * n + j] = (one - S) * g0[j] + S * g1[j];
   }
   ParametricResult r;
+  r.precision_bits = bits;
   for (std::size_t i = 0; i < n; ++i) {
     NT k(0);
     for (std::size_t j = 0; j < n; ++j) k -= Y[i * n + j] * H0[j];
@@ -113,11 +98,11 @@ ParametricResult parametric_core(const PathSegment& seg, const TubePiece& piece,
       for (std::size_t l = 0; l < n; ++l) m -= Y[i * n + l] * J[l * n + j];
       k += m * R[j];
     }
-    const double rad = to_double(piece.radius[i]);
-    r.contraction = std::max(r.contraction, rad > 0 ? Ops<NT>::magnitude(k) / rad : INFINITY);
-    if (!Ops<NT>::strictly_inside(k, piece.radius[i]) && r.failing_component < 0) r.failing_component = int(i);
-    r.k_lo.push_back(Ops<NT>::lo(k));
-    r.k_hi.push_back(Ops<NT>::hi(k));
+    const double rad = tube.radius[i], klo = Ops<NT>::lo(k), khi = Ops<NT>::hi(k);
+    r.contraction = std::max(r.contraction, rad > 0 ? std::max(-klo, khi) / rad : INFINITY);
+    if (!(klo > -rad && khi < rad) && r.failing_component < 0) r.failing_component = int(i);
+    r.image.lo.push_back(klo);
+    r.image.hi.push_back(khi);
   }
   r.passed = r.failing_component < 0;
   return r;
@@ -125,59 +110,87 @@ ParametricResult parametric_core(const PathSegment& seg, const TubePiece& piece,
 
 }  // namespace
 
-ParametricResult parametric_krawczyk_double(const PathSegment& seg, const TubePiece& piece) {
-  RoundingGuard guard;
-  ParametricResult r = parametric_core<Interval>(seg, piece, 53);
-  ++krawczyk_stats().double_tests;
-  if (r.passed) ++krawczyk_stats().double_passes;
-  return r;
+std::optional<std::vector<double>> tube_preconditioner(const PathSegment& seg, const Tube& tube) {
+  return float_inverse(jacobian_q(seg, tube.centre, tube.s_mid()), seg.size());
 }
 
-ParametricResult parametric_krawczyk_mpfi(const PathSegment& seg, const TubePiece& piece, int bits) {
+ParametricResult parametric_krawczyk(const PathSegment& seg, const Tube& tube, const std::vector<double>& Y, int bits) {
+  if (tube.size() != seg.size() || tube.tangent.size() != seg.size() || tube.radius.size() != seg.size() ||
+      Y.size() != seg.size() * seg.size()) {
+    return {};  // sizes that do not match the system prove nothing
+  }
+  if (bits <= 53) {
+    RoundingGuard guard;
+    ParametricResult r = parametric_core<Interval>(seg, tube, Y, 53);
+    ++krawczyk_stats().double_tests;
+    if (r.passed) ++krawczyk_stats().double_passes;
+    return r;
+  }
   MpfiPrecisionScope scope(bits);
-  ParametricResult r = parametric_core<MpfiInterval>(seg, piece, bits);
+  ParametricResult r = parametric_core<MpfiInterval>(seg, tube, Y, bits);
   ++krawczyk_stats().mpfi_tests;
   if (r.passed) ++krawczyk_stats().mpfi_passes;
   return r;
 }
 
 namespace {
-Box shifted(const TubePiece& p, const Rational& sig_lo, const Rational& sig_hi, const std::vector<Rational>& lo,
-            const std::vector<Rational>& hi) {
-  Box b;
-  for (std::size_t i = 0; i < p.centre.size(); ++i) {
-    const Rational& t = p.tangent[i];
-    Rational a = t * sig_lo, z = t * sig_hi;
-    b.lo.push_back(p.centre[i] + std::min(a, z) + lo[i]);
-    b.hi.push_back(p.centre[i] + std::max(a, z) + hi[i]);
+// c + [slo, shi] t + [lo, hi] in intervals: outward bounds.
+DoubleBox affine(const Tube& tb, double slo, double shi, const std::vector<double>& lo, const std::vector<double>& hi) {
+  RoundingGuard guard;
+  DoubleBox b;
+  const Interval sig = Interval(slo, shi) - Interval(tb.s_mid());
+  for (std::size_t i = 0; i < tb.size(); ++i) {
+    Interval v = Interval(tb.centre[i]) + sig * Interval(tb.tangent[i]) + Interval(lo[i], hi[i]);
+    b.lo.push_back(v.inf());
+    b.hi.push_back(v.sup());
   }
   return b;
 }
-std::vector<Rational> negated(const std::vector<Rational>& v) {
-  std::vector<Rational> out;
-  for (const auto& x : v) out.push_back(-x);
-  return out;
-}
 }  // namespace
 
-Box tube_hull(const TubePiece& p) {
-  return shifted(p, p.s_lo - p.s_mid, p.s_hi - p.s_mid, negated(p.radius), p.radius);
+DoubleBox tube_hull(const Tube& tb) {
+  std::vector<double> lo;
+  for (double r : tb.radius) lo.push_back(-r);
+  return affine(tb, tb.s_lo, tb.s_hi, lo, tb.radius);
 }
 
-Box tube_at(const TubePiece& p, const Rational& s) {
-  return shifted(p, s - p.s_mid, s - p.s_mid, negated(p.radius), p.radius);
+DoubleBox enclosure_at(const Tube& tb, const DoubleBox& image, double s) { return affine(tb, s, s, image.lo, image.hi); }
+
+Box tube_at_exact(const Tube& tb, const Rational& s) {
+  Box b;
+  const Rational sig = s - rational_from_double(tb.s_mid());
+  for (std::size_t i = 0; i < tb.size(); ++i) {
+    const Rational line = rational_from_double(tb.centre[i]) + sig * rational_from_double(tb.tangent[i]);
+    const Rational r = rational_from_double(tb.radius[i]);
+    b.lo.push_back(line - r);
+    b.hi.push_back(line + r);
+  }
+  return b;
 }
 
-Box enclosure_at(const TubePiece& p, const Rational& s) { return shifted(p, s - p.s_mid, s - p.s_mid, p.k_lo, p.k_hi); }
+bool inside_tube_at(const DoubleBox& inner, const Tube& tb, double s) {
+  // The tube's box at s, [c + (s - s_mid) t - r, c + (s - s_mid) t + r]:
+  // its lower bound taken from above and its upper bound from below.
+  if (inner.size() != tb.size()) return false;
+  RoundingGuard guard;
+  const Interval sig = Interval(s) - Interval(tb.s_mid());
+  for (std::size_t i = 0; i < tb.size(); ++i) {
+    const Interval line = Interval(tb.centre[i]) + sig * Interval(tb.tangent[i]);
+    const Interval lo = line - Interval(tb.radius[i]), hi = line + Interval(tb.radius[i]);
+    if (!(inner.lo[i] >= lo.sup() && inner.hi[i] <= hi.inf())) return false;
+  }
+  return true;
+}
 
-std::optional<Box> derivative_enclosure(const PathSegment& seg, const Box& box, const Rational& s_lo, const Rational& s_hi,
-                                        const RationalMatrix& Ym) {
+std::optional<DoubleBox> derivative_enclosure(const PathSegment& seg, const DoubleBox& box, double s_lo, double s_hi,
+                                              const std::vector<double>& Yd) {
   const std::size_t n = seg.size();
+  if (box.size() != n || Yd.size() != n * n) return std::nullopt;
   RoundingGuard guard;
   std::vector<Interval> X(n), Y(n * n), A(n * n, Interval(0)), b(n);
-  for (std::size_t i = 0; i < n; ++i) X[i] = Interval(to_interval(box.lo[i]).inf(), to_interval(box.hi[i]).sup());
-  for (std::size_t k = 0; k < n * n; ++k) Y[k] = Ym.doubles.empty() ? to_interval(Ym.a[k]) : Interval(Ym.doubles[k]);
-  const Interval S(to_interval(s_lo).inf(), to_interval(s_hi).sup()), one(1);
+  for (std::size_t i = 0; i < n; ++i) X[i] = Interval(box.lo[i], box.hi[i]);
+  for (std::size_t k = 0; k < n * n; ++k) Y[k] = Interval(Yd[k]);
+  const Interval S(s_lo, s_hi), one(1);
   auto coef = [](const Term& t) { return Interval(t.c_lo, t.c_hi); };
   std::vector<Interval> g0(n), g1(n);
   for (std::size_t i = 0; i < n; ++i) {
@@ -207,13 +220,12 @@ std::optional<Box> derivative_enclosure(const PathSegment& seg, const Box& box, 
   for (const auto& v : z) zmax = std::max(zmax, std::max(std::fabs(v.inf()), std::fabs(v.sup())));
   const Interval one_minus_rho = Interval(1) - Interval(rho);
   const double beta = (Interval(zmax) / one_minus_rho).sup();
-  Box out;
+  DoubleBox out;
   for (std::size_t i = 0; i < n; ++i) {
     Interval q = z[i];
     for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * Interval(-beta, beta);
-    double lo = std::max(q.inf(), -beta), hi = std::min(q.sup(), beta);
-    out.lo.push_back(rational_from_double(lo));
-    out.hi.push_back(rational_from_double(hi));
+    out.lo.push_back(std::max(q.inf(), -beta));
+    out.hi.push_back(std::min(q.sup(), beta));
   }
   return out;
 }

@@ -179,66 +179,62 @@ PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
   return p;
 }
 
-std::optional<RationalMatrix> preconditioner_at(const PathSegment& seg, const std::vector<double>& q, double s) {
-  const std::size_t n = q.size();
-  std::vector<double> J = jacobian_q(seg, q, s);
-  for (double v : J)
-    if (!std::isfinite(v)) return std::nullopt;
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
-                                                                                        static_cast<Eigen::Index>(n));
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
-  if (!lu.isInvertible() || lu.rcond() < 1e-14) return std::nullopt;
-  Eigen::MatrixXd inv = lu.inverse();
-  RationalMatrix Y{n, {}, {}};
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::size_t j = 0; j < n; ++j) {
-      Y.doubles.push_back(inv(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)));
-      Y.a.push_back(exact(Y.doubles.back()));
-    }
-  return Y;
-}
-
 bool box_inside(const Box& inner, const Box& outer) {
   for (std::size_t i = 0; i < inner.size(); ++i)
     if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
   return true;
 }
 
-// Where q at the start of a segment is known to lie: a box with a unique zero
-// of the same system (state box or previous enclosure), or an exact point.
+// Where q at the start of a segment or piece is known to lie.
 struct StartKnowledge {
-  std::optional<Box> box;                   // the zero lies in this box ...
-  bool box_has_unique_zero = false;         // ... which is a certified unique-zero box of G(., 0)
-  std::optional<std::vector<Rational>> point;  // an exact zero of G(., 0)
+  std::optional<std::vector<Rational>> point;  // an exact zero of G(., s_start)
+  std::optional<Box> box;                      // the zero lies in this box ...
+  bool box_has_unique_zero = false;            // ... which is a certified unique-zero box of G(., s_start)
+  std::optional<DoubleBox> enclosure;          // the previous piece's enclosure at the shared s
 };
 
-bool chains_into(const StartKnowledge& k, const TubePiece& piece) {
-  const Box tube0 = tube_at(piece, piece.s_lo);
-  if (k.point) return tube0.contains(*k.point);
-  if (!k.box) return false;
-  // The enclosure of the incoming zero lies in the tube: the tube's unique
-  // zero at s_lo is that zero. Or the tube's enclosure lies in a box with a
-  // unique zero of the same system: the same conclusion.
-  if (box_inside(*k.box, tube0)) return true;
-  return k.box_has_unique_zero && box_inside(enclosure_at(piece, piece.s_lo), *k.box);
+// Rough bounds of the incoming zero, for sizing the next tube (a guess only).
+std::optional<DoubleBox> incoming_bounds(const StartKnowledge& k) {
+  if (k.enclosure) return k.enclosure;
+  if (!k.box) return std::nullopt;
+  DoubleBox b;
+  for (std::size_t i = 0; i < k.box->size(); ++i) {
+    b.lo.push_back(to_double(k.box->lo[i]));
+    b.hi.push_back(to_double(k.box->hi[i]));
+  }
+  return b;
 }
 
-bool piece_touches_end(const PathSegment& seg, const TubePiece& p) {
-  return (seg.end_side > 0 && p.s_hi == 1) || (seg.end_side < 0 && p.s_lo == 0);
+// The tube's unique zero at its s_lo is the incoming zero.
+bool chains_into(const StartKnowledge& k, const Tube& tube, const DoubleBox& image) {
+  // The previous enclosure lies in the tube (the common, all-double case).
+  if (k.enclosure) return inside_tube_at(*k.enclosure, tube, tube.s_lo);
+  const Box tube0 = tube_at_exact(tube, rational_from_double(tube.s_lo));
+  if (k.point) return tube0.contains(*k.point);
+  if (!k.box) return false;
+  // The incoming box lies in the tube; or the tube's enclosure lies in a
+  // box with a unique zero of the same system: the same conclusion.
+  if (box_inside(*k.box, tube0)) return true;
+  return k.box_has_unique_zero && box_inside(enclosure_at(tube, image, tube.s_lo).exact(), *k.box);
+}
+
+bool piece_touches_end(const PathSegment& seg, const Tube& t) {
+  return (seg.end_side > 0 && t.s_hi == 1) || (seg.end_side < 0 && t.s_lo == 0);
 }
 
 // Classification of a piece: the segment's CF over the whole piece (mean
 // value form next to a changing end), and freeness.
 std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
-                           const std::optional<IncidenceStructure>& end, CertifiedPiece& piece) {
-  const Box hull = tube_hull(piece.tube);
+                           const std::optional<IncidenceStructure>& end, const std::vector<double>& Y,
+                           CertifiedPiece& piece) {
+  const DoubleBox hull = tube_hull(piece.tube);
   BoxClassification bc;
   if (end && piece_touches_end(seg, piece.tube)) {
-    piece.velocity = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, piece.tube.Y);
+    piece.velocity = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, Y);
     if (!piece.velocity) return "no derivative enclosure next to the changing end";
     bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side);
   } else {
-    bc = classify_box_double(scene, holds, hull, /*record_facts=*/false);
+    bc = classify_piece_box(scene, holds, hull);
   }
   const Classification& c = bc.classification;
   if (!c.decided) return "undecided: " + c.undecided_at;
@@ -248,6 +244,30 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
   return {};
 }
 
+// A radius rounded up to three significant bits: the same tube for the test,
+// a short number in the certificate.
+double short_radius(double r) {
+  int e = 0;
+  const double m = std::frexp(r, &e);  // r = m 2^e, m in [0.5, 1)
+  return std::ldexp(std::ceil(std::ldexp(m, 3)), e - 3);
+}
+
+// x rounded to the nearest multiple of 2^k.
+double round_to_grid(double x, int k) { return std::ldexp(std::nearbyint(std::ldexp(x, -k)), k); }
+
+// The parametric test in double intervals, then (close to giving up on a
+// piece) in MPFI of rising precision.
+ParametricResult parametric_with_fallback(const PathSegment& seg, const Tube& tube, const std::vector<double>& Y,
+                                          bool escalate) {
+  ParametricResult r = parametric_krawczyk(seg, tube, Y);
+  if (r.passed || !escalate) return r;
+  for (int bits : {113, 226}) {
+    ParametricResult m = parametric_krawczyk(seg, tube, Y, bits);
+    if (m.passed) return m;
+  }
+  return r;
+}
+
 struct SegmentCertification {
   bool ok = false;
   std::string reason;
@@ -255,14 +275,49 @@ struct SegmentCertification {
   Box end_enclosure;
   bool end_tightened = false;  // end_enclosure is a unique-zero box of G(., 1)
   std::vector<Rational> end_centre;
-  RationalMatrix end_preconditioner;
 };
+
+// A small box around q(1) inside the last tube that passes a point Krawczyk
+// test of G(., 1): a tight start for the next segment.
+bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<double>& guess, double scale,
+                    std::initializer_list<double> relative_radii, Box& box, std::vector<Rational>& centre,
+                    const std::function<bool(const Box&)>& accept) {
+  PointOnPath p = point_on(seg, guess, 1.0);
+  if (!p.ok) return false;
+  const SquareSystem g1 = at(seg, Rational(1));
+  std::optional<RationalMatrix> Y = double_preconditioner(g1, p.q);
+  if (!Y) return false;
+  const Box tube1 = tube_at_exact(last, Rational(1));
+  std::vector<Rational> c;
+  for (double v : p.q) c.push_back(exact(v));
+  for (double rel : relative_radii) {
+    Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
+    if (box_inside(small, tube1) && krawczyk_test_double(g1, small, c, *Y).passed && accept(small)) {
+      box = std::move(small);
+      centre = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Re-checks a tightened box: inside the last tube at s = 1 and a passed point
+// Krawczyk test of G(., 1) about `centre` (preconditioner recomputed).
+bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& box, const std::vector<Rational>& centre) {
+  if (box.size() != seg.size() || centre.size() != seg.size()) return false;
+  if (!box_inside(box, tube_at_exact(last, Rational(1)))) return false;
+  const SquareSystem g1 = at(seg, Rational(1));
+  std::vector<double> c;
+  for (const auto& v : centre) c.push_back(to_double(v));
+  std::optional<RationalMatrix> Y = double_preconditioner(g1, c);
+  return Y && krawczyk_test_double(g1, box, centre, *Y).passed;
+}
 
 SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg, const TrackResult& track,
                                      const StartKnowledge& start) {
   SegmentCertification out;
   out.certified.segment = seg;
-  out.certified.pieces.reserve(128);
+  out.certified.pieces.reserve(64);
   const std::size_t n = seg.size();
   const IncidenceStructure holds(scene, seg.holds);
   std::optional<IncidenceStructure> end;
@@ -281,92 +336,95 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     for (std::size_t i = 0; i < q.size(); ++i) q[i] = (1 - w) * track.q[k][i] + w * track.q[k + 1][i];
     return q;
   };
+  static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
   int successes_at_h = 0;  // double the step only after two successes in a row
-  Rational s_a(0);
+  // s values are dyadic rationals with at most 17 bits: every sum and half
+  // below is exact in double.
+  double s_a = 0;
   double h = 0.25;
   const double h_min = 1.0 / 65536;
   double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
   while (s_a < 1) {
     if (h < h_min) {
-      out.reason += " (pieces down to 2^-16 near s = " + std::to_string(to_double(s_a)) + ")";
+      out.reason += " (pieces down to 2^-16 near s = " + std::to_string(s_a) + ")";
       return out;
     }
-    Rational s_b = s_a + exact(h);
-    if (s_b > 1) s_b = 1;
-    Rational s_mid = (s_a + s_b) / 2;
-    const double sa = to_double(s_a), sb = to_double(s_b), sm = to_double(s_mid);
+    const double s_b = std::min(1.0, s_a + h);
+    const double sm = 0.5 * (s_a + s_b);
     PointOnPath mid = point_on(seg, guess_at(sm), sm);
-    PointOnPath pa = point_on(seg, guess_at(sa), sa), pb = point_on(seg, guess_at(sb), sb);
+    PointOnPath pa = point_on(seg, guess_at(s_a), s_a), pb = point_on(seg, guess_at(s_b), s_b);
     if (!mid.ok || !pa.ok || !pb.ok) {
       out.reason = "Newton lost the path near s = " + std::to_string(sm);
       h /= 2;
       successes_at_h = 0;
       continue;
     }
-    std::optional<RationalMatrix> Y = preconditioner_at(seg, mid.q, sm);
-    if (!Y) {
-      out.reason = "singular segment system near s = " + std::to_string(sm);
-      return out;
-    }
-    TubePiece tube;
-    tube.s_lo = s_a;
-    tube.s_hi = s_b;
-    tube.s_mid = s_mid;
-    tube.Y = *Y;
     // The centre line is the secant through the path's points at both ends,
     // so consecutive pieces meet on the path; the tube covers the path's
     // deviation from the secant (measured at the middle) and the incoming
     // enclosure at s_a.
-    for (std::size_t i = 0; i < n; ++i) {
-      const double c = 0.5 * (pa.q[i] + pb.q[i]);
-      const double t = (pb.q[i] - pa.q[i]) / (sb - sa);
-      tube.centre.push_back(exact(c));
-      tube.tangent.push_back(exact(t));
-      double need = 3 * std::fabs(mid.q[i] - c) + 1e-9 * scale;
-      if (incoming.box) {
-        const double line_a = c + (sa - sm) * t;
-        need = std::max(need, 1.5 * std::max(line_a - to_double(incoming.box->lo[i]), to_double(incoming.box->hi[i]) - line_a));
-      }
-      tube.radius.push_back(exact(need));
-    }
-    // Thin tubes keep enclosures (and the predicates over them) tight: a
-    // path that strays from its secant by more than 1e-4 of the scale gets
-    // shorter pieces instead of a fatter tube.
+    Tube tube;
+    tube.s_lo = s_a;
+    tube.s_hi = s_b;
+    const std::optional<DoubleBox> before = incoming_bounds(incoming);
     bool too_fat = false;
-    for (const auto& r : tube.radius) too_fat = too_fat || to_double(r) > 1e-3 * scale;
+    auto radius_needed = [&](std::size_t i, double c, double t) {
+      double need = 3 * std::fabs(mid.q[i] - c) + 1e-9 * scale;
+      if (before) {
+        const double line_a = c + (s_a - sm) * t;
+        need = std::max(need, 1.5 * std::max(line_a - before->lo[i], before->hi[i] - line_a));
+      }
+      return need;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      double c = 0.5 * (pa.q[i] + pb.q[i]);
+      double t = (pb.q[i] - pa.q[i]) / (s_b - s_a);
+      // Round the centre line to a grid 2^-12 of the tube's radius: it moves
+      // by a negligible fraction of the tube, and the certificate's numbers
+      // get short.
+      const double rough = radius_needed(i, c, t);
+      c = round_to_grid(c, std::ilogb(rough) - 12);
+      t = round_to_grid(t, std::ilogb(rough / (s_b - s_a)) - 12);
+      const double need = radius_needed(i, c, t);
+      tube.centre.push_back(c);
+      tube.tangent.push_back(t);
+      tube.radius.push_back(short_radius(need));
+      // Thin tubes keep enclosures (and the predicates over them) tight: a
+      // path that strays from its secant by more than 1e-3 of the scale gets
+      // shorter pieces instead of a fatter tube.
+      too_fat = too_fat || tube.radius.back() > 1e-3 * scale;
+    }
     if (too_fat && h > h_min) {
       h /= 2;
       successes_at_h = 0;
       continue;
     }
-    static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
+    const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+    if (!Y) {
+      out.reason = "singular segment system near s = " + std::to_string(sm);
+      return out;
+    }
     ParametricResult pr;
     bool passed = false;
     for (int inflate = 0; inflate < 2 && !passed; ++inflate) {
-      pr = parametric_krawczyk_double(seg, tube);
+      pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/h <= 64 * h_min);
       if (pr.passed) {
-        tube.k_lo = pr.k_lo;
-        tube.k_hi = pr.k_hi;
-        passed = chains_into(incoming, tube);
-        if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(sa);
+        passed = chains_into(incoming, tube, pr.image);
+        if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
       } else {
         out.reason = "parametric Krawczyk failed near s = " + std::to_string(sm);
       }
       if (debug) {
-        std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d chain %d contraction %g fail %d R0 %g K0 [%g %g]\n", sa, sb, pr.passed, passed,
-                     pr.contraction, pr.failing_component, to_double(tube.radius[0]), pr.k_lo.empty() ? 0.0 : to_double(pr.k_lo[0]),
-                     pr.k_hi.empty() ? 0.0 : to_double(pr.k_hi[0]));
+        std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d (%d bits) chain %d contraction %g fail %d R0 %g\n", s_a, s_b,
+                     pr.passed, pr.precision_bits, passed, pr.contraction, pr.failing_component, tube.radius[0]);
       }
       if (passed) break;
       // epsilon-inflation: widen the tube where K or the incoming enclosure did not fit.
       for (std::size_t i = 0; i < n; ++i) {
-        Rational need = tube.radius[i] * 2;
-        if (pr.passed || !pr.k_lo.empty()) {
-          Rational kmag = std::max(abs(pr.k_lo[i]), abs(pr.k_hi[i]));
-          need = std::max(need, Rational(kmag * 2));
-        }
-        tube.radius[i] = need;
+        double need = 2 * tube.radius[i];
+        if (!pr.image.lo.empty()) need = std::max(need, 2 * std::max(-pr.image.lo[i], pr.image.hi[i]));
+        tube.radius[i] = short_radius(need);
       }
     }
     if (!passed) {
@@ -374,55 +432,36 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
       successes_at_h = 0;
       continue;
     }
-    CertifiedPiece piece{tube, std::nullopt, {}};
-    std::string problem = classify_piece(scene, seg, holds, end, piece);
-    if (!problem.empty() && seg.end_side > 0 && s_b < 1 && to_double(Rational(1) - s_a) <= end_span / 4) {
+    CertifiedPiece piece{tube, pr.precision_bits, pr.image, std::nullopt, {}};
+    std::string problem = classify_piece(scene, seg, holds, end, *Y, piece);
+    if (!problem.empty() && seg.end_side > 0 && s_b < 1 && 1 - s_a <= end_span / 4) {
       // Near an arrival's end the predicates that vanish there are tiny but
       // certified only by the mean value form on the piece that reaches the
       // end: try one piece from here to s = 1 (again each time the
       // remaining span has shrunk fourfold).
-      end_span = to_double(Rational(1) - s_a);
+      end_span = 1 - s_a;
       h = end_span;
       continue;
     }
     if (!problem.empty()) {
-      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", sa, sb, problem.c_str());
-      out.reason = problem + " on s in [" + std::to_string(sa) + ", " + std::to_string(sb) + "]";
+      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", s_a, s_b, problem.c_str());
+      out.reason = problem + " on s in [" + std::to_string(s_a) + ", " + std::to_string(s_b) + "]";
       h /= 2;
       successes_at_h = 0;
       continue;
     }
+    incoming = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, s_b)};
     out.certified.pieces.push_back(std::move(piece));
-    incoming = StartKnowledge{enclosure_at(tube, s_b), false, std::nullopt};
     s_a = s_b;
     if (++successes_at_h >= 2) {
       h = std::min(2 * h, 0.5);
       successes_at_h = 0;
     }
   }
-  out.end_enclosure = *incoming.box;
-  // A tight enclosure of q(1) for the next segment: a point Krawczyk test of
-  // G(., 1) in a small box inside the last tube (its unique zero is q(1)).
-  const TubePiece& last = out.certified.pieces.back().tube;
-  const Box tube1 = tube_at(last, Rational(1));
-  PointOnPath p = point_on(seg, track.q.back(), 1.0);
-  if (p.ok) {
-    const SquareSystem g1 = at(seg, Rational(1));
-    if (auto Y1 = double_preconditioner(g1, p.q)) {
-      std::vector<Rational> centre;
-      for (double v : p.q) centre.push_back(exact(v));
-      for (double rel : {1e-10, 1e-12}) {
-        Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
-        if (box_inside(small, tube1) && krawczyk_test_double(g1, small, centre, *Y1).passed) {
-          out.end_enclosure = small;
-          out.end_tightened = true;
-          out.end_centre = centre;
-          out.end_preconditioner = *Y1;
-          break;
-        }
-      }
-    }
-  }
+  out.end_enclosure = incoming.enclosure->exact();
+  // A tight enclosure of q(1) for the next segment.
+  out.end_tightened = tighten_at_one(seg, out.certified.pieces.back().tube, track.q.back(), scale, {1e-10, 1e-12},
+                                     out.end_enclosure, out.end_centre, [](const Box&) { return true; });
   out.ok = true;
   return out;
 }
@@ -456,14 +495,13 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
     }
     for (const auto& p : sc.certified.pieces) {
       ++out.pieces;
-      if (p.tube.precision_bits > 53) ++out.mpfi_pieces;
+      if (p.precision_bits > 53) ++out.mpfi_pieces;
     }
     sc.certified.end_box = sc.end_enclosure;
     sc.certified.end_tightened = sc.end_tightened;
     sc.certified.end_centre = sc.end_centre;
-    sc.certified.end_preconditioner = sc.end_preconditioner;
     out.path.segments.push_back(std::move(sc.certified));
-    start = StartKnowledge{sc.end_enclosure, sc.end_tightened, std::nullopt};
+    start = StartKnowledge{std::nullopt, sc.end_enclosure, sc.end_tightened, std::nullopt};
   }
   // The endpoint: a certified configuration of CF_j.
   const PathSegment& last = cand.segments.back();
@@ -473,30 +511,21 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
   BoxClassification bc = classify_box_double(scene, end_structure, endpoint);
   if (!bc.classification.decided) {
     // Tighten: a point Krawczyk test of G(., 1) in a small box inside the last tube.
-    const TubePiece& t = out.path.segments.back().pieces.back().tube;
-    const Box tube1 = tube_at(t, Rational(1));
-    PointOnPath p = point_on(last, cand.tracks.back().q.back(), 1.0);
-    if (p.ok) {
-      double scale = 1;
-      for (double v : p.q) scale = std::max(scale, std::fabs(v));
-      const SquareSystem g1 = at(last, Rational(1));
-      if (auto Y = double_preconditioner(g1, p.q)) {
-        for (double rel : {1e-11, 1e-13}) {
-          Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
-          std::vector<Rational> centre;
-          for (double v : p.q) centre.push_back(exact(v));
-          if (!box_inside(small, tube1) || !krawczyk_test_double(g1, small, centre, *Y).passed) continue;
-          BoxClassification tight = classify_box_double(scene, end_structure, small);
-          if (tight.classification.decided) {
-            endpoint = small;
-            bc = std::move(tight);
-            out.path.endpoint_tightened = true;
-            out.path.endpoint_centre = centre;
-            out.path.endpoint_preconditioner = *Y;
-            break;
-          }
-        }
-      }
+    double scale = 1;
+    for (double v : cand.tracks.back().q.back()) scale = std::max(scale, std::fabs(v));
+    Box small;
+    std::vector<Rational> centre;
+    auto decided = [&](const Box& b) {
+      BoxClassification tight = classify_box_double(scene, end_structure, b);
+      if (!tight.classification.decided) return false;
+      bc = std::move(tight);
+      return true;
+    };
+    if (tighten_at_one(last, out.path.segments.back().pieces.back().tube, cand.tracks.back().q.back(), scale,
+                       {1e-11, 1e-13}, small, centre, decided)) {
+      endpoint = small;
+      out.path.endpoint_tightened = true;
+      out.path.endpoint_centre = centre;
     }
   }
   const Classification& c = bc.classification;
@@ -1047,30 +1076,33 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
     const IncidenceStructure holds(scene, cs.segment.holds);
     std::optional<IncidenceStructure> end;
     if (cs.segment.end_cf) end.emplace(scene, *cs.segment.end_cf);
-    Rational s_expected(0);
+    double s_expected = 0;
     for (std::size_t p = 0; p < cs.pieces.size(); ++p) {
       const std::string pw = where + " piece " + std::to_string(p);
       CertifiedPiece piece = cs.pieces[p];
-      if (piece.tube.s_lo != s_expected) return fail(pw + ": pieces do not cover [0, 1] in order");
-      ParametricResult pr = piece.tube.precision_bits == 53 ? parametric_krawczyk_double(cs.segment, piece.tube)
-                                                            : parametric_krawczyk_mpfi(cs.segment, piece.tube, piece.tube.precision_bits);
+      const Tube& tube = piece.tube;
+      if (tube.s_lo != s_expected || !(tube.s_hi > tube.s_lo) || tube.s_hi > 1) {
+        return fail(pw + ": pieces do not cover [0, 1] in order");
+      }
+      const std::optional<std::vector<double>> Y = tube_preconditioner(cs.segment, tube);
+      if (!Y) return fail(pw + ": G_q is singular at the tube's centre");
+      ParametricResult pr = parametric_krawczyk(cs.segment, tube, *Y, piece.precision_bits);
       if (!pr.passed) return fail(pw + ": parametric Krawczyk test fails");
-      piece.tube.k_lo = pr.k_lo;
-      piece.tube.k_hi = pr.k_hi;
-      if (!chains_into(start, piece.tube)) return fail(pw + ": does not chain with what precedes it");
-      std::string problem = classify_piece(scene, cs.segment, holds, end, piece);
+      if (!chains_into(start, tube, pr.image)) return fail(pw + ": does not chain with what precedes it");
+      std::string problem = classify_piece(scene, cs.segment, holds, end, *Y, piece);
       if (!problem.empty()) return fail(pw + ": " + problem);
-      start = StartKnowledge{enclosure_at(piece.tube, piece.tube.s_hi), false, std::nullopt};
-      s_expected = piece.tube.s_hi;
+      start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, tube.s_hi)};
+      s_expected = tube.s_hi;
     }
     if (s_expected != 1) return fail(where + ": pieces end before s = 1");
+    const Tube& last_tube = cs.pieces.back().tube;
     if (cs.end_tightened) {
-      const SquareSystem g1 = at(cs.segment, Rational(1));
-      if (!box_inside(cs.end_box, tube_at(cs.pieces.back().tube, Rational(1))) ||
-          !krawczyk_test_double(g1, cs.end_box, cs.end_centre, cs.end_preconditioner).passed) {
+      if (!point_krawczyk_at_one(cs.segment, last_tube, cs.end_box, cs.end_centre)) {
         return fail(where + ": the tightened end box fails");
       }
-      start = StartKnowledge{cs.end_box, true, std::nullopt};
+      start = StartKnowledge{std::nullopt, cs.end_box, true, std::nullopt};
+    } else {
+      start = StartKnowledge{std::nullopt, start.enclosure->exact(), false, std::nullopt};
     }
   }
   const PathSegment& last = path.segments.back().segment;
@@ -1079,9 +1111,7 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
   // q(1) must lie in the endpoint box: the final enclosure lies inside it, or
   // the endpoint is a small unique-zero box of G(., 1) inside the last tube.
   if (path.endpoint_tightened) {
-    const SquareSystem g1 = at(last, Rational(1));
-    if (!box_inside(path.endpoint, tube_at(path.segments.back().pieces.back().tube, Rational(1))) ||
-        !krawczyk_test_double(g1, path.endpoint, path.endpoint_centre, path.endpoint_preconditioner).passed) {
+    if (!point_krawczyk_at_one(last, path.segments.back().pieces.back().tube, path.endpoint, path.endpoint_centre)) {
       return fail("the tightened endpoint box fails");
     }
   } else if (!box_inside(*start.box, path.endpoint)) {

@@ -1,4 +1,9 @@
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cmath>
+#include <cstdint>
+#include <cstring>
 
 #include "csgen/kernel/rational.h"
 
@@ -71,6 +76,42 @@ TEST(ExactString, TerminatingDecimalsPrintAsDecimalsOthersAsFractions) {
   for (const Rational& v : {ratio(106, 25), ratio(-7, 3), rational_from_double(0.1), ratio(1, 1024)}) {
     EXPECT_EQ(parse(to_exact_string(v).c_str()), v);
   }
+}
+
+TEST(ExactString, DoublesPrintAsTheShorterExactForm) {
+  // 0.375 = 3/8: "3/8" is shorter than "0.375"; 0.5 and 1/2 tie (3
+  // characters each) and ties go to the decimal.
+  EXPECT_EQ(to_exact_string(0.375), "3/8");
+  EXPECT_EQ(to_exact_string(0.5), "0.5");
+  EXPECT_EQ(to_exact_string(-2.5), "-2.5");
+  EXPECT_EQ(to_exact_string(3.0), "3");
+  EXPECT_EQ(to_exact_string(-0.0), "0");
+  // The double nearest 0.1 is 3602879701896397 / 2^55: its decimal has 55
+  // places, the fraction 34 characters.
+  EXPECT_EQ(to_exact_string(0.1), "3602879701896397/36028797018963968");
+  EXPECT_EQ(to_exact_string(1024.0 * 1024 * 1024 * 1024), "1099511627776");  // 2^40 (GMP path)
+  EXPECT_THROW(to_exact_string(std::nan("")), std::invalid_argument);
+}
+
+RC_GTEST_PROP(ExactString, EveryDoubleReadsBackExactly, ()) {
+  // Random bit patterns cover subnormals, huge exponents and both signs.
+  const auto bits = *rc::gen::arbitrary<std::uint64_t>();
+  double v;
+  std::memcpy(&v, &bits, sizeof v);
+  RC_PRE(std::isfinite(v));
+  const std::string text = to_exact_string(v);
+  ParsedNumber p = parse_exact_number(text, NumberLimits{100000, 100000});
+  RC_ASSERT(p.value.has_value());
+  RC_ASSERT(*p.value == rational_from_double(v));
+}
+
+RC_GTEST_PROP(ExactString, ScaledDoublesReadBackExactly, ()) {
+  // Values like a certificate's: moderate magnitudes, 53-bit mantissas.
+  const double v = std::ldexp(double(*rc::gen::inRange<std::int64_t>(-(std::int64_t(1) << 53), std::int64_t(1) << 53)),
+                              *rc::gen::inRange(-80, 20));
+  ParsedNumber p = parse_exact_number(to_exact_string(v));
+  RC_ASSERT(p.value.has_value());
+  RC_ASSERT(*p.value == rational_from_double(v));
 }
 
 TEST(ExactString, DecimalViewRoundsHalfAwayFromZero) {

@@ -34,6 +34,10 @@ ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limit
 // Exact text: a terminating decimal ("4.24", "-0.5", "3") when the reduced
 // denominator is 2^a 5^b, otherwise "p/q". parse_exact_number reads it back.
 std::string to_exact_string(const Rational& q);
+// A double's exact value, as the shorter of its terminating decimal and its
+// fraction m/2^k ("0.375", "7563057512069/2251799813685248"); a fast path
+// for certificates that hold many doubles. Throws on NaN or infinity.
+std::string to_exact_string(double v);
 
 // Rounded decimal with `digits` digits after the point, for people to read.
 std::string to_decimal_string(const Rational& q, int digits);

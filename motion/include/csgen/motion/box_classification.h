@@ -45,7 +45,12 @@ Classification classify_near_point(const Scene& scene, const IncidenceStructure&
 // form with `velocity`, an enclosure of q'(s) over the piece (variables in
 // the order x0, y0, x1, ...). side = +1: the end is at s = 1 (the piece's
 // configurations come before it); side = -1: at s = 0 (they come after it).
-BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& incidences, const Box& box,
-                                          const IncidenceStructure& end, const Box& velocity, int side);
+BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& incidences,
+                                          const DoubleBox& box, const IncidenceStructure& end, const DoubleBox& velocity,
+                                          int side);
+
+// A path piece's box (double bounds) in double intervals, without recording
+// forced facts.
+BoxClassification classify_piece_box(const Scene& scene, const IncidenceStructure& incidences, const DoubleBox& box);
 
 }  // namespace csgen

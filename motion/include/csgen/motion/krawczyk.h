@@ -32,6 +32,14 @@ struct Box {
   static Box around(const std::vector<double>& centre, const std::vector<double>& radius);
 };
 
+// A box with double bounds, each exactly the rational it is (the hot loops'
+// form; bounds computed into it are rounded outwards).
+struct DoubleBox {
+  std::vector<double> lo, hi;
+  std::size_t size() const { return lo.size(); }
+  Box exact() const;  // the same box with rational bounds
+};
+
 // A dense n x n matrix of exact rationals (row major). When every entry is a
 // double (a preconditioner computed in floating point), `doubles` holds them
 // so that double-interval tests need no conversions.
@@ -59,6 +67,9 @@ KrawczykResult krawczyk_test_mpfi(const SquareSystem& system, const Box& X, cons
 // Floating-point helpers that guide the search (never decide anything).
 std::vector<double> evaluate(const SquareSystem& system, const std::vector<double>& q);
 std::vector<double> jacobian(const SquareSystem& system, const std::vector<double>& q);  // row major
+// The inverse of a row-major n x n float matrix; nullopt when it is
+// numerically singular (rcond < 1e-14) or not finite.
+std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, std::size_t n);
 // Y ~ J(q)^-1 in double; nullopt when J is numerically singular.
 std::optional<RationalMatrix> double_preconditioner(const SquareSystem& system, const std::vector<double>& q);
 // Newton refinement of a centre and Y ~ J^-1 at `bits` precision (MPFR),

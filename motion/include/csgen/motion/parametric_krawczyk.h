@@ -10,6 +10,13 @@
 // zero lies in x~(s) + K. H(0, s) is a cubic polynomial in sigma = s - s_mid
 // whose coefficients are evaluated at the point (c, t) first, so the linear
 // term that the tangent cancels is not blown up by interval dependency.
+//
+// Every number of a tube is a double and stands for exactly the rational it
+// is: the certificate's values are these doubles, written exactly. Bounds
+// computed from a tube are rounded outwards (or inwards where a containment
+// must be proven). The preconditioner Y is not part of a tube: any Y makes
+// the test sound, and generator and checker each take the float inverse of
+// G_q at (c, s_mid).
 
 #include <optional>
 #include <vector>
@@ -19,37 +26,41 @@
 
 namespace csgen {
 
-struct TubePiece {
-  Rational s_lo, s_hi;  // the piece's s-interval
-  Rational s_mid;       // where the centre c is taken
-  std::vector<Rational> centre, tangent, radius;
-  RationalMatrix Y;
-  int precision_bits = 53;
-  std::vector<Rational> k_lo, k_hi;  // the Krawczyk image (set when the test passes)
+struct Tube {
+  double s_lo = 0, s_hi = 0;  // dyadic rationals in [0, 1]
+  std::vector<double> centre, tangent, radius;
+  double s_mid() const { return 0.5 * (s_lo + s_hi); }  // exact: halving a dyadic in [0, 1]
+  std::size_t size() const { return centre.size(); }
 };
 
 struct ParametricResult {
   bool passed = false;
   int failing_component = -1;
   double contraction = 0;  // max_i |K_i| / R_i
-  std::vector<Rational> k_lo, k_hi;
+  int precision_bits = 53;
+  DoubleBox image;         // K, outward (relative to the centre line)
 };
 
-ParametricResult parametric_krawczyk_double(const PathSegment& segment, const TubePiece& piece);
-ParametricResult parametric_krawczyk_mpfi(const PathSegment& segment, const TubePiece& piece, int bits);
+// The float inverse of G_q(c, s_mid); nullopt when it is singular or not finite.
+std::optional<std::vector<double>> tube_preconditioner(const PathSegment& segment, const Tube& tube);
 
-// The box holding the piece's whole tube: c + [s_lo - s_mid, s_hi - s_mid] t + [-R, R]
-// (exact rational endpoints, rounded outwards).
-Box tube_hull(const TubePiece& piece);
-// The tube's box at one s: c + (s - s_mid) t + [-R, R].
-Box tube_at(const TubePiece& piece, const Rational& s);
-// Where the zero lies at s: c + (s - s_mid) t + K.
-Box enclosure_at(const TubePiece& piece, const Rational& s);
+// The test in double intervals (bits = 53) or MPFI at `bits`.
+ParametricResult parametric_krawczyk(const PathSegment& segment, const Tube& tube, const std::vector<double>& Y,
+                                     int bits = 53);
+
+// The box holding the whole tube, outward.
+DoubleBox tube_hull(const Tube& tube);
+// Where the zero lies at s, c + (s - s_mid) t + K, outward.
+DoubleBox enclosure_at(const Tube& tube, const DoubleBox& image, double s);
+// The tube's box at s, exactly.
+Box tube_at_exact(const Tube& tube, const Rational& s);
+// inner (outward bounds) lies in the tube's box at s (inward bounds).
+bool inside_tube_at(const DoubleBox& inner, const Tube& tube, double s);
 
 // An enclosure of q'(s) = -G_q^-1 G_s over a box and an s-interval (interval
 // linear system solved by the Krawczyk contraction with preconditioner Y);
 // nullopt when ||I - Y G_q|| >= 1 there.
-std::optional<Box> derivative_enclosure(const PathSegment& segment, const Box& box, const Rational& s_lo,
-                                        const Rational& s_hi, const RationalMatrix& Y);
+std::optional<DoubleBox> derivative_enclosure(const PathSegment& segment, const DoubleBox& box, double s_lo, double s_hi,
+                                              const std::vector<double>& Y);
 
 }  // namespace csgen

@@ -25,8 +25,10 @@
 namespace csgen {
 
 struct CertifiedPiece {
-  TubePiece tube;
-  std::optional<Box> velocity;  // q'(s) enclosure, on pieces next to a changing end
+  Tube tube;
+  int precision_bits = 53;           // of the passing parametric Krawczyk test
+  DoubleBox image;                   // its K (where the zero lies relative to the centre line)
+  std::optional<DoubleBox> velocity; // q'(s) enclosure, on pieces next to a changing end
   PredicateTally predicates;
 };
 
@@ -37,8 +39,7 @@ struct CertifiedSegment {
   // box inside the last tube that passed a point Krawczyk test of G(., 1).
   Box end_box;
   bool end_tightened = false;
-  std::vector<Rational> end_centre;
-  RationalMatrix end_preconditioner;
+  std::vector<Rational> end_centre;  // the point Krawczyk test's centre (end_tightened)
 };
 
 // The witness path: its segments (the first starts at state i's
@@ -49,7 +50,6 @@ struct WitnessPath {
   Box endpoint;
   bool endpoint_tightened = false;  // endpoint from a point Krawczyk test inside the last tube
   std::vector<Rational> endpoint_centre;
-  RationalMatrix endpoint_preconditioner;
   std::vector<std::vector<double>> samples;  // chain vertex coordinates along the path
 };
 
