@@ -28,6 +28,12 @@ json box_json(const Box& b) {
   return a;
 }
 
+json box_json(const DoubleBox& b) {
+  json a = json::array();
+  for (std::size_t i = 0; i < b.size(); ++i) a.push_back({to_exact_string(b.lo[i]), to_exact_string(b.hi[i])});
+  return a;
+}
+
 json exact_vector(const std::vector<double>& v) {
   json a = json::array();
   for (double x : v) a.push_back(to_exact_string(x));
@@ -75,41 +81,100 @@ std::string xml_escape(const std::string& s) {
 
 }  // namespace
 
-json witness_to_json(const WitnessPath& path) {
-  json segs = json::array();
-  for (const auto& cs : path.segments) {
-    const PathSegment& seg = cs.segment;
-    json rows = json::array();
-    for (const auto& r : seg.rows) {
-      rows.push_back({{"label", r.label}, {"p0", polynomial_to_json(r.p0)}, {"p1", polynomial_to_json(r.p1)}});
-    }
-    json pieces = json::array();
-    for (const auto& p : cs.pieces) {
-      // The tube only: the checker recomputes the preconditioner (the float
-      // inverse of G_q at the centre), the Krawczyk image and the velocity.
-      json pj = {{"s", {to_exact_string(p.tube.s_lo), to_exact_string(p.tube.s_hi)}},
-                 {"centre", exact_vector(p.tube.centre)},
-                 {"tangent", exact_vector(p.tube.tangent)},
-                 {"radius", exact_vector(p.tube.radius)}};
-      if (p.precision_bits > 53) pj["precision_bits"] = p.precision_bits;
-      pieces.push_back(pj);
-    }
-    json sj = {{"kind", to_string(seg.kind)},
-               {"holds", cf_json(seg.holds)},
-               {"rows", rows},
-               {"pieces", pieces},
-               {"end_box", box_json(cs.end_box)},
-               {"end_tightened", cs.end_tightened}};
-    if (seg.end_cf) {
-      sj["end_cf"] = cf_json(*seg.end_cf);
-      sj["end_side"] = seg.end_side > 0 ? "s=1" : "s=0";
-    }
-    if (cs.end_tightened) sj["end_centre"] = exact_vector(cs.end_centre);
-    segs.push_back(sj);
+namespace {
+
+// Exact numbers are digits, signs, '.', '/' and 'e': nothing to escape.
+void append_numbers(std::string& out, const std::vector<double>& v) {
+  out += '[';
+  for (std::size_t i = 0; i < v.size(); ++i) {
+    if (i) out += ',';
+    out += '"';
+    out += to_exact_string(v[i]);
+    out += '"';
   }
-  json j = {{"segments", segs}, {"endpoint", {{"box", box_json(path.endpoint)}, {"tightened", path.endpoint_tightened}}}};
-  if (path.endpoint_tightened) j["endpoint"]["centre"] = exact_vector(path.endpoint_centre);
-  return j;
+  out += ']';
+}
+
+void append_box(std::string& out, const DoubleBox& b) {
+  out += '[';
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (i) out += ',';
+    out += "[\"" + to_exact_string(b.lo[i]) + "\",\"" + to_exact_string(b.hi[i]) + "\"]";
+  }
+  out += ']';
+}
+
+// A piece: the tube, its Krawczyk image (where q(s) - x~(s) lies; chaining
+// uses it) and, next to a changing end, the enclosure of q'(s). The checker
+// recomputes the preconditioner (the float inverse of G_q at the centre) and
+// checks that its own K and q' lie in these. Written by hand: the pieces are
+// most of a graph file, and a JSON tree of them costs more than the search.
+void append_piece(std::string& out, const CertifiedPiece& p) {
+  out += "{\"s\":[\"" + to_exact_string(p.tube.s_lo) + "\",\"" + to_exact_string(p.tube.s_hi) + "\"],\"centre\":";
+  append_numbers(out, p.tube.centre);
+  out += ",\"tangent\":";
+  append_numbers(out, p.tube.tangent);
+  out += ",\"radius\":";
+  append_numbers(out, p.tube.radius);
+  out += ",\"image\":";
+  append_box(out, p.image);
+  if (p.velocity) {
+    out += ",\"velocity\":";
+    append_box(out, *p.velocity);
+  }
+  if (p.precision_bits > 53) out += ",\"precision_bits\":" + std::to_string(p.precision_bits);
+  out += '}';
+}
+
+json segment_json_without_pieces(const CertifiedSegment& cs) {
+  const PathSegment& seg = cs.segment;
+  json rows = json::array();
+  for (const auto& r : seg.rows) {
+    rows.push_back({{"label", r.label}, {"p0", polynomial_to_json(r.p0)}, {"p1", polynomial_to_json(r.p1)}});
+  }
+  json sj = {{"kind", to_string(seg.kind)},
+             {"holds", cf_json(seg.holds)},
+             {"rows", rows},
+             {"end_box", box_json(cs.end_box)},
+             {"end_tightened", cs.end_tightened}};
+  if (seg.end_cf) {
+    sj["end_cf"] = cf_json(*seg.end_cf);
+    sj["end_side"] = seg.end_side > 0 ? "s=1" : "s=0";
+  }
+  if (cs.end_tightened) sj["end_centre"] = exact_vector(cs.end_centre);
+  return sj;
+}
+
+json endpoint_json(const WitnessPath& path) {
+  json e = {{"box", box_json(path.endpoint)}, {"tightened", path.endpoint_tightened}};
+  if (path.endpoint_tightened) e["centre"] = exact_vector(path.endpoint_centre);
+  return e;
+}
+
+// The witness as JSON text: each segment's object with "pieces" appended.
+void append_witness(std::string& out, const WitnessPath& path) {
+  out += "{\"segments\":[";
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    if (k) out += ',';
+    std::string seg = segment_json_without_pieces(path.segments[k]).dump();
+    seg.pop_back();  // the closing brace
+    out += seg + ",\"pieces\":[";
+    const auto& pieces = path.segments[k].pieces;
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+      if (p) out += ',';
+      append_piece(out, pieces[p]);
+    }
+    out += "]}";
+  }
+  out += "],\"endpoint\":" + endpoint_json(path).dump() + "}";
+}
+
+}  // namespace
+
+json witness_to_json(const WitnessPath& path) {
+  std::string text;
+  append_witness(text, path);
+  return json::parse(text);
 }
 
 json stats_to_json(const GraphStats& st) {
@@ -149,16 +214,29 @@ json stats_to_json(const GraphStats& st) {
                        {"total", st.seconds_total}}}};
 }
 
-std::string graph_file_text(const json& g) {
+std::string graph_file_text(const ContactStateGraph& graph) {
+  // The JSON of graph_to_json without the witnesses, which are spliced in
+  // as text (one transition per line).
+  const json g = graph_to_json(graph, /*with_witnesses=*/false);
   std::string out = "{\n";
   bool first_key = true;
   for (auto it = g.begin(); it != g.end(); ++it) {
     if (!first_key) out += ",\n";
     first_key = false;
     out += " " + json(it.key()).dump() + ": ";
-    if (it->is_array() && (it.key() == "states" || it.key() == "transitions")) {
+    if (it.key() == "states" || it.key() == "transitions") {
       out += "[";
-      for (std::size_t i = 0; i < it->size(); ++i) out += (i ? ",\n  " : "\n  ") + (*it)[i].dump();
+      for (std::size_t i = 0; i < it->size(); ++i) {
+        out += i ? ",\n  " : "\n  ";
+        std::string item = (*it)[i].dump();
+        if (it.key() == "transitions" && graph.transitions[i].witness) {
+          item.pop_back();  // the closing brace
+          item += ",\"certificate\":";
+          append_witness(item, *graph.transitions[i].witness);
+          item += '}';
+        }
+        out += item;
+      }
       out += it->empty() ? "]" : "\n ]";
     } else {
       std::string block = it->dump(1);
@@ -170,7 +248,7 @@ std::string graph_file_text(const json& g) {
   return out + "\n}\n";
 }
 
-json graph_to_json(const ContactStateGraph& g) {
+json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
   json j;
   j["format"] = "csgen-graph/1";
   j["generator"] = {{"name", "csgen"}, {"version", "0.1.0"}, {"mode", g.certified ? "certified" : "float-only"}};
@@ -188,7 +266,7 @@ json graph_to_json(const ContactStateGraph& g) {
                {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
                {"changes", assignment_json(t.assignment)}, {"variant", t.variant},
                {"certified", t.certified}, {"samples", t.samples}};
-    if (t.witness) tj["certificate"] = witness_to_json(*t.witness);
+    if (t.witness && with_witnesses) tj["certificate"] = witness_to_json(*t.witness);
     transitions.push_back(tj);
   }
   j["transitions"] = transitions;

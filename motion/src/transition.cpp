@@ -222,16 +222,51 @@ bool piece_touches_end(const PathSegment& seg, const Tube& t) {
   return (seg.end_side > 0 && t.s_hi == 1) || (seg.end_side < 0 && t.s_lo == 0);
 }
 
+// v rounded outwards (dir < 0: down, dir > 0: up) to `bits` significant
+// bits: a short number in the certificate that still bounds v.
+double short_outward(double v, int dir, int bits) {
+  if (v == 0) return 0;
+  int e = 0;
+  const double m = std::ldexp(std::frexp(v, &e), bits);  // |m| in [2^(bits-1), 2^bits)
+  return std::ldexp(dir > 0 ? std::ceil(m) : std::floor(m), e - bits);
+}
+DoubleBox short_outward(const DoubleBox& b) {
+  DoubleBox out;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    out.lo.push_back(short_outward(b.lo[i], -1, 8));
+    out.hi.push_back(short_outward(b.hi[i], +1, 8));
+  }
+  return out;
+}
+bool box_inside(const DoubleBox& inner, const DoubleBox& outer) {
+  if (inner.size() != outer.size()) return false;
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
+  return true;
+}
+
+// A radius rounded up to three significant bits.
+double short_radius(double r) { return short_outward(r, +1, 3); }
+
 // Classification of a piece: the segment's CF over the whole piece (mean
-// value form next to a changing end), and freeness.
+// value form next to a changing end), and freeness. The velocity enclosure
+// is computed and stored (generation) or recomputed and checked against
+// the stored one (re-checking), then used as stored.
 std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
                            const std::optional<IncidenceStructure>& end, const std::vector<double>& Y,
-                           CertifiedPiece& piece) {
+                           CertifiedPiece& piece, bool check_stored_velocity = false) {
   const DoubleBox hull = tube_hull(piece.tube);
   BoxClassification bc;
   if (end && piece_touches_end(seg, piece.tube)) {
-    piece.velocity = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, Y);
-    if (!piece.velocity) return "no derivative enclosure next to the changing end";
+    std::optional<DoubleBox> v = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, Y);
+    if (!v) return "no derivative enclosure next to the changing end";
+    if (!check_stored_velocity) {
+      piece.velocity = short_outward(*v);
+    } else if (!piece.velocity) {
+      return "the derivative enclosure next to the changing end is missing";
+    } else if (!box_inside(*v, *piece.velocity)) {
+      return "the stored derivative enclosure does not hold q'(s)";
+    }
     bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side);
   } else {
     bc = classify_piece_box(scene, holds, hull);
@@ -242,14 +277,6 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
   if (c.cf != seg.holds) return "CF " + to_string(c.cf) + " instead of " + to_string(seg.holds);
   piece.predicates = std::move(bc.tally);
   return {};
-}
-
-// A radius rounded up to three significant bits: the same tube for the test,
-// a short number in the certificate.
-double short_radius(double r) {
-  int e = 0;
-  const double m = std::frexp(r, &e);  // r = m 2^e, m in [0.5, 1)
-  return std::ldexp(std::ceil(std::ldexp(m, 3)), e - 3);
 }
 
 // x rounded to the nearest multiple of 2^k.
@@ -408,8 +435,13 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     ParametricResult pr;
     bool passed = false;
     for (int inflate = 0; inflate < 2 && !passed; ++inflate) {
-      pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/h <= 64 * h_min);
+      // MPFI only where double rounding can matter: tubes thinner than
+      // 1e-11 of the scene (rounding errors of G are ~1e-16 of scale^2).
+      double thinnest = INFINITY;
+      for (double r : tube.radius) thinnest = std::min(thinnest, r);
+      pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/thinnest < 1e-11 * scale);
       if (pr.passed) {
+        pr.image = short_outward(pr.image);  // stored as the piece's enclosure
         passed = chains_into(incoming, tube, pr.image);
         if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
       } else {
@@ -1088,10 +1120,12 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
       if (!Y) return fail(pw + ": G_q is singular at the tube's centre");
       ParametricResult pr = parametric_krawczyk(cs.segment, tube, *Y, piece.precision_bits);
       if (!pr.passed) return fail(pw + ": parametric Krawczyk test fails");
-      if (!chains_into(start, tube, pr.image)) return fail(pw + ": does not chain with what precedes it");
-      std::string problem = classify_piece(scene, cs.segment, holds, end, *Y, piece);
+      // The stored image must hold K; chaining then uses the stored image.
+      if (!box_inside(pr.image, piece.image)) return fail(pw + ": the stored enclosure does not hold K");
+      if (!chains_into(start, tube, piece.image)) return fail(pw + ": does not chain with what precedes it");
+      std::string problem = classify_piece(scene, cs.segment, holds, end, *Y, piece, /*check_stored_velocity=*/true);
       if (!problem.empty()) return fail(pw + ": " + problem);
-      start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, tube.s_hi)};
+      start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, piece.image, tube.s_hi)};
       s_expected = tube.s_hi;
     }
     if (s_expected != 1) return fail(where + ": pieces end before s = 1");

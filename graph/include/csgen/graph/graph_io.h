@@ -10,14 +10,14 @@
 
 namespace csgen {
 
-nlohmann::json graph_to_json(const ContactStateGraph& graph);
+nlohmann::json graph_to_json(const ContactStateGraph& graph, bool with_witnesses = true);
 nlohmann::json witness_to_json(const WitnessPath& path);
 nlohmann::json stats_to_json(const GraphStats& stats);
 // The graph file's text: the JSON of graph_to_json laid out for people and
 // line tools: scene and stats indented, one state or transition per line
 // (certificates hold tens of thousands of numbers; indenting them would
 // double the file).
-std::string graph_file_text(const nlohmann::json& graph);
+std::string graph_file_text(const ContactStateGraph& graph);
 
 // Writes atomically (a temporary file renamed into place), so a failure
 // leaves no partial output. Throws InputError naming the file.
