@@ -5,7 +5,9 @@
 #include <chrono>
 #include <deque>
 #include <functional>
+#include <map>
 #include <mutex>
+#include <set>
 #include <thread>
 
 #include "csgen/kernel/predicate_stats.h"
@@ -62,6 +64,18 @@ struct Node {
   ContactState state;
   std::optional<ConstraintSystem> system;
 };
+
+// Float-only: a stand-in anchor holding the float configuration (never
+// certified; the search only tracks numerically from it).
+StateAnchor anchor_of(const Node& n, StateCertificate& float_cert) {
+  if (n.state.certificate) return StateAnchor{&*n.state.certificate, &*n.system};
+  float_cert.kind = StateCertificate::Kind::Exact;
+  float_cert.cf = n.state.cf;
+  for (const auto& v : n.state.vertices) {
+    float_cert.exact_vertices.push_back({rational_from_double(v[0]), rational_from_double(v[1])});
+  }
+  return StateAnchor{&float_cert, &*n.system};
+}
 
 // The result of checking one hypothesis (possibly on a worker thread).
 struct HypothesisResult {
@@ -140,6 +154,28 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
     }
   };
 
+  auto add_transition = [&](int from, int to, const TransitionOutcome& o) {
+    if (o.status == TransitionOutcome::Status::Valid) {
+      ++st.geometrically_valid;
+      ++st.found_by_variant[o.variant];
+    }
+    Transition t;
+    t.id = int(g.transitions.size());
+    t.from = from;
+    t.to = to;
+    t.assignment = *o.assignment;
+    t.variant = o.variant;
+    t.witness = o.path;
+    t.certified = options.certify && o.status == TransitionOutcome::Status::Valid;
+    // A handful of configurations along the path for drawing (the last is
+    // the path's end).
+    const std::size_t count = o.samples.size();
+    for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
+    g.transitions.push_back(std::move(t));
+  };
+  // Hypotheses whose search failed (not as mixed), for the reverse pass.
+  std::map<std::pair<int, ContactFormation>, TransitionOutcome::Status> failed;
+
   // BFS, one state's hypotheses checked in parallel, merged in order.
   auto expand = [&](int id) {
     Node& node = nodes[std::size_t(id)];
@@ -164,19 +200,8 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
       for (std::size_t k = next++; k < results.size(); k = next++) {
         HypothesisResult& res = results[k];
         res.to = h.hypotheses[k];
-        // Float-only: a stand-in anchor holding the float configuration (never
-        // certified; the search only tracks numerically from it).
         StateCertificate float_cert;
-        const StateCertificate* anchor_cert = from->state.certificate ? &*from->state.certificate : nullptr;
-        if (!anchor_cert) {
-          float_cert.kind = StateCertificate::Kind::Exact;
-          float_cert.cf = from->state.cf;
-          for (const auto& v : from->state.vertices) {
-            float_cert.exact_vertices.push_back({rational_from_double(v[0]), rational_from_double(v[1])});
-          }
-          anchor_cert = &float_cert;
-        }
-        res.outcome = find_transition(scene, StateAnchor{anchor_cert, &*from->system}, res.to, to_opts);
+        res.outcome = find_transition(scene, anchor_of(*from, float_cert), res.to, to_opts);
         if (res.outcome.status != TransitionOutcome::Status::Valid) continue;
         const auto t_s = Clock::now();
         // The new state's representative: a CF-compliant walk from the
@@ -218,12 +243,19 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
       st.seconds_states += res.seconds_states;
       if (o.status == TransitionOutcome::Status::Rejected) {
         ++st.rejected;
-        if (o.reason.find("passes through another CF") != std::string::npos) ++st.mixed;
+        if (o.reason.find("passes through another CF") != std::string::npos) {
+          ++st.mixed;
+        } else {
+          failed[{id, res.to}] = o.status;
+        }
         continue;
       }
       if (o.status == TransitionOutcome::Status::Uncertified) {
         ++st.uncertified;
-        if (!options.keep_uncertified) continue;
+        if (!options.keep_uncertified) {
+          failed[{id, res.to}] = o.status;
+          continue;
+        }
       }
       int to = find_node(res.to);
       if (to < 0) {
@@ -235,22 +267,7 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
         to = add_state(res.to, res.new_state, res.new_float ? pairs(*res.new_float) : std::vector<std::array<double, 2>>{},
                        nodes[std::size_t(id)].state.found_from_seed, false);
       }
-      if (o.status == TransitionOutcome::Status::Valid) {
-        ++st.geometrically_valid;
-        ++st.found_by_variant[o.variant];
-      }
-      Transition t;
-      t.id = int(g.transitions.size());
-      t.from = id;
-      t.to = to;
-      t.assignment = *o.assignment;
-      t.variant = o.variant;
-      t.witness = o.path;
-      t.certified = options.certify && o.status == TransitionOutcome::Status::Valid;
-      // A handful of configurations along the path for drawing.
-      const std::size_t count = o.samples.size();
-      for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
-      g.transitions.push_back(std::move(t));
+      add_transition(id, to, o);
     }
   };
 
@@ -307,6 +324,61 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
       st.seconds_seeds += since(t_s);
       if (st.seeds.size() > before && !st.seeds.back().certified) st.seeds.pop_back();  // unrealizable: not a seed
       run_bfs();
+    }
+  }
+  // The reverse pass: a motion x -> j that was found, whose reverse j -> x
+  // was hypothesised from j but not found from j's representative, is
+  // searched again starting where x -> j ended (see TransitionOptions::hints).
+  {
+    struct Retry {
+      int from, to;
+      std::vector<double> hint;
+      TransitionOutcome outcome;
+    };
+    std::vector<Retry> retries;
+    std::set<std::pair<int, int>> present;
+    for (const auto& t : g.transitions) present.insert({t.from, t.to});
+    for (const auto& t : g.transitions) {
+      if (t.samples.empty() || present.count({t.to, t.from})) continue;
+      auto it = failed.find({t.to, nodes[std::size_t(t.from)].state.cf});
+      if (it == failed.end()) continue;
+      retries.push_back({t.to, t.from, t.samples.back(), {}});
+      present.insert({t.to, t.from});  // one retry per pair
+    }
+    const auto t_r = Clock::now();
+    std::atomic<std::size_t> next{0};
+    auto work = [&]() {
+      krawczyk_stats() = {};
+      transition_stats() = {};
+      for (std::size_t k = next++; k < retries.size(); k = next++) {
+        Retry& r = retries[k];
+        TransitionOptions to_opts;
+        to_opts.certify = options.certify;
+        to_opts.seed = unsigned(options.seed);
+        to_opts.hints = {r.hint};
+        StateCertificate float_cert;
+        r.outcome = find_transition(scene, anchor_of(nodes[std::size_t(r.from)], float_cert),
+                                    nodes[std::size_t(r.to)].state.cf, to_opts);
+      }
+      std::lock_guard<std::mutex> lock(stats_mutex);
+      st.krawczyk.merge(krawczyk_stats());
+      st.search.merge(transition_stats());
+    };
+    const int threads = std::max(1, std::min<int>(options.threads, int(retries.size())));
+    std::vector<std::thread> pool;
+    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+    work();
+    for (auto& th : pool) th.join();
+    st.seconds_transitions += since(t_r);
+    for (const auto& r : retries) {
+      if (options.on_outcome) options.on_outcome(nodes[std::size_t(r.from)].state, nodes[std::size_t(r.to)].state.cf, r.outcome);
+      if (r.outcome.status != TransitionOutcome::Status::Valid) continue;
+      // Recounted: the hypothesis was counted as rejected or uncertified.
+      const auto was = failed.at({r.from, nodes[std::size_t(r.to)].state.cf});
+      if (was == TransitionOutcome::Status::Rejected) --st.rejected;
+      else --st.uncertified;
+      ++st.found_by_reverse_end;
+      add_transition(r.from, r.to, r.outcome);
     }
   }
   for (auto& n : nodes) g.states.push_back(std::move(n.state));

@@ -199,6 +199,7 @@ json stats_to_json(const GraphStats& st) {
           {"mixed", st.mixed},
           {"uncertified", st.uncertified},
           {"state_certificate_failed", st.state_certificate_failed},
+          {"found_by_reverse_end", st.found_by_reverse_end},
           {"states", st.states},
           {"transitions", st.transitions},
           {"states_by_cardinality", by_card},
@@ -374,7 +375,9 @@ std::string summary_table(const ContactStateGraph& g) {
   std::string rules;
   for (std::size_t r = 0; r < 10; ++r) rules += (r ? " " : "") + std::to_string(st.rule_pruned[r]);
   row("pruned by rule 1..10", rules);
-  row(g.certified ? "geometrically valid (certified)" : "geometrically valid (numeric)", std::to_string(st.geometrically_valid));
+  row(g.certified ? "geometrically valid (certified)" : "geometrically valid (numeric)",
+      std::to_string(st.geometrically_valid) +
+          (st.found_by_reverse_end ? "  (" + std::to_string(st.found_by_reverse_end) + " from where the opposite motion ended)" : ""));
   row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes)");
   row("uncertified (numeric motion only)", std::to_string(st.uncertified));
   if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));

@@ -591,6 +591,27 @@ struct SearchContext {
   std::vector<double> q_start;
 };
 
+// A CF_i-compliant route from q_start to a hint: interpolated points
+// projected onto CF_i's manifold, each with CF_i and free (float check);
+// nullopt when a point leaves CF_i. The route ends at the projected hint.
+std::optional<std::vector<std::vector<double>>> compliant_route(const SearchContext& ctx, const std::vector<double>& hint) {
+  if (hint.size() != ctx.q_start.size()) return std::nullopt;
+  std::vector<QuadraticPolynomial> eqs;
+  for (const auto& e : ctx.from.system->equations()) eqs.push_back(e.poly);
+  std::vector<std::vector<double>> route;
+  const int count = 12;
+  for (int k = 1; k <= count; ++k) {
+    const double w = double(k) / count;
+    std::vector<double> x(hint.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = (1 - w) * ctx.q_start[i] + w * hint[i];
+    NewtonResult proj = project_onto(eqs, x);
+    if (!proj.converged) return std::nullopt;
+    if (!check_configuration(ctx.scene, ctx.from.system->incidences(), ctx.cf_i, proj.q).ok) return std::nullopt;
+    route.push_back(proj.q);
+  }
+  return route;
+}
+
 // Numerically tracks the candidate's segments one after another.
 bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reason) {
   std::vector<double> q = ctx.q_start;
@@ -1236,8 +1257,34 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
                               return std::nullopt;
                             }});
       };
-      arrival_variant("direct", {}, 0);
-      if (options.try_variants) {
+      for (std::size_t hk = 0; hk < options.hints.size(); ++hk) {
+        const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string());
+        attempts.push_back({name, [&, progress, phis, targets, hk, name](std::string& why) -> std::optional<PathCandidate> {
+                              std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, options.hints[hk]);
+                              if (!route) {
+                                why = "no CF-compliant route to the reverse end";
+                                return std::nullopt;
+                              }
+                              NumericPath np = seek_targets(scene, *from.system, phis, targets, route->back(), ctx.size);
+                              if (!np.ok) {
+                                why = np.reason;
+                                return std::nullopt;
+                              }
+                              std::vector<std::vector<double>> pts{ctx.q_start};
+                              for (const auto& p : *route) pts.push_back(p);
+                              for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
+                              for (std::size_t segs : {std::size_t(16), std::size_t(64)}) {
+                                std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
+                                if (!c) return std::nullopt;
+                                c->variant = name;
+                                if (track_all(ctx, *c, why)) return c;
+                                if (pts.size() <= segs + 1) break;
+                              }
+                              return std::nullopt;
+                            }});
+      }
+      if (options.hints.empty()) arrival_variant("direct", {}, 0);
+      if (options.try_variants && options.hints.empty()) {
         arrival_variant("wiggle", {0.5, 1.0, 0}, 0);
         arrival_variant("wiggle-other-side", {0.5, 1.0, 1}, 0);
         arrival_variant("approach-walk", {}, 1);
@@ -1351,8 +1398,28 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
                               }});
         }
       };
-      departure_variant("direct", 0);
-      if (options.try_variants) {
+      for (std::size_t hk = 0; hk < options.hints.size(); ++hk) {
+        for (int combo = 0; combo < combos; ++combo) {
+          std::vector<int> signs;
+          for (int b = 0; b < std::max(free_rows, 1); ++b) signs.push_back((combo >> (b % 3)) & 1 ? -1 : 1);
+          const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()) +
+                                   (combos > 1 ? " signs " + std::to_string(combo) : "");
+          attempts.push_back({name, [&, signs, hk, name](std::string& why) -> std::optional<PathCandidate> {
+                                std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, options.hints[hk]);
+                                if (!route) {
+                                  why = "no CF-compliant route to the reverse end";
+                                  return std::nullopt;
+                                }
+                                std::optional<PathCandidate> c = departure_candidate(ctx, *route, signs, why);
+                                if (!c) return std::nullopt;
+                                c->variant = name;
+                                if (track_all(ctx, *c, why)) return c;
+                                return std::nullopt;
+                              }});
+        }
+      }
+      if (options.hints.empty()) departure_variant("direct", 0);
+      if (options.try_variants && options.hints.empty()) {
         departure_variant("approach-pivot", 1);
         departure_variant("approach-walk", 2);
         departure_variant("approach-walk-2", 3);

@@ -52,6 +52,7 @@ struct GraphStats {
   std::uint64_t mixed = 0;              // of the rejected: up and down changes at once
   std::uint64_t uncertified = 0;        // numeric motion found, certification failed
   std::uint64_t state_certificate_failed = 0;  // valid motion, but the new state's certificate failed
+  std::uint64_t found_by_reverse_end = 0;  // of the valid: found by the reverse pass (from where the opposite motion ended)
   std::uint64_t states = 0, transitions = 0;
   std::map<std::size_t, std::uint64_t> states_by_cardinality;
   std::map<std::string, std::uint64_t> found_by_variant;
