@@ -32,6 +32,10 @@ csgen_test(motion_tests
   SOURCES motion/constraint_system_test.cpp motion/state_certificate_test.cpp motion/properties_test.cpp motion/transition_test.cpp
   LIBS csgen_motion csgen_test_support)
 
+csgen_test(graph_tests
+  SOURCES graph/graph_test.cpp
+  LIBS csgen_graph)
+
 csgen_test(cli_tests
   SOURCES cli/cli_test.cpp
   LIBS csgen_kernel nlohmann_json::nlohmann_json)

@@ -1106,9 +1106,13 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
     SquareSystem own = make_square(*from.system, from.certificate->slices);
     const PathSegment& first = path.segments[0].segment;
     if (first.rows.size() != own.size()) return fail("segment 0: G(., 0) is not the state's system");
-    for (std::size_t i = 0; i < own.size(); ++i) {
-      if (!(first.rows[i].p0 == own.rows[i])) return fail("segment 0: G(., 0) is not the state's system (row " + std::to_string(i) + ")");
-    }
+    // The same rows, in any order (a permutation is the same system).
+    std::vector<std::string> rows_at_0, own_rows;
+    for (const auto& r : first.rows) rows_at_0.push_back(r.p0.to_string());
+    for (const auto& r : own.rows) own_rows.push_back(r.to_string());
+    std::sort(rows_at_0.begin(), rows_at_0.end());
+    std::sort(own_rows.begin(), own_rows.end());
+    if (rows_at_0 != own_rows) return fail("segment 0: G(., 0) is not the state's system");
     start.box = from.certificate->box;
     start.box_has_unique_zero = true;
   }

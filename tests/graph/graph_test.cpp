@@ -1,0 +1,304 @@
+// LN contact state graphs: the segment-against-triangle graph against its
+// hand derivation, the notch scene's consistency, certified vs float-only,
+// and the paper's example end to end.
+
+#include <gtest/gtest.h>
+
+#include <map>
+#include <set>
+#include <string>
+
+#include "csgen/graph/contact_state_graph.h"
+#include "csgen/kernel/scene_io.h"
+#include "csgen/topology/hypotheses.h"
+#include "csgen/topology/neighbours.h"
+
+namespace csgen {
+namespace {
+
+Scene scene(const std::string& file) { return read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/" + file); }
+
+using Edge = std::pair<std::string, std::string>;  // CFs as text, from -> to
+
+std::set<std::string> state_cfs(const ContactStateGraph& g) {
+  std::set<std::string> out;
+  for (const auto& s : g.states) out.insert(to_string(s.cf));
+  return out;
+}
+std::set<Edge> edges(const ContactStateGraph& g) {
+  std::set<Edge> out;
+  for (const auto& t : g.transitions) out.insert({to_string(g.states[t.from].cf), to_string(g.states[t.to].cf)});
+  return out;
+}
+
+// Re-checks a certified graph with the generator's own checks: each state's
+// CF re-derived from its certificate (exactly, or over its Krawczyk box with
+// the CF's forced zeros), each witness path re-verified from its data.
+void expect_certified_graph_rechecks(const ContactStateGraph& g) {
+  std::map<int, ConstraintSystem> systems;
+  for (const auto& s : g.states) {
+    ASSERT_TRUE(s.certificate.has_value()) << to_string(s.cf);
+    const StateCertificate& c = *s.certificate;
+    ConstraintSystem sys(g.scene, s.cf);
+    if (c.kind == StateCertificate::Kind::Exact) {
+      const Classification cl = classify_exact(g.scene, Configuration::from_vertices(g.scene.chain, c.exact_vertices));
+      EXPECT_TRUE(cl.decided && cl.free) << to_string(s.cf);
+      EXPECT_EQ(cl.cf, s.cf) << "state " << s.id;
+    } else {
+      const SquareSystem square = make_square(sys, c.slices);
+      EXPECT_TRUE(krawczyk_test_double(square, c.box, c.centre, c.preconditioner).passed ||
+                  krawczyk_test_mpfi(square, c.box, c.centre, c.preconditioner, c.precision_bits).passed)
+          << to_string(s.cf);
+      const BoxClassification bc = classify_box_double(g.scene, sys.incidences(), c.box, false);
+      EXPECT_TRUE(bc.classification.decided && bc.classification.free) << to_string(s.cf);
+      EXPECT_EQ(bc.classification.cf, s.cf) << "state " << s.id;
+    }
+    EXPECT_EQ(s.dimension, sys.dimension());
+    systems.emplace(s.id, std::move(sys));
+  }
+  for (const auto& t : g.transitions) {
+    ASSERT_TRUE(t.certified && t.witness.has_value()) << t.id;
+    const ContactState& from = g.states[t.from];
+    const WitnessCheck w = recheck_witness(g.scene, StateAnchor{&*from.certificate, &systems.at(from.id)},
+                                           g.states[t.to].cf, *t.witness);
+    EXPECT_TRUE(w.ok) << to_string(from.cf) << " -> " << to_string(g.states[t.to].cf) << ": " << w.failure;
+  }
+}
+
+// segment_triangle: A = v0 (0,0), v1 (6,0), v2 (2,3), counterclockwise, all
+// vertices convex, edges e0 = v0v1 (6), e1 = v1v2 (5), e2 = v2v0 (sqrt 13);
+// B is one link e0 = p0p1 of 2.5, shorter than every edge. (PC names are
+// A's element first: "v2-e0" is A's vertex v2 against the link.)
+//
+// States. Two PCs never coexist: two A vertices are at least sqrt 13 > 2.5
+// apart, so the link cannot touch two of them; it cannot touch one edge's
+// line at two points without lying on it (then that is one e-e PC); p0 on one
+// edge and p1 on another (or the link on one vertex and an end on a non-
+// incident edge) would put the link inside the convex A or need it longer
+// than the distance involved. So the realizable CFs are the 18 single PCs:
+//   vi-e0 (3: the link through a vertex)     dimension 3 - 1 = 2
+//   ei-vj (6: a link end on an edge)          dimension 3 - 1 = 2
+//   vi-vj (6: a link end at a vertex)         dimension 3 - 2 = 1 (turning about it)
+//   ei-e0 (3: the link along an edge)         dimension 3 - 2 = 1 (sliding)
+// (3 = the link's x, y and angle.)
+//
+// Transitions (paper §IV, one PC changing to a neighbouring PC; nothing else
+// is hypothesised from a single PC: keep and remove cannot apply to all PCs):
+//   vi-e0 <-> vi-v0, vi-v1      the link slides until an end is at vi
+//   vi-e0 <-> e(i-1)-e0, ei-e0  the link turns about vi onto an edge at vi
+//   ei-vj <-> ei-e0             the link lies down along the edge
+//   ei-vj <-> vi-vj, v(i+1)-vj  the end slides to the edge's ends
+// 6 + 6 + 6 + 12 = 30 pairs; every motion exists in both directions (a
+// convex corner lets the link slide past and turn either way, and the link
+// is short enough to lie within every edge), so 60 directed transitions.
+TEST(Graph, SegmentAgainstTriangleIsTheHandDerivedGraph) {
+  const Scene s = scene("segment_triangle.json");
+  std::set<std::string> expected_states;
+  std::map<std::string, int> expected_dimension;
+  std::set<Edge> expected_edges;
+  auto pc = [](char a, int i, char b, int j) {
+    return "{" + std::string(1, a) + std::to_string(i) + "-" + std::string(1, b) + std::to_string(j) + "}";
+  };
+  auto both = [&](const std::string& x, const std::string& y) {
+    expected_edges.insert({x, y});
+    expected_edges.insert({y, x});
+  };
+  for (int i = 0; i < 3; ++i) {
+    const int prev = (i + 2) % 3, next = (i + 1) % 3;
+    expected_dimension[pc('v', i, 'e', 0)] = 2;
+    expected_dimension[pc('e', i, 'e', 0)] = 1;
+    for (int j = 0; j < 2; ++j) {
+      expected_dimension[pc('e', i, 'v', j)] = 2;
+      expected_dimension[pc('v', i, 'v', j)] = 1;
+      both(pc('v', i, 'e', 0), pc('v', i, 'v', j));
+      both(pc('e', i, 'v', j), pc('e', i, 'e', 0));
+      both(pc('e', i, 'v', j), pc('v', i, 'v', j));
+      both(pc('e', i, 'v', j), pc('v', next, 'v', j));
+    }
+    both(pc('v', i, 'e', 0), pc('e', prev, 'e', 0));
+    both(pc('v', i, 'e', 0), pc('e', i, 'e', 0));
+  }
+  for (const auto& [cf, d] : expected_dimension) expected_states.insert(cf);
+  ASSERT_EQ(expected_states.size(), 18u);
+  ASSERT_EQ(expected_edges.size(), 60u);
+
+  GenerateOptions o;
+  o.threads = 2;
+  const ContactStateGraph g = generate_graph(s, o);
+  EXPECT_EQ(state_cfs(g), expected_states);
+  for (const auto& st : g.states) EXPECT_EQ(st.dimension, expected_dimension[to_string(st.cf)]) << to_string(st.cf);
+  EXPECT_EQ(edges(g), expected_edges);
+  EXPECT_EQ(g.stats.uncertified, 0u);
+  EXPECT_EQ(g.stats.geometrically_valid, 60u);
+  expect_certified_graph_rechecks(g);
+}
+
+TEST(Graph, SegmentAgainstTriangleFloatOnlyFindsTheSameGraph) {
+  const Scene s = scene("segment_triangle.json");
+  GenerateOptions c, f;
+  f.certify = false;
+  const ContactStateGraph gc = generate_graph(s, c), gf = generate_graph(s, f);
+  EXPECT_EQ(state_cfs(gf), state_cfs(gc));
+  EXPECT_EQ(edges(gf), edges(gc));
+  for (const auto& t : gf.transitions) EXPECT_FALSE(t.certified || t.witness.has_value());
+  for (const auto& st : gf.states) EXPECT_FALSE(st.certificate.has_value());
+}
+
+TEST(Graph, GenerationIsTheSameWithOneOrTwoThreads) {
+  // Hypotheses are checked in parallel but merged in order: the graph (and
+  // every count) must not depend on the thread count.
+  const Scene s = scene("notch_two_links.json");
+  GenerateOptions one, two;
+  one.certify = two.certify = false;
+  two.threads = 2;
+  const ContactStateGraph a = generate_graph(s, one), b = generate_graph(s, two);
+  ASSERT_EQ(a.states.size(), b.states.size());
+  for (std::size_t i = 0; i < a.states.size(); ++i) EXPECT_EQ(a.states[i].cf, b.states[i].cf);
+  ASSERT_EQ(a.transitions.size(), b.transitions.size());
+  for (std::size_t i = 0; i < a.transitions.size(); ++i) {
+    EXPECT_EQ(a.transitions[i].from, b.transitions[i].from);
+    EXPECT_EQ(a.transitions[i].to, b.transitions[i].to);
+  }
+  EXPECT_EQ(a.stats.rejected, b.stats.rejected);
+}
+
+// The notch scene: non-convex A (a V-shaped notch with its reflex bottom v4)
+// and a two-link chain with joint limits.
+struct NotchRun {
+  std::map<Edge, TransitionOutcome::Status> outcome;  // every hypothesis checked (the last word)
+  ContactStateGraph graph;
+};
+NotchRun run_notch(bool certify) {
+  std::map<Edge, TransitionOutcome::Status> outcome;
+  GenerateOptions o;
+  o.certify = certify;
+  o.threads = 2;
+  o.on_outcome = [&](const ContactState& from, const ContactFormation& to, const TransitionOutcome& t) {
+    outcome[{to_string(from.cf), to_string(to)}] = t.status;
+  };
+  ContactStateGraph g = generate_graph(scene("notch_two_links.json"), o);
+  return NotchRun{std::move(outcome), std::move(g)};
+}
+
+TEST(Graph, NotchGraphIsConsistent) {
+  const NotchRun run = run_notch(true);
+  const ContactStateGraph& g = run.graph;
+  ASSERT_GT(g.states.size(), 1u);
+  // Every certificate re-checks and every state's CF is re-derived.
+  expect_certified_graph_rechecks(g);
+  const std::set<Edge> e = edges(g);
+  for (const auto& t : g.transitions) {
+    const ContactFormation &a = g.states[t.from].cf, &b = g.states[t.to].cf;
+    // Every edge joins LN neighbours (paper §IV) and is no self-loop.
+    EXPECT_TRUE(is_ln_neighbour(g.scene, a, b)) << to_string(a) << " -> " << to_string(b);
+    // The reverse of a motion that removes no PC is again keep/change only:
+    // the rules must hypothesise it from b (a realizable LN CF pruned by a
+    // rule would be a wrong rule), and if it is missing from the graph the
+    // search for it was run and came out rejected or uncertified.
+    bool removes = false;
+    for (const auto& c : t.assignment.changes) removes = removes || c.action == PcChange::Action::Remove;
+    if (removes || e.count({to_string(b), to_string(a)})) continue;
+    const HypothesisReport h = hypothesize(g.scene, b);
+    EXPECT_NE(std::find(h.hypotheses.begin(), h.hypotheses.end(), a), h.hypotheses.end())
+        << "the rules prune " << to_string(a) << " from " << to_string(b) << ", yet the opposite motion exists";
+    auto it = run.outcome.find({to_string(b), to_string(a)});
+    ASSERT_NE(it, run.outcome.end()) << to_string(b) << " -> " << to_string(a) << " was never checked";
+    EXPECT_NE(it->second, TransitionOutcome::Status::Valid);
+  }
+  // The undirected adjacency is symmetric and holds exactly the edges.
+  const auto adj = g.adjacency();
+  for (std::size_t i = 0; i < adj.size(); ++i)
+    for (int j : adj[i]) EXPECT_TRUE(std::binary_search(adj[std::size_t(j)].begin(), adj[std::size_t(j)].end(), int(i)));
+}
+
+TEST(Graph, NotchCertifiedAgainstFloatOnlyEveryDifferenceExplained) {
+  // Both modes run the same BFS; they differ where certification refuses a
+  // numeric motion, and (since a state's representative configuration is the
+  // certified one in one mode and the float one in the other) where the
+  // search from a different representative finds a different set. Each
+  // difference must be one of:
+  //  (a) the edge's from-state is not reached in the other mode;
+  //  (b) certified mode found the motion numerically but could not certify
+  //      it (uncertified: a predicate undecided over the smallest pieces,
+  //      typically a link grazing a vertex on the numeric path);
+  //  (c) the other mode's search, from its own representative, found no motion
+  //      (rejected) — search incompleteness, not a disagreement about a motion.
+  const NotchRun c = run_notch(true), f = run_notch(false);
+  const std::set<std::string> sc = state_cfs(c.graph), sf = state_cfs(f.graph);
+  const std::set<Edge> ec = edges(c.graph), ef = edges(f.graph);
+  int a = 0, b = 0, cc = 0;
+  auto explain = [&](const Edge& edge, const NotchRun& other, const std::set<std::string>& other_states, bool other_certified) {
+    if (!other_states.count(edge.first)) return ++a, true;
+    auto it = other.outcome.find(edge);
+    if (it == other.outcome.end()) return false;  // hypothesis never checked: unexplained
+    if (other_certified && it->second == TransitionOutcome::Status::Uncertified) return ++b, true;
+    return it->second == TransitionOutcome::Status::Rejected ? (++cc, true) : false;
+  };
+  for (const Edge& edge : ef) {
+    if (ec.count(edge)) continue;
+    EXPECT_TRUE(explain(edge, c, sc, true)) << "float-only edge " << edge.first << " -> " << edge.second;
+  }
+  for (const Edge& edge : ec) {
+    if (ef.count(edge)) continue;
+    EXPECT_TRUE(explain(edge, f, sf, false)) << "certified edge " << edge.first << " -> " << edge.second;
+  }
+  // A state of one mode missing from the other is reached only by such edges.
+  for (const auto& s : sf) {
+    if (sc.count(s)) continue;
+    for (const Edge& edge : ef)
+      if (edge.second == s) EXPECT_FALSE(ec.count(edge));
+  }
+  // What certification refused is a numeric motion, never found valid there.
+  for (const auto& [edge, status] : c.outcome) {
+    if (status == TransitionOutcome::Status::Uncertified) EXPECT_FALSE(ec.count(edge)) << edge.first << " -> " << edge.second;
+  }
+  std::printf("notch: certified %zu states / %zu edges, float-only %zu / %zu; differences: %d unreached, "
+              "%d uncertified, %d rejected from the other representative\n",
+              sc.size(), ec.size(), sf.size(), ef.size(), a, b, cc);
+}
+
+TEST(Graph, PapersExampleEndToEnd) {
+  // The built-in paper example (what `csgen generate` runs without a scene):
+  // from the seed {v0-e0, v1-e1, v2-e2}, BFS with certified states and
+  // witness paths. Known answers: the seed is a state and reaches its
+  // Fig. 8 neighbour {v0-v0, v1-e1, v2-e2}; Fig. 11's states (1) and (7),
+  // two v-e PCs plus a v-v in one and an e-v in the other, both occur (the
+  // paper's (1) is the seed's Fig. 8 neighbour, its (7) has the pattern
+  // {vi-ej, vk-el, em-vn}); every state and witness re-checks.
+  const Scene& s = builtin_paper_scene();
+  GenerateOptions o;
+  o.threads = 2;
+  const ContactStateGraph g = generate_graph(s, o);
+  const int seed = g.find(parse_contact_formation("{v0-e0, v1-e1, v2-e2}", s, "", ""));
+  ASSERT_GE(seed, 0);
+  EXPECT_TRUE(g.states[std::size_t(seed)].seed);
+  const int fig8 = g.find(parse_contact_formation("{v0-v0, v1-e1, v2-e2}", s, "", ""));
+  ASSERT_GE(fig8, 0);
+  bool seed_to_fig8 = false;
+  for (const auto& t : g.transitions) seed_to_fig8 = seed_to_fig8 || (t.from == seed && t.to == fig8);
+  EXPECT_TRUE(seed_to_fig8);
+  bool has_state_7 = false;
+  for (const auto& st : g.states) {
+    if (st.cf.cardinality() != 3) continue;
+    int ve = 0, ev = 0;
+    for (const auto& p : st.cf) {
+      ve += p.type() == PrincipalContact::Type::VE;
+      ev += p.type() == PrincipalContact::Type::EV;
+    }
+    has_state_7 = has_state_7 || (ve == 2 && ev == 1);
+  }
+  EXPECT_TRUE(has_state_7);
+  // Counting identities (docs/statistics.md): every hypothesis ends as
+  // exactly one of valid, rejected, uncertified; the valid ones are the
+  // transitions (uncertified ones are left out); states by cardinality sum up.
+  const GraphStats& st = g.stats;
+  EXPECT_EQ(st.geometrically_valid + st.rejected + st.uncertified + st.state_certificate_failed, st.hypothesized);
+  EXPECT_EQ(st.transitions, st.geometrically_valid);
+  std::uint64_t by_card = 0;
+  for (const auto& [k, v] : st.states_by_cardinality) by_card += v;
+  EXPECT_EQ(by_card, st.states);
+  expect_certified_graph_rechecks(g);
+}
+
+}  // namespace
+}  // namespace csgen
