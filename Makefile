@@ -19,20 +19,16 @@ build: configure
 test: build
 	@cd $(BUILD_DIR) && ctest --output-on-failure -j $(JOBS)
 
-# The main job on the paper's example (Tang & Xiao 2007, Fig. 10).
+# The main job: the certified LN graph of the paper's example (Tang & Xiao
+# 2007, Fig. 10), the built-in default scene.
 demo: build
-	@echo "== csgen hypothesize paper --cf '{v0-e0, v1-e1, v2-e2}'"
-	@$(BUILD_DIR)/csgen hypothesize paper --cf "{v0-e0, v1-e1, v2-e2}"
-	@echo
-	@echo "== csgen classify scenes/notch_two_links.json --vertices '24/5,76/15 3,8/3 9/5,64/15'"
-	@$(BUILD_DIR)/csgen classify scenes/notch_two_links.json --vertices "24/5,76/15 3,8/3 9/5,64/15"
-	@echo
-	@echo "== csgen certify paper --cf '{v0-e0, v1-e1, v2-e2}'"
-	@$(BUILD_DIR)/csgen certify paper --cf "{v0-e0, v1-e1, v2-e2}"
+	@echo "== csgen generate --threads $(JOBS) -o $(BUILD_DIR)/paper-graph.json --dot $(BUILD_DIR)/paper-graph.dot"
+	@$(BUILD_DIR)/csgen generate --threads $(JOBS) -o $(BUILD_DIR)/paper-graph.json --dot $(BUILD_DIR)/paper-graph.dot
 
 # Benchmarks (medians of 5 repetitions); numbers go into docs/performance.md.
 bench: build
 	@$(BUILD_DIR)/bench/csgen_bench --benchmark_repetitions=5 --benchmark_report_aggregates_only=true
+	@bench/generate.sh $(BUILD_DIR)/csgen
 
 clean:
 	rm -rf $(BUILD_DIR)

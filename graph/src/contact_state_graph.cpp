@@ -173,6 +173,7 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
     for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
     g.transitions.push_back(std::move(t));
   };
+  std::set<ContactFormation> hypothesized_cfs;
   // Hypotheses whose search failed (not as mixed), for the reverse pass.
   std::map<std::pair<int, ContactFormation>, TransitionOutcome::Status> failed;
 
@@ -186,6 +187,7 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
     st.candidates += h.candidates;
     for (std::size_t r = 0; r < 10; ++r) st.rule_pruned[r] += h.removed_by_rule[r];
     st.hypothesized += h.hypotheses.size();
+    hypothesized_cfs.insert(h.hypotheses.begin(), h.hypotheses.end());
 
     std::vector<HypothesisResult> results(h.hypotheses.size());
     std::atomic<std::size_t> next{0};
@@ -383,6 +385,7 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
   }
   for (auto& n : nodes) g.states.push_back(std::move(n.state));
   st.states = g.states.size();
+  st.distinct_hypothesized = hypothesized_cfs.size();
   st.transitions = g.transitions.size();
   for (const auto& s : g.states) ++st.states_by_cardinality[s.cf.cardinality()];
   st.seconds_total = since(t_total);

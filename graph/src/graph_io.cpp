@@ -194,6 +194,7 @@ json stats_to_json(const GraphStats& st) {
           {"candidates", st.candidates},
           {"hypothesized", st.hypothesized},
           {"rule_pruned", rules},
+          {"distinct_hypothesized", st.distinct_hypothesized},
           {"geometrically_valid", st.geometrically_valid},
           {"rejected", st.rejected},
           {"mixed", st.mixed},
@@ -370,8 +371,8 @@ std::string summary_table(const ContactStateGraph& g) {
   row("states", std::to_string(st.states) + "  (" + by_card + ")");
   row("transitions", std::to_string(st.transitions));
   row("raw keep/change/remove assignments", std::to_string(st.raw_combinations));
-  row("hypothesized (after the rules)", std::to_string(st.hypothesized) + "  (" + std::to_string(st.candidates) +
-                                            " distinct CFs before pruning)");
+  row("hypothesized (after the rules)", std::to_string(st.hypothesized) + "  of " + std::to_string(st.candidates) +
+                                            " candidate CFs; " + std::to_string(st.distinct_hypothesized) + " distinct");
   std::string rules;
   for (std::size_t r = 0; r < 10; ++r) rules += (r ? " " : "") + std::to_string(st.rule_pruned[r]);
   row("pruned by rule 1..10", rules);

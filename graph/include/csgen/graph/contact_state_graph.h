@@ -47,6 +47,7 @@ struct GraphStats {
   std::uint64_t candidates = 0;         // distinct merged CFs per expanded state, before pruning
   std::array<std::uint64_t, 10> rule_pruned{};
   std::uint64_t hypothesized = 0;       // surviving hypotheses, summed over expanded states
+  std::uint64_t distinct_hypothesized = 0;  // distinct CFs among them (over the whole run)
   std::uint64_t geometrically_valid = 0;  // hypotheses with a certified (or, float-only, numeric) motion
   std::uint64_t rejected = 0;           // no motion found
   std::uint64_t mixed = 0;              // of the rejected: up and down changes at once

@@ -1,0 +1,34 @@
+#!/bin/sh
+# End-to-end: `csgen generate` on the paper example, certified vs float-only
+# and 1 vs 2 threads, REPS runs each (default 5); prints the median wall time
+# of each and the ratios measured in this run. Usage: bench/generate.sh [csgen]
+set -eu
+CSGEN=${1:-build/csgen}
+REPS=${REPS:-5}
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+median() { sort -n | awk '{a[NR]=$1} END {print a[int((NR+1)/2)]}'; }
+run() {  # label, args...
+  label=$1; shift
+  : > "$TMP/$label"
+  i=0
+  while [ $i -lt "$REPS" ]; do
+    s=$(date +%s.%N)
+    "$CSGEN" generate "$@" -q -o "$TMP/graph.json"
+    e=$(date +%s.%N)
+    awk -v e="$e" -v s="$s" 'BEGIN {print e - s}' >> "$TMP/$label"
+    i=$((i + 1))
+  done
+  median < "$TMP/$label" > "$TMP/$label.median"
+  printf '%-28s median %6.2f s over %s runs\n' "$label" "$(cat "$TMP/$label.median")" "$REPS"
+}
+run certified-1-thread --threads 1
+run certified-2-threads --threads 2
+run float-only-1-thread --float-only --threads 1
+run float-only-2-threads --float-only --threads 2
+c1=$(cat "$TMP/certified-1-thread.median"); c2=$(cat "$TMP/certified-2-threads.median")
+f1=$(cat "$TMP/float-only-1-thread.median"); f2=$(cat "$TMP/float-only-2-threads.median")
+awk -v c1="$c1" -v c2="$c2" -v f1="$f1" -v f2="$f2" 'BEGIN {
+  printf "certified / float-only: %.2f (1 thread), %.2f (2 threads)\n", c1 / f1, c2 / f2
+  printf "1 thread / 2 threads:   %.2f (certified), %.2f (float-only)\n", c1 / c2, f1 / f2
+}'
