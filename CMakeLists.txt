@@ -30,6 +30,7 @@ find_library(MPFR_LIB mpfr REQUIRED)
 find_library(MPFI_LIB mpfi REQUIRED)
 
 add_subdirectory(kernel)
+add_subdirectory(proofs)
 add_subdirectory(topology)
 add_subdirectory(motion)
 add_subdirectory(graph)

@@ -6,6 +6,7 @@ add_executable(csgen
   cmd_certify.cpp
   cmd_transition.cpp
   cmd_generate.cpp
+  cmd_verify.cpp
 )
-target_link_libraries(csgen PRIVATE csgen_graph CLI11::CLI11 nlohmann_json::nlohmann_json)
+target_link_libraries(csgen PRIVATE csgen_graph csgen_proofs CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -18,6 +18,7 @@ Runner add_hypothesize(CLI::App& app);
 Runner add_certify(CLI::App& app);
 Runner add_transition(CLI::App& app);
 Runner add_generate(CLI::App& app);
+Runner add_verify(CLI::App& app);
 
 // Reads a scene file, or the built-in paper example for "" or "paper".
 Scene load_scene(const std::string& path);

@@ -21,6 +21,7 @@ int main(int argc, char** argv) {
     commands.emplace_back(sub, adder(*sub));
   };
   add(cli::add_generate, "generate", "the LN contact state graph by BFS from the seeds, every state and transition certified");
+  add(cli::add_verify, "verify", "independently re-check every certificate of a graph file");
   add(cli::add_classify, "classify", "exact CF, joint states and labels of one configuration");
   add(cli::add_hypothesize, "hypothesize", "hypothesised LN CFs of a CF after the ten pruning rules");
   add(cli::add_certify, "certify", "certify a contact state: an exact configuration or a Krawczyk box");

@@ -230,11 +230,18 @@ double short_outward(double v, int dir, int bits) {
   const double m = std::ldexp(std::frexp(v, &e), bits);  // |m| in [2^(bits-1), 2^bits)
   return std::ldexp(dir > 0 ? std::ceil(m) : std::floor(m), e - bits);
 }
-DoubleBox short_outward(const DoubleBox& b) {
+// Widened by 2^-20 of its size before rounding: a checker whose arithmetic
+// differs in the last bits (another preconditioner, other rounding) still
+// finds its own enclosure inside the stored one.
+// (Components that are tiny next to their tube, sums with cancellation,
+// get an absolute slack of 2^-26 of the tube's radius as well.)
+DoubleBox short_outward(const DoubleBox& b, const std::vector<double>* radius = nullptr) {
   DoubleBox out;
   for (std::size_t i = 0; i < b.size(); ++i) {
-    out.lo.push_back(short_outward(b.lo[i], -1, 8));
-    out.hi.push_back(short_outward(b.hi[i], +1, 8));
+    const double slack = std::ldexp(std::max(std::fabs(b.lo[i]), std::fabs(b.hi[i])), -20) +
+                         (radius ? std::ldexp((*radius)[i], -26) : 0.0);
+    out.lo.push_back(short_outward(b.lo[i] - slack, -1, 8));
+    out.hi.push_back(short_outward(b.hi[i] + slack, +1, 8));
   }
   return out;
 }
@@ -441,7 +448,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
       for (double r : tube.radius) thinnest = std::min(thinnest, r);
       pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/thinnest < 1e-11 * scale);
       if (pr.passed) {
-        pr.image = short_outward(pr.image);  // stored as the piece's enclosure
+        pr.image = short_outward(pr.image, &tube.radius);  // stored as the piece's enclosure
         passed = chains_into(incoming, tube, pr.image);
         if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
       } else {

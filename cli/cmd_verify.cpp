@@ -1,0 +1,68 @@
+// csgen verify graph.json [--all] [--threads N] [--precision BITS] [--json]
+//
+// The independent checker (proofs/): exit 0 when every certificate checks,
+// 1 when one fails (the first failing item and why; --all lists all), 2 when
+// the file cannot be read.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <iostream>
+#include <memory>
+
+#include "commands.h"
+#include "csgen/proofs/verify.h"
+
+namespace csgen::cli {
+namespace {
+
+struct VerifyCliOptions {
+  std::string graph;
+  bool all = false, json = false;
+  int threads = 1, precision = 128;
+};
+
+int run_verify(const VerifyCliOptions& o) {
+  if (o.threads < 1 || o.threads > 256) throw ArgumentError("--threads", "must be between 1 and 256");
+  if (o.precision < 53 || o.precision > 1024) throw ArgumentError("--precision", "must be between 53 and 1024 bits");
+  proofs::VerifyOptions opts;
+  opts.all = o.all;
+  opts.threads = o.threads;
+  opts.precision = o.precision;
+  const proofs::VerifyReport r = proofs::verify_graph_file(o.graph, opts);
+  if (o.json) {
+    nlohmann::json j = {{"ok", r.ok},
+                        {"states", r.states},
+                        {"transitions", r.transitions},
+                        {"segments", r.segments},
+                        {"pieces", r.pieces},
+                        {"states_failed", r.states_failed},
+                        {"transitions_failed", r.transitions_failed},
+                        {"seconds", r.seconds},
+                        {"failures", nlohmann::json::array()}};
+    for (const auto& f : r.failures) j["failures"].push_back({{"item", f.item}, {"reason", f.reason}});
+    std::cout << j.dump(2) << "\n";
+  } else {
+    for (const auto& f : r.failures) std::printf("FAILED  %s: %s\n", f.item.c_str(), f.reason.c_str());
+    std::printf("%s  %zu states, %zu transitions (%zu segments, %zu pieces) checked in %.2f s",
+                r.ok ? "verified" : "REJECTED", r.states, r.transitions, r.segments, r.pieces, r.seconds);
+    if (!r.ok) std::printf("; %zu state(s) and %zu transition(s) failed", r.states_failed, r.transitions_failed);
+    if (!r.ok && !o.all) std::printf(" (stopped at the first; --all lists every failure)");
+    std::printf("\n");
+  }
+  return r.ok ? 0 : 1;
+}
+
+}  // namespace
+
+Runner add_verify(CLI::App& app) {
+  auto o = std::make_shared<VerifyCliOptions>();
+  app.add_option("graph", o->graph, "graph file (csgen-graph/1)")->required();
+  app.add_flag("--all", o->all, "check everything and list every failure");
+  app.add_option("--threads", o->threads, "worker threads for the transitions (default 1)");
+  app.add_option("--precision", o->precision, "MPFI precision in bits (default 128)");
+  app.add_flag("--json", o->json, "print the report as JSON");
+  return [o]() { return run_verify(*o); };
+}
+
+}  // namespace csgen::cli

@@ -1,0 +1,252 @@
+#include "graph_file.h"
+
+#include "csgen/kernel/input_error.h"
+#include "csgen/kernel/scene_io.h"
+
+namespace csgen::proofs {
+
+using json = nlohmann::json;
+
+namespace {
+
+// A reader of one file: every accessor names the place it reads.
+struct Reader {
+  const std::string& file;
+  const Limits& limits;
+  std::size_t variables = 0;  // 2 (n + 1)
+
+  [[noreturn]] void fail(const std::string& place, const std::string& problem) const { throw InputError(file, place, problem); }
+
+  const json& member(const json& j, const std::string& key, const std::string& place) const {
+    if (!j.is_object()) fail(place, "expected an object");
+    auto it = j.find(key);
+    if (it == j.end()) fail(place, "missing \"" + key + "\"");
+    return *it;
+  }
+  const json* optional_member(const json& j, const std::string& key) const {
+    auto it = j.find(key);
+    return it == j.end() ? nullptr : &*it;
+  }
+  const json& array(const json& j, const std::string& place, std::size_t max) const {
+    if (!j.is_array()) fail(place, "expected an array");
+    if (j.size() > max) fail(place, "has " + std::to_string(j.size()) + " entries (at most " + std::to_string(max) + " accepted)");
+    return j;
+  }
+  long integer(const json& j, const std::string& place, long lo, long hi) const {
+    if (!j.is_number_integer() && !j.is_number_unsigned()) fail(place, "expected an integer");
+    const long v = j.get<long>();
+    if (v < lo || v > hi) fail(place, "value " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    return v;
+  }
+  bool boolean(const json& j, const std::string& place) const {
+    if (!j.is_boolean()) fail(place, "expected true or false");
+    return j.get<bool>();
+  }
+  std::string string(const json& j, const std::string& place) const {
+    if (!j.is_string()) fail(place, "expected a string");
+    return j.get<std::string>();
+  }
+  Rational number(const json& j, const std::string& place) const { return json_exact_number(j, file, place); }
+
+  std::vector<Rational> numbers(const json& j, const std::string& place, std::size_t count) const {
+    array(j, place, count);
+    if (j.size() != count) fail(place, "expected " + std::to_string(count) + " numbers, found " + std::to_string(j.size()));
+    std::vector<Rational> out;
+    for (std::size_t i = 0; i < j.size(); ++i) out.push_back(number(j[i], place + "[" + std::to_string(i) + "]"));
+    return out;
+  }
+
+  RBox box(const json& j, const std::string& place) const {
+    array(j, place, variables);
+    if (j.size() != variables) fail(place, "expected " + std::to_string(variables) + " intervals, found " + std::to_string(j.size()));
+    RBox b;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string p = place + "[" + std::to_string(i) + "]";
+      std::vector<Rational> lh = numbers(j[i], p, 2);
+      if (lh[0] > lh[1]) fail(p, "lower bound above upper bound");
+      b.lo.push_back(lh[0]);
+      b.hi.push_back(lh[1]);
+    }
+    return b;
+  }
+
+  int variable(const json& j, const std::string& place) const {
+    const std::string v = string(j, place);
+    if (v.size() < 2 || v.size() > 6 || (v[0] != 'x' && v[0] != 'y')) fail(place, "expected a variable such as \"x0\"");
+    for (std::size_t i = 1; i < v.size(); ++i)
+      if (!std::isdigit(static_cast<unsigned char>(v[i]))) fail(place, "expected a variable such as \"x0\"");
+    const int index = 2 * std::stoi(v.substr(1)) + (v[0] == 'y' ? 1 : 0);
+    if (index >= int(variables)) fail(place, "variable " + v + " is not a coordinate of the chain");
+    return index;
+  }
+
+  // [["c"], ["c", "x0"], ["c", "x0", "y1"], ...]
+  Poly poly(const json& j, const std::string& place) const {
+    array(j, place, limits.max_terms);
+    std::vector<Term> terms;
+    for (std::size_t t = 0; t < j.size(); ++t) {
+      const std::string tp = place + "[" + std::to_string(t) + "]";
+      const json& term = array(j[t], tp, 3);
+      if (term.empty()) fail(tp, "empty term");
+      Term m{number(term[0], tp + "[0]"), -1, -1};
+      if (term.size() >= 2) m.i = variable(term[1], tp + "[1]");
+      if (term.size() == 3) m.j = variable(term[2], tp + "[2]");
+      terms.push_back(std::move(m));
+    }
+    return Poly::from_terms(std::move(terms));
+  }
+
+  std::set<Pc> cf(const json& j, const std::string& place, const Scene& scene) const {
+    array(j, place, 64);
+    std::set<Pc> out;
+    for (std::size_t i = 0; i < j.size(); ++i) {
+      const std::string p = place + "[" + std::to_string(i) + "]";
+      std::optional<Pc> pc = parse_pc(string(j[i], p), scene);
+      if (!pc) fail(p, "not a PC of this scene: \"" + j[i].get<std::string>() + "\"");
+      if (!out.insert(*pc).second) fail(p, "repeated PC " + to_string(*pc));
+    }
+    return out;
+  }
+};
+
+}  // namespace
+
+GraphFile::GraphFile(const std::string& path, const Limits& limits)
+    : path_(path),
+      limits_(limits),
+      root_(read_json_file_exact(path)),
+      scene_([&]() -> Scene {
+        if (!root_.is_object()) throw InputError(path, "", "expected a JSON object");
+        auto f = root_.find("format");
+        if (f == root_.end() || !f->is_string() || f->get<std::string>() != "csgen-graph/1") {
+          throw InputError(path, "format", "not a csgen-graph/1 file");
+        }
+        auto s = root_.find("scene");
+        if (s == root_.end()) throw InputError(path, "", "missing \"scene\"");
+        return scene_from_json(*s, path, "scene");
+      }()) {
+  Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
+  const json& states = r.array(r.member(root_, "states", ""), "states", limits_.max_states);
+  for (std::size_t i = 0; i < states.size(); ++i) {
+    const std::string place = "states[" + std::to_string(i) + "]";
+    const json& sj = states[i];
+    FileState s;
+    s.id = int(r.integer(r.member(sj, "id", place), place + ".id", 0, long(limits_.max_states)));
+    s.cf = r.cf(r.member(sj, "cf", place), place + ".cf", scene_);
+    s.dimension = int(r.integer(r.member(sj, "dimension", place), place + ".dimension", 0, long(r.variables)));
+    const std::string cp = place + ".certificate";
+    const json& c = r.member(sj, "certificate", place);
+    const std::string kind = r.string(r.member(c, "kind", cp), cp + ".kind");
+    if (kind == "exact") {
+      s.exact = true;
+      const json& vs = r.array(r.member(c, "vertices", cp), cp + ".vertices", r.variables / 2);
+      if (vs.size() != r.variables / 2) r.fail(cp + ".vertices", "expected " + std::to_string(r.variables / 2) + " vertices");
+      for (std::size_t v = 0; v < vs.size(); ++v) {
+        std::vector<Rational> xy = r.numbers(vs[v], cp + ".vertices[" + std::to_string(v) + "]", 2);
+        s.vertices.push_back(xy[0]);
+        s.vertices.push_back(xy[1]);
+      }
+    } else if (kind == "box") {
+      const json& sys = r.array(r.member(c, "system", cp), cp + ".system", r.variables);
+      for (std::size_t e = 0; e < sys.size(); ++e) {
+        const std::string ep = cp + ".system[" + std::to_string(e) + "]";
+        s.system.push_back(r.poly(r.member(sys[e], "terms", ep), ep + ".terms"));
+      }
+      const json& sl = r.array(r.member(c, "slices", cp), cp + ".slices", limits_.max_slices);
+      for (std::size_t e = 0; e < sl.size(); ++e) {
+        const std::string ep = cp + ".slices[" + std::to_string(e) + "]";
+        s.slices.push_back(r.poly(r.member(sl[e], "terms", ep), ep + ".terms"));
+      }
+      s.box = r.box(r.member(c, "box", cp), cp + ".box");
+      s.centre = r.numbers(r.member(c, "centre", cp), cp + ".centre", r.variables);
+    } else {
+      r.fail(cp + ".kind", "expected \"exact\" or \"box\"");
+    }
+    states_.push_back(std::move(s));
+  }
+  transitions_json_ = &r.array(r.member(root_, "transitions", ""), "transitions", limits_.max_transitions);
+}
+
+FileTransition GraphFile::transition(std::size_t i) const {
+  Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
+  const std::string place = "transitions[" + std::to_string(i) + "]";
+  const json& tj = (*transitions_json_)[i];
+  FileTransition t;
+  const long states = long(states_.size());
+  t.id = int(r.integer(r.member(tj, "id", place), place + ".id", 0, long(limits_.max_transitions)));
+  t.from = int(r.integer(r.member(tj, "from", place), place + ".from", 0, states - 1));
+  t.to = int(r.integer(r.member(tj, "to", place), place + ".to", 0, states - 1));
+  t.kind = r.string(r.member(tj, "kind", place), place + ".kind");
+  t.certified = r.boolean(r.member(tj, "certified", place), place + ".certified");
+  const json& ch = r.array(r.member(tj, "changes", place), place + ".changes", 64);
+  for (std::size_t k = 0; k < ch.size(); ++k) {
+    const std::string cp = place + ".changes[" + std::to_string(k) + "]";
+    FileChange c;
+    c.action = r.string(r.member(ch[k], "action", cp), cp + ".action");
+    auto pc = [&](const char* key) {
+      const std::string text = r.string(r.member(ch[k], key, cp), cp + "." + key);
+      std::optional<Pc> p = parse_pc(text, scene_);
+      if (!p) r.fail(cp + "." + key, "not a PC of this scene: \"" + text + "\"");
+      return *p;
+    };
+    c.from = pc("from");
+    if (c.action == "change") {
+      c.to = pc("to");
+      c.category = int(r.integer(r.member(ch[k], "category", cp), cp + ".category", 1, 8));
+    } else if (c.action != "keep" && c.action != "remove") {
+      r.fail(cp + ".action", "expected keep, change or remove");
+    }
+    t.changes.push_back(c);
+  }
+  const json* cert = r.optional_member(tj, "certificate");
+  if (!cert) return t;  // uncertified: the checker reports it
+  const std::string cp = place + ".certificate";
+  const json& segs = r.array(r.member(*cert, "segments", cp), cp + ".segments", limits_.max_segments);
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const std::string sp = cp + ".segments[" + std::to_string(k) + "]";
+    const json& sj = segs[k];
+    FileSegment s;
+    s.holds = r.cf(r.member(sj, "holds", sp), sp + ".holds", scene_);
+    if (const json* e = r.optional_member(sj, "end_cf")) {
+      s.end_cf = r.cf(*e, sp + ".end_cf", scene_);
+      const std::string side = r.string(r.member(sj, "end_side", sp), sp + ".end_side");
+      if (side != "s=1" && side != "s=0") r.fail(sp + ".end_side", "expected \"s=1\" or \"s=0\"");
+      s.end_side = side == "s=1" ? 1 : -1;
+    }
+    const json& rows = r.array(r.member(sj, "rows", sp), sp + ".rows", r.variables);
+    for (std::size_t w = 0; w < rows.size(); ++w) {
+      const std::string rp = sp + ".rows[" + std::to_string(w) + "]";
+      s.rows.push_back({r.poly(r.member(rows[w], "p0", rp), rp + ".p0"), r.poly(r.member(rows[w], "p1", rp), rp + ".p1")});
+    }
+    const json& pieces = r.array(r.member(sj, "pieces", sp), sp + ".pieces", limits_.max_pieces);
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+      const std::string pp = sp + ".pieces[" + std::to_string(p) + "]";
+      const json& pj = pieces[p];
+      FilePiece piece;
+      std::vector<Rational> s01 = r.numbers(r.member(pj, "s", pp), pp + ".s", 2);
+      piece.tube.s_lo = s01[0];
+      piece.tube.s_hi = s01[1];
+      piece.tube.c = r.numbers(r.member(pj, "centre", pp), pp + ".centre", r.variables);
+      piece.tube.t = r.numbers(r.member(pj, "tangent", pp), pp + ".tangent", r.variables);
+      piece.tube.r = r.numbers(r.member(pj, "radius", pp), pp + ".radius", r.variables);
+      piece.image = r.box(r.member(pj, "image", pp), pp + ".image");
+      if (const json* v = r.optional_member(pj, "velocity")) piece.velocity = r.box(*v, pp + ".velocity");
+      if (const json* b = r.optional_member(pj, "precision_bits")) {
+        piece.precision_bits = int(r.integer(*b, pp + ".precision_bits", 53, limits_.max_precision_bits));
+      }
+      s.pieces.push_back(std::move(piece));
+    }
+    s.end_box = r.box(r.member(sj, "end_box", sp), sp + ".end_box");
+    s.end_tightened = r.boolean(r.member(sj, "end_tightened", sp), sp + ".end_tightened");
+    if (s.end_tightened) s.end_centre = r.numbers(r.member(sj, "end_centre", sp), sp + ".end_centre", r.variables);
+    t.segments.push_back(std::move(s));
+  }
+  const std::string ep = cp + ".endpoint";
+  const json& e = r.member(*cert, "endpoint", cp);
+  t.endpoint = r.box(r.member(e, "box", ep), ep + ".box");
+  t.endpoint_tightened = r.boolean(r.member(e, "tightened", ep), ep + ".tightened");
+  if (t.endpoint_tightened) t.endpoint_centre = r.numbers(r.member(e, "centre", ep), ep + ".centre", r.variables);
+  return t;
+}
+
+}  // namespace csgen::proofs

@@ -1,0 +1,94 @@
+#pragma once
+// Reading a csgen-graph/1 file as untrusted input: every field is checked
+// for type, range and size (the caps below) and converted to the checker's
+// own exact types; anything else is an InputError naming the place.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "csgen/kernel/scene.h"
+#include "krawczyk.h"
+#include "model.h"
+
+namespace csgen::proofs {
+
+struct Limits {
+  std::size_t max_states = 100000;
+  std::size_t max_transitions = 1000000;
+  std::size_t max_segments = 1024;     // per transition
+  std::size_t max_pieces = 200000;     // per segment
+  std::size_t max_terms = 64;          // per polynomial
+  std::size_t max_slices = 64;
+  int max_precision_bits = 1024;
+};
+
+struct FileState {
+  int id = 0;
+  std::set<Pc> cf;
+  int dimension = 0;
+  bool exact = false;
+  std::vector<Rational> vertices;  // exact: x0, y0, x1, ...
+  std::vector<Poly> system, slices;
+  RBox box;
+  std::vector<Rational> centre;
+};
+
+struct FileChange {
+  std::string action;  // keep, change, remove
+  Pc from, to;
+  int category = 0;
+};
+
+struct FilePiece {
+  Tube tube;
+  RBox image;
+  std::optional<RBox> velocity;
+  int precision_bits = 53;
+};
+
+struct FileSegment {
+  std::set<Pc> holds;
+  std::optional<std::set<Pc>> end_cf;
+  int end_side = 0;  // +1: s = 1, -1: s = 0
+  std::vector<Row> rows;
+  std::vector<FilePiece> pieces;
+  RBox end_box;
+  bool end_tightened = false;
+  std::vector<Rational> end_centre;
+};
+
+struct FileTransition {
+  int id = 0, from = 0, to = 0;
+  std::string kind;  // arrival, departure
+  std::vector<FileChange> changes;
+  bool certified = false;
+  std::vector<FileSegment> segments;
+  RBox endpoint;
+  bool endpoint_tightened = false;
+  std::vector<Rational> endpoint_centre;
+};
+
+class GraphFile {
+ public:
+  GraphFile(const std::string& path, const Limits& limits = {});
+  const Scene& scene() const { return scene_; }
+  std::size_t state_count() const { return states_.size(); }
+  std::size_t transition_count() const { return transitions_json_->size(); }
+  const FileState& state(std::size_t i) const { return states_[i]; }
+  // Converted on demand (the file's transitions are most of it); safe to
+  // call from several threads.
+  FileTransition transition(std::size_t i) const;
+
+ private:
+  std::string path_;
+  Limits limits_;
+  nlohmann::json root_;
+  Scene scene_;
+  std::vector<FileState> states_;
+  const nlohmann::json* transitions_json_ = nullptr;
+};
+
+}  // namespace csgen::proofs

@@ -1,0 +1,396 @@
+#include "krawczyk.h"
+
+#include <cmath>
+
+namespace csgen::proofs {
+
+namespace {
+Ival num(const Rational& q) { return Arith<Ival>::from(q); }
+Ival hull(const Rational& lo, const Rational& hi) { return Arith<Ival>::hull(lo, hi); }
+std::vector<double> to_doubles(const std::vector<Rational>& v) {
+  std::vector<double> out;
+  for (const auto& x : v) out.push_back(to_double(x));
+  return out;
+}
+}  // namespace
+
+CompiledPoly::CompiledPoly(const Poly& p) {
+  for (const Term& t : p.terms()) terms.push_back({num(t.c), t.i, t.j});
+}
+
+std::vector<CompiledRow> compile(const std::vector<Row>& rows) {
+  std::vector<CompiledRow> out;
+  for (const Row& r : rows) out.emplace_back(r);
+  return out;
+}
+
+namespace {
+// In place, with one scratch value: no temporaries in the hot loops.
+void eval_into(const CompiledPoly& p, const std::vector<Ival>& x, Ival& out, Ival& m) {
+  out = Ival(0);
+  for (const auto& t : p.terms) {
+    m = t.c;
+    if (t.i >= 0) m *= x[std::size_t(t.i)];
+    if (t.j >= 0) m *= x[std::size_t(t.j)];
+    out += m;
+  }
+}
+void add_gradient_into(const CompiledPoly& p, const std::vector<Ival>& x, std::vector<Ival>& g, Ival& m) {
+  for (const auto& t : p.terms) {
+    if (t.i < 0) continue;
+    if (t.j < 0) {
+      g[std::size_t(t.i)] += t.c;
+    } else {
+      m = t.c;
+      m *= x[std::size_t(t.j)];
+      g[std::size_t(t.i)] += m;
+      m = t.c;
+      m *= x[std::size_t(t.i)];
+      g[std::size_t(t.j)] += m;
+    }
+  }
+}
+// out = (1 - S) a + S b
+void blend_into(const Ival& one_minus_s, const Ival& s, const Ival& a, const Ival& b, Ival& out, Ival& m) {
+  out = one_minus_s;
+  out *= a;
+  m = s;
+  m *= b;
+  out += m;
+}
+}  // namespace
+
+Ival eval(const Poly& p, const std::vector<Ival>& x) {
+  Ival v(0);
+  for (const Term& t : p.terms()) {
+    Ival m = num(t.c);
+    if (t.i >= 0) m *= x[std::size_t(t.i)];
+    if (t.j >= 0) m *= x[std::size_t(t.j)];
+    v += m;
+  }
+  return v;
+}
+
+void add_gradient(const Poly& p, const std::vector<Ival>& x, std::vector<Ival>& g) {
+  for (const Term& t : p.terms()) {
+    if (t.i < 0) continue;
+    const Ival c = num(t.c);
+    if (t.j < 0) {
+      g[std::size_t(t.i)] += c;
+    } else {
+      g[std::size_t(t.i)] += c * x[std::size_t(t.j)];
+      g[std::size_t(t.j)] += c * x[std::size_t(t.i)];
+    }
+  }
+}
+
+std::optional<std::vector<double>> float_inverse(std::vector<double> a, std::size_t n) {
+  std::vector<double> inv(n * n, 0.0);
+  for (std::size_t i = 0; i < n; ++i) inv[i * n + i] = 1;
+  for (std::size_t col = 0; col < n; ++col) {
+    std::size_t piv = col;
+    for (std::size_t r = col + 1; r < n; ++r)
+      if (std::fabs(a[r * n + col]) > std::fabs(a[piv * n + col])) piv = r;
+    const double p = a[piv * n + col];
+    if (!(std::fabs(p) > 0) || !std::isfinite(p)) return std::nullopt;
+    for (std::size_t k = 0; k < n; ++k) {
+      std::swap(a[piv * n + k], a[col * n + k]);
+      std::swap(inv[piv * n + k], inv[col * n + k]);
+    }
+    for (std::size_t k = 0; k < n; ++k) {
+      a[col * n + k] /= p;
+      inv[col * n + k] /= p;
+    }
+    for (std::size_t r = 0; r < n; ++r) {
+      if (r == col) continue;
+      const double f = a[r * n + col];
+      if (f == 0) continue;
+      for (std::size_t k = 0; k < n; ++k) {
+        a[r * n + k] -= f * a[col * n + k];
+        inv[r * n + k] -= f * inv[col * n + k];
+      }
+    }
+  }
+  for (double v : inv)
+    if (!std::isfinite(v)) return std::nullopt;
+  return inv;
+}
+
+std::vector<double> float_jacobian(const std::vector<Poly>& f, const std::vector<double>& x) {
+  const std::size_t n = x.size();
+  std::vector<double> J(f.size() * n, 0.0);
+  for (std::size_t r = 0; r < f.size(); ++r) {
+    for (const Term& t : f[r].terms()) {
+      if (t.i < 0) continue;
+      const double c = to_double(t.c);
+      if (t.j < 0) {
+        J[r * n + std::size_t(t.i)] += c;
+      } else {
+        J[r * n + std::size_t(t.i)] += c * x[std::size_t(t.j)];
+        J[r * n + std::size_t(t.j)] += c * x[std::size_t(t.i)];
+      }
+    }
+  }
+  return J;
+}
+
+bool point_krawczyk(const std::vector<Poly>& F, const RBox& X, const std::vector<Rational>& centre) {
+  const std::size_t n = X.size();
+  if (F.size() != n || centre.size() != n) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(X.lo[i] <= centre[i] && centre[i] <= X.hi[i])) return false;
+  std::optional<std::vector<double>> Y = float_inverse(float_jacobian(F, to_doubles(centre)), n);
+  if (!Y) return false;
+  std::vector<Ival> c, box, Fc(n), J(n * n, Ival(0));
+  for (std::size_t i = 0; i < n; ++i) {
+    c.push_back(num(centre[i]));
+    box.push_back(hull(X.lo[i], X.hi[i]));
+  }
+  for (std::size_t r = 0; r < n; ++r) {
+    Fc[r] = eval(F[r], c);
+    std::vector<Ival> g(n, Ival(0));
+    add_gradient(F[r], box, g);
+    for (std::size_t j = 0; j < n; ++j) J[r * n + j] = g[j];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    Ival k = c[i];
+    for (std::size_t j = 0; j < n; ++j) k -= Ival((*Y)[i * n + j], (*Y)[i * n + j], c[i].precision()) * Fc[j];
+    for (std::size_t j = 0; j < n; ++j) {
+      Ival m(i == j ? 1 : 0);
+      for (std::size_t l = 0; l < n; ++l) m -= Ival((*Y)[i * n + l], (*Y)[i * n + l], c[i].precision()) * J[l * n + j];
+      k += m * (box[j] - c[j]);
+    }
+    if (!(k.lower_exact() > X.lo[i] && k.upper_exact() < X.hi[i])) return false;
+  }
+  return true;
+}
+
+namespace {
+// p(c + sigma t) = alpha + beta sigma + gamma sigma^2 at the point (c, t).
+void expand_along(const CompiledPoly& p, const std::vector<Ival>& c, const std::vector<Ival>& t, Ival& alpha, Ival& beta,
+                  Ival& gamma, Ival& m, Ival& u) {
+  alpha = Ival(0);
+  beta = Ival(0);
+  gamma = Ival(0);
+  for (const auto& term : p.terms) {
+    if (term.i < 0) {
+      alpha += term.c;
+    } else if (term.j < 0) {
+      const std::size_t i = std::size_t(term.i);
+      m = term.c;
+      m *= c[i];
+      alpha += m;
+      m = term.c;
+      m *= t[i];
+      beta += m;
+    } else {
+      const std::size_t i = std::size_t(term.i), j = std::size_t(term.j);
+      m = term.c;
+      m *= c[i];
+      m *= c[j];
+      alpha += m;
+      m = c[i];
+      m *= t[j];
+      u = t[i];
+      u *= c[j];
+      m += u;
+      m *= term.c;
+      beta += m;
+      m = term.c;
+      m *= t[i];
+      m *= t[j];
+      gamma += m;
+    }
+  }
+}
+}  // namespace
+
+bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& rows, const Tube& tube,
+                         std::vector<Ival>& image) {
+  const std::size_t n = tube.c.size();
+  if (G.size() != n || rows.size() != n || tube.t.size() != n || tube.r.size() != n || !(tube.s_lo < tube.s_hi)) return false;
+  const Rational sm_q = tube.s_mid();
+  std::vector<double> centre = to_doubles(tube.c);
+  // The preconditioner: float inverse of G_q(c, s_mid).
+  std::vector<Poly> mid_rows;
+  for (const Row& r : G) mid_rows.push_back(r.p0 * (Rational(1) - sm_q) + r.p1 * sm_q);
+  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian(mid_rows, centre), n);
+  if (!Yd) return false;
+  const int bits = int(MpfiInterval::default_precision());
+  std::vector<Ival> Y;
+  for (double y : *Yd) Y.push_back(Ival(y, y, bits));
+  std::vector<Ival> c, t, R;
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(tube.r[i] > 0)) return false;
+    c.push_back(num(tube.c[i]));
+    t.push_back(num(tube.t[i]));
+    R.push_back(hull(-tube.r[i], tube.r[i]));
+  }
+  const Ival sm = num(sm_q), one(1);
+  const Ival one_minus_sm = one - sm;
+  const Ival sigma = hull(tube.s_lo - sm_q, tube.s_hi - sm_q), S = hull(tube.s_lo, tube.s_hi);
+  const Ival one_minus_S = one - S;
+  Ival m, u, a0, b0, g0, a1, b1, g1, k0, k1, k2, k3;
+  // H(0, s) = (1 - s) p0(x~) + s p1(x~), s = s_mid + sigma: a cubic in sigma.
+  std::vector<Ival> H0(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    expand_along(rows[i].p0, c, t, a0, b0, g0, m, u);
+    expand_along(rows[i].p1, c, t, a1, b1, g1, m, u);
+    blend_into(one_minus_sm, sm, a0, a1, k0, m);
+    blend_into(one_minus_sm, sm, b0, b1, k1, m);
+    k1 -= a0;
+    k1 += a1;
+    blend_into(one_minus_sm, sm, g0, g1, k2, m);
+    k2 -= b0;
+    k2 += b1;
+    k3 = g1;
+    k3 -= g0;
+    // Horner: k0 + sigma (k1 + sigma (k2 + sigma k3))
+    H0[i] = k3;
+    H0[i] *= sigma;
+    H0[i] += k2;
+    H0[i] *= sigma;
+    H0[i] += k1;
+    H0[i] *= sigma;
+    H0[i] += k0;
+  }
+  // H_r over the tube: (1 - S) grad p0(X) + S grad p1(X), X = c + sigma t + R.
+  std::vector<Ival> X(n), J(n * n, Ival(0)), gr0(n), gr1(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    X[i] = sigma;
+    X[i] *= t[i];
+    X[i] += c[i];
+    X[i] += R[i];
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    for (std::size_t j = 0; j < n; ++j) {
+      gr0[j] = Ival(0);
+      gr1[j] = Ival(0);
+    }
+    add_gradient_into(rows[i].p0, X, gr0, m);
+    add_gradient_into(rows[i].p1, X, gr1, m);
+    for (std::size_t j = 0; j < n; ++j) blend_into(one_minus_S, S, gr0[j], gr1[j], J[i * n + j], m);
+  }
+  image.clear();
+  Ival k, row;
+  for (std::size_t i = 0; i < n; ++i) {
+    k = Ival(0);
+    for (std::size_t j = 0; j < n; ++j) {
+      m = Y[i * n + j];
+      m *= H0[j];
+      k -= m;
+    }
+    for (std::size_t j = 0; j < n; ++j) {
+      row = Ival(i == j ? 1 : 0);
+      for (std::size_t l = 0; l < n; ++l) {
+        m = Y[i * n + l];
+        m *= J[l * n + j];
+        row -= m;
+      }
+      row *= R[j];
+      k += row;
+    }
+    if (!(k.lower_exact() > -tube.r[i] && k.upper_exact() < tube.r[i])) return false;
+    image.push_back(k);
+  }
+  return true;
+}
+
+std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, const std::vector<CompiledRow>& rows,
+                                                    const Tube& tube) {
+  const RBox box = tube_hull(tube);
+  const Rational &s_lo = tube.s_lo, &s_hi = tube.s_hi;
+  const std::size_t n = box.size();
+  if (G.size() != n || rows.size() != n) return std::nullopt;
+  std::vector<Ival> X;
+  for (std::size_t i = 0; i < n; ++i) X.push_back(hull(box.lo[i], box.hi[i]));
+  const Rational sm = tube.s_mid();
+  std::vector<Poly> mid_rows;
+  for (const Row& r : G) mid_rows.push_back(r.p0 * (Rational(1) - sm) + r.p1 * sm);
+  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian(mid_rows, to_doubles(tube.c)), n);
+  if (!Yd) return std::nullopt;
+  const int bits = int(MpfiInterval::default_precision());
+  const Ival S = hull(s_lo, s_hi), one(1);
+  // A contains G_q, b contains -G_s = -(p1 - p0), over the box and S.
+  std::vector<Ival> A(n * n, Ival(0)), b(n);
+  Ival m, e0, e1;
+  const Ival one_minus_S = one - S;
+  for (std::size_t i = 0; i < n; ++i) {
+    std::vector<Ival> g0(n, Ival(0)), g1(n, Ival(0));
+    add_gradient_into(rows[i].p0, X, g0, m);
+    add_gradient_into(rows[i].p1, X, g1, m);
+    for (std::size_t j = 0; j < n; ++j) blend_into(one_minus_S, S, g0[j], g1[j], A[i * n + j], m);
+    eval_into(rows[i].p0, X, e0, m);
+    eval_into(rows[i].p1, X, e1, m);
+    b[i] = e0;
+    b[i] -= e1;
+  }
+  // Every solution x of A x = b satisfies x = Y b + (I - Y A) x; with
+  // rho = ||I - Y A||_inf < 1, |x|_inf <= ||Y b||_inf / (1 - rho) = beta.
+  std::vector<Ival> C(n * n), z(n, Ival(0));
+  double rho = 0;
+  for (std::size_t i = 0; i < n; ++i) {
+    Ival row(0);
+    for (std::size_t j = 0; j < n; ++j) {
+      Ival m(i == j ? 1 : 0);
+      for (std::size_t l = 0; l < n; ++l) m -= Ival((*Yd)[i * n + l], (*Yd)[i * n + l], bits) * A[l * n + j];
+      C[i * n + j] = m;
+      row += Ival(0, std::max(std::fabs(m.lower()), std::fabs(m.upper())), bits);
+    }
+    for (std::size_t l = 0; l < n; ++l) z[i] += Ival((*Yd)[i * n + l], (*Yd)[i * n + l], bits) * b[l];
+    rho = std::max(rho, row.upper());
+  }
+  if (!(rho < 1)) return std::nullopt;
+  Ival zmax(0);
+  for (const auto& v : z) zmax = Ival(0, std::max({zmax.upper(), std::fabs(v.lower()), std::fabs(v.upper())}), bits);
+  const double beta = (zmax / (one - Ival(rho, rho, bits))).upper();
+  std::vector<Ival> out;
+  for (std::size_t i = 0; i < n; ++i) {
+    Ival q = z[i];
+    for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * Ival(-beta, beta, bits);
+    out.push_back(q);
+  }
+  return out;
+}
+
+RBox tube_at(const Tube& tb, const Rational& s) {
+  RBox b;
+  const Rational sig = s - tb.s_mid();
+  for (std::size_t i = 0; i < tb.c.size(); ++i) {
+    const Rational line = tb.c[i] + sig * tb.t[i];
+    b.lo.push_back(line - tb.r[i]);
+    b.hi.push_back(line + tb.r[i]);
+  }
+  return b;
+}
+
+RBox tube_hull(const Tube& tb) {
+  RBox b;
+  const Rational a = tb.s_lo - tb.s_mid(), z = tb.s_hi - tb.s_mid();
+  for (std::size_t i = 0; i < tb.c.size(); ++i) {
+    const Rational u = a * tb.t[i], v = z * tb.t[i];
+    b.lo.push_back(tb.c[i] + std::min(u, v) - tb.r[i]);
+    b.hi.push_back(tb.c[i] + std::max(u, v) + tb.r[i]);
+  }
+  return b;
+}
+
+RBox enclosure_at(const Tube& tb, const RBox& k, const Rational& s) {
+  RBox b;
+  const Rational sig = s - tb.s_mid();
+  for (std::size_t i = 0; i < tb.c.size(); ++i) {
+    const Rational line = tb.c[i] + sig * tb.t[i];
+    b.lo.push_back(line + k.lo[i]);
+    b.hi.push_back(line + k.hi[i]);
+  }
+  return b;
+}
+
+bool inside(const RBox& inner, const RBox& outer) {
+  if (inner.size() != outer.size()) return false;
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
+  return true;
+}
+
+}  // namespace csgen::proofs

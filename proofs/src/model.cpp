@@ -1,0 +1,459 @@
+#include "model.h"
+
+#include <array>
+#include <cctype>
+
+namespace csgen::proofs {
+
+std::string to_string(const Pc& pc) {
+  return std::string(1, pc.kind_a) + std::to_string(pc.a) + "-" + std::string(1, pc.kind_b) + std::to_string(pc.b);
+}
+
+std::string to_string(const std::set<Pc>& cf) {
+  std::string s = "{";
+  for (const Pc& pc : cf) s += (s.size() > 1 ? ", " : "") + to_string(pc);
+  return s + "}";
+}
+
+std::optional<Pc> parse_pc(const std::string& text, const Scene& scene) {
+  // <v|e><digits>-<v|e><digits>, indices within the scene.
+  auto element = [](const std::string& s, std::size_t& at, char& kind, int& index) {
+    if (at >= s.size() || (s[at] != 'v' && s[at] != 'e')) return false;
+    kind = s[at++];
+    const std::size_t start = at;
+    while (at < s.size() && std::isdigit(static_cast<unsigned char>(s[at])) && at - start < 6) ++at;
+    if (at == start) return false;
+    index = std::stoi(s.substr(start, at - start));
+    return true;
+  };
+  Pc pc;
+  std::size_t at = 0;
+  if (text.size() > 20 || !element(text, at, pc.kind_a, pc.a) || at >= text.size() || text[at++] != '-' ||
+      !element(text, at, pc.kind_b, pc.b) || at != text.size()) {
+    return std::nullopt;
+  }
+  const int m = int(scene.polygon.size()), links = int(scene.chain.links());
+  if (pc.a >= m) return std::nullopt;
+  if (pc.b > (pc.kind_b == 'v' ? links : links - 1)) return std::nullopt;
+  return pc;
+}
+
+namespace {
+
+Poly x_of(int j) { return Poly::variable(2 * j); }
+Poly y_of(int j) { return Poly::variable(2 * j + 1); }
+Poly c(const Rational& v) { return Poly::constant(v); }
+
+}  // namespace
+
+Catalogue::Catalogue(const Scene& scene) : scene_(&scene) {
+  const Polygon& A = scene.polygon;
+  const int m = int(A.size()), links = int(scene.chain.links());
+  for (int k = 0; k < links; ++k) all_.push_back(lengths()[std::size_t(k)]);
+  for (int e = 0; e < m; ++e) {
+    const ExactPoint &a0 = A.vertex(std::size_t(e)), &a1 = A.vertex(A.next(std::size_t(e)));
+    for (int j = 0; j <= links; ++j) {
+      // cross(a1 - a0, p_j - a0)
+      Poly f = c(a1.x - a0.x) * (y_of(j) - c(a0.y)) - c(a1.y - a0.y) * (x_of(j) - c(a0.x));
+      all_.push_back({Fact::Kind::ChainOnEdgeLine, j, e, 0, Rational(0), f});
+    }
+  }
+  for (int a = 0; a < m; ++a) {
+    const ExactPoint& v = A.vertex(std::size_t(a));
+    for (int k = 0; k < links; ++k) {
+      // cross(p_{k+1} - p_k, a - p_k)
+      Poly f = (x_of(k + 1) - x_of(k)) * (c(v.y) - y_of(k)) - (y_of(k + 1) - y_of(k)) * (c(v.x) - x_of(k));
+      all_.push_back({Fact::Kind::AVertexOnLink, a, k, 0, Rational(0), f});
+      // (a - p_k).(p_{k+1} - p_k), = 0 at p_k and = l_k^2 at p_{k+1}
+      Poly d = (c(v.x) - x_of(k)) * (x_of(k + 1) - x_of(k)) + (c(v.y) - y_of(k)) * (y_of(k + 1) - y_of(k));
+      all_.push_back({Fact::Kind::AVertexAtLinkEnd, a, k, k, Rational(0), d});
+      all_.push_back({Fact::Kind::AVertexAtLinkEnd, a, k, k + 1, Rational(0), d - c(scene.chain.length_squared(std::size_t(k)))});
+    }
+  }
+  for (int e = 0; e < m; ++e) {
+    const ExactPoint &a0 = A.vertex(std::size_t(e)), &a1 = A.vertex(A.next(std::size_t(e)));
+    for (int k = 0; k < links; ++k) {
+      // cross(a1 - a0, p_{k+1} - p_k)
+      Poly f = c(a1.x - a0.x) * (y_of(k + 1) - y_of(k)) - c(a1.y - a0.y) * (x_of(k + 1) - x_of(k));
+      all_.push_back({Fact::Kind::LinkParallelToEdge, k, e, 0, Rational(0), f});
+    }
+    for (int j = 0; j <= links; ++j) {
+      // (p_j - a0).(a1 - a0), = 0 at a0 and = |e|^2 at a1
+      Poly d = (x_of(j) - c(a0.x)) * c(a1.x - a0.x) + (y_of(j) - c(a0.y)) * c(a1.y - a0.y);
+      all_.push_back({Fact::Kind::ChainAtEdgeEnd, j, e, e, Rational(0), d});
+      all_.push_back({Fact::Kind::ChainAtEdgeEnd, j, e, int(A.next(std::size_t(e))), Rational(0), d - c(A.edge_length_squared(std::size_t(e)))});
+    }
+  }
+}
+
+std::vector<Fact> Catalogue::lengths() const {
+  std::vector<Fact> out;
+  for (int k = 0; k < int(scene_->chain.links()); ++k) {
+    Poly dx = x_of(k + 1) - x_of(k), dy = y_of(k + 1) - y_of(k);
+    out.push_back({Fact::Kind::Length, k, 0, 0, Rational(0), dx * dx + dy * dy - c(scene_->chain.length_squared(std::size_t(k)))});
+  }
+  return out;
+}
+
+std::vector<Fact> Catalogue::of_pc(const Pc& pc) const {
+  auto find = [&](Fact::Kind kind, int p, int q) {
+    for (const Fact& f : all_)
+      if (f.kind == kind && f.p == p && f.q == q) return f;
+    throw std::logic_error("catalogue: missing fact");
+  };
+  if (pc.kind_a == 'v' && pc.kind_b == 'v') {
+    const ExactPoint& v = scene_->polygon.vertex(std::size_t(pc.a));
+    return {{Fact::Kind::ChainXAt, pc.b, 0, 0, v.x, x_of(pc.b) - c(v.x)}, {Fact::Kind::ChainYAt, pc.b, 0, 0, v.y, y_of(pc.b) - c(v.y)}};
+  }
+  if (pc.kind_a == 'v') return {find(Fact::Kind::AVertexOnLink, pc.a, pc.b)};
+  if (pc.kind_b == 'v') return {find(Fact::Kind::ChainOnEdgeLine, pc.b, pc.a)};
+  return {find(Fact::Kind::ChainOnEdgeLine, pc.b, pc.a), find(Fact::Kind::ChainOnEdgeLine, pc.b + 1, pc.a)};
+}
+
+std::vector<Fact> Catalogue::recognise(const Poly& f) const {
+  std::vector<Fact> out;
+  // A pin: c1 x + c0 in one chain coordinate.
+  const auto& t = f.terms();
+  if (!t.empty() && t.size() <= 2) {
+    const Term* lin = nullptr;
+    Rational c0(0);
+    bool ok = true;
+    for (const Term& term : t) {
+      if (term.i < 0) c0 = term.c;
+      else if (term.j < 0 && !lin) lin = &term;
+      else ok = false;
+    }
+    if (ok && lin) {
+      const int v = lin->i;
+      out.push_back(Fact{v % 2 == 0 ? Fact::Kind::ChainXAt : Fact::Kind::ChainYAt, v / 2, 0, 0, -c0 / lin->c, f});
+    }
+  }
+  for (const Fact& g : all_)
+    if (proportional(f, g.poly)) out.push_back(g);
+  return out;
+}
+
+// ------------------------------------------------------------- incidences
+
+Incidences::Incidences(const Scene& scene)
+    : scene_(&scene), m_(int(scene.polygon.size())), n_(int(scene.chain.links())) {
+  const int points = m_ + n_ + 1, lines = m_ + n_;
+  for (int p = 0; p < points; ++p) point_parent_.push_back(p);
+  for (int l = 0; l < lines; ++l) line_parent_.push_back(l);
+  x_.resize(std::size_t(points));
+  y_.resize(std::size_t(points));
+  length_known_.assign(std::size_t(n_), false);
+  for (int v = 0; v < m_; ++v) {
+    x_[std::size_t(v)] = scene.polygon.vertex(std::size_t(v)).x;
+    y_[std::size_t(v)] = scene.polygon.vertex(std::size_t(v)).y;
+    on_.insert({v, v});                                        // on its edge e_v ...
+    on_.insert({v, int(scene.polygon.prev(std::size_t(v)))});  // ... and on e_(v-1)
+  }
+  for (int k = 0; k < n_; ++k) {
+    on_.insert({chain_point(k), m_ + k});
+    on_.insert({chain_point(k + 1), m_ + k});
+  }
+}
+
+int Incidences::find_point(int p) const {
+  while (point_parent_[std::size_t(p)] != p) p = point_parent_[std::size_t(p)] = point_parent_[std::size_t(point_parent_[std::size_t(p)])];
+  return p;
+}
+int Incidences::find_line(int l) const {
+  while (line_parent_[std::size_t(l)] != l) l = line_parent_[std::size_t(l)] = line_parent_[std::size_t(line_parent_[std::size_t(l)])];
+  return l;
+}
+
+bool Incidences::union_points(int p, int q) {
+  p = find_point(p);
+  q = find_point(q);
+  if (p == q) return false;
+  if (q < p) std::swap(p, q);  // A's vertices stay roots
+  point_parent_[std::size_t(q)] = p;
+  if (!x_[std::size_t(p)]) x_[std::size_t(p)] = x_[std::size_t(q)];
+  if (!y_[std::size_t(p)]) y_[std::size_t(p)] = y_[std::size_t(q)];
+  return true;
+}
+
+bool Incidences::union_lines(int l, int k) {
+  l = find_line(l);
+  k = find_line(k);
+  if (l == k) return false;
+  if (k < l) std::swap(l, k);
+  line_parent_[std::size_t(k)] = l;
+  return true;
+}
+
+void Incidences::add(const Fact& f) {
+  tabulated_ = false;  // close() again before asking
+  switch (f.kind) {
+    case Fact::Kind::Length: length_known_[std::size_t(f.p)] = true; break;
+    case Fact::Kind::LinkParallelToEdge: parallel_.insert({m_ + f.p, f.q}); break;
+    case Fact::Kind::AVertexAtLinkEnd:
+    case Fact::Kind::ChainAtEdgeEnd: at_end_.push_back(f); break;
+    case Fact::Kind::ChainOnEdgeLine: on_.insert({find_point(chain_point(f.p)), find_line(f.q)}); break;
+    case Fact::Kind::AVertexOnLink: on_.insert({find_point(a_point(f.p)), find_line(m_ + f.q)}); break;
+    case Fact::Kind::ChainXAt:
+    case Fact::Kind::ChainYAt: {
+      const bool is_x = f.kind == Fact::Kind::ChainXAt;
+      auto& coordinate = (is_x ? x_ : y_)[std::size_t(find_point(chain_point(f.p)))];
+      if (!coordinate) coordinate = f.value;
+      // x = c (y = c) is also "on the line of every edge of A along x = c (y = c)".
+      for (int e = 0; e < m_; ++e) {
+        const ExactPoint &a0 = scene_->polygon.vertex(std::size_t(e)), &a1 = scene_->polygon.vertex(scene_->polygon.next(std::size_t(e)));
+        if (is_x ? (a0.x == f.value && a1.x == f.value) : (a0.y == f.value && a1.y == f.value)) {
+          on_.insert({find_point(chain_point(f.p)), find_line(e)});
+        }
+      }
+      break;
+    }
+  }
+}
+
+std::optional<ExactPoint> Incidences::position(int p) const {
+  p = find_point(p);
+  if (x_[std::size_t(p)] && y_[std::size_t(p)]) return ExactPoint{*x_[std::size_t(p)], *y_[std::size_t(p)]};
+  return std::nullopt;
+}
+
+bool Incidences::on_line(int point_class, int line_class) const {
+  return on_.count({find_point(point_class), find_line(line_class)}) > 0;
+}
+
+std::optional<std::pair<ExactPoint, ExactPoint>> Incidences::fixed_line(int line_class) const {
+  std::vector<ExactPoint> fixed;
+  for (const auto& [p, l] : on_) {
+    if (find_line(l) != find_line(line_class)) continue;
+    if (auto pos = position(p)) {
+      for (const auto& f : fixed)
+        if (!(f.x == pos->x && f.y == pos->y)) return std::make_pair(f, *pos);
+      fixed.push_back(*pos);
+    }
+  }
+  return std::nullopt;
+}
+
+const ExactPoint* Incidences::cached_position(int p) const {
+  if (caches_ready_) {
+    const auto& c = pos_cache_[std::size_t(find_point(p))];
+    return c ? &*c : nullptr;
+  }
+  scratch_positions_.push_back(position(p));  // (only before tabulation)
+  return scratch_positions_.back() ? &*scratch_positions_.back() : nullptr;
+}
+
+const std::pair<ExactPoint, ExactPoint>* Incidences::cached_fixed_line(int l) const {
+  if (caches_ready_) {
+    const auto& c = line_cache_[std::size_t(l)];
+    return c ? &*c : nullptr;
+  }
+  scratch_lines_.push_back(fixed_line(l));
+  return scratch_lines_.back() ? &*scratch_lines_.back() : nullptr;
+}
+
+void Incidences::close() {
+  tabulated_ = false;
+  caches_ready_ = false;
+  close_rules();
+  points_ = m_ + n_ + 1;
+  // Caches first: positions and fixed lines, per point and per line.
+  pos_cache_.assign(std::size_t(points_), std::nullopt);
+  for (int p = 0; p < points_; ++p) pos_cache_[std::size_t(p)] = position(p);
+  line_cache_.assign(std::size_t(m_ + n_), std::nullopt);
+  for (int l = 0; l < m_ + n_; ++l) line_cache_[std::size_t(l)] = fixed_line(l);
+  caches_ready_ = true;
+  coincide_table_.assign(std::size_t(points_ * points_), 0);
+  collinear_table_.assign(std::size_t(points_ * points_ * points_), 0);
+  lines_through_.assign(std::size_t(points_), {});
+  for (int p = 0; p < points_; ++p) {
+    lines_through_[std::size_t(p)] = fixed_lines_through(p);
+    for (int q = 0; q < points_; ++q) coincide_table_[std::size_t(p * points_ + q)] = coincide_uncached(p, q);
+  }
+  tabulated_ = true;  // coincide() from the table from here on
+  for (int p = 0; p < points_; ++p)
+    for (int q = p; q < points_; ++q)
+      for (int r = q; r < points_; ++r) {
+        const char c = collinear_uncached(p, q, r);
+        for (auto [a, b, d] : {std::array<int, 3>{p, q, r}, {p, r, q}, {q, p, r}, {q, r, p}, {r, p, q}, {r, q, p}})
+          collinear_table_[std::size_t((a * points_ + b) * points_ + d)] = c;
+      }
+}
+
+void Incidences::close_rules() {
+  for (bool changed = true; changed;) {
+    changed = false;
+    // Normalise the incidence pairs to the current roots.
+    std::set<std::pair<int, int>> normal;
+    for (const auto& [p, l] : on_) normal.insert({find_point(p), find_line(l)});
+    on_ = std::move(normal);
+    const int points = m_ + n_ + 1, lines = m_ + n_;
+    // Points at the same exact position are one point.
+    for (int p = 0; p < points; ++p) {
+      for (int q = p + 1; q < points; ++q) {
+        auto a = position(p), b = position(q);
+        if (a && b && a->x == b->x && a->y == b->y && union_points(p, q)) changed = true;
+      }
+    }
+    // Two lines through two distinct common points are one line (distinct:
+    // different exact positions, or the two ends of one link).
+    auto distinct = [&](int p, int q) {
+      if (find_point(p) == find_point(q)) return false;
+      auto a = position(p), b = position(q);
+      if (a && b) return !(a->x == b->x && a->y == b->y);
+      for (int k = 0; k < n_; ++k) {
+        const int s = find_point(chain_point(k)), t = find_point(chain_point(k + 1));
+        if ((s == find_point(p) && t == find_point(q)) || (s == find_point(q) && t == find_point(p))) return true;
+      }
+      return false;
+    };
+    for (int l = 0; l < lines && !changed; ++l) {
+      for (int k = l + 1; k < lines && !changed; ++k) {
+        if (find_line(l) == find_line(k)) continue;
+        std::vector<int> common;
+        for (const auto& [p, line] : on_)
+          if (line == find_line(l) && on_line(p, k)) common.push_back(p);
+        for (std::size_t i = 0; i < common.size() && !changed; ++i)
+          for (std::size_t j = i + 1; j < common.size() && !changed; ++j)
+            if (distinct(common[i], common[j]) && union_lines(l, k)) changed = true;
+      }
+    }
+    // A link parallel to an edge's line through a common point lies on it.
+    for (const auto& [link_line, edge_line] : parallel_) {
+      if (changed || find_line(link_line) == find_line(edge_line)) continue;
+      for (const auto& [p, l] : on_) {
+        if (l == find_line(link_line) && on_line(p, edge_line) && union_lines(link_line, edge_line)) {
+          changed = true;
+          break;
+        }
+      }
+    }
+    // On a line, a projection at an end's value is that end: A's vertex on
+    // a link's line with (a - pk).(p(k+1) - pk) = 0 is pk, = lk^2 is p(k+1)
+    // (the link's length known); a chain vertex on an edge's line with
+    // (pj - ea).(eb - ea) = 0 is ea, = |e|^2 is eb.
+    for (const Fact& f : at_end_) {
+      if (changed) break;
+      if (f.kind == Fact::Kind::AVertexAtLinkEnd) {
+        const bool on = on_line(a_point(f.p), m_ + f.q);
+        const bool length_ok = f.end == f.q || length_known_[std::size_t(f.q)];
+        if (on && length_ok && union_points(a_point(f.p), chain_point(f.end))) changed = true;
+      } else {
+        if (on_line(chain_point(f.p), f.q) && union_points(chain_point(f.p), a_point(f.end))) changed = true;
+      }
+    }
+    // A point on two fixed, non-parallel lines is at their intersection.
+    for (int p = 0; p < points && !changed; ++p) {
+      if (position(p) || find_point(p) != p) continue;
+      std::vector<std::pair<ExactPoint, ExactPoint>> through;
+      for (const auto& [q, l] : on_)
+        if (q == p)
+          if (auto fl = fixed_line(l)) through.push_back(*fl);
+      for (std::size_t i = 0; i < through.size() && !changed; ++i) {
+        for (std::size_t j = i + 1; j < through.size() && !changed; ++j) {
+          const auto &[a, b] = through[i];
+          const auto &[c2, d] = through[j];
+          const Rational ux = b.x - a.x, uy = b.y - a.y, vx = d.x - c2.x, vy = d.y - c2.y;
+          const Rational det = ux * vy - uy * vx;
+          if (det == 0) continue;
+          // a + t u = c + r v
+          const Rational t = ((c2.x - a.x) * vy - (c2.y - a.y) * vx) / det;
+          x_[std::size_t(p)] = a.x + t * ux;
+          y_[std::size_t(p)] = a.y + t * uy;
+          changed = true;
+        }
+      }
+    }
+  }
+}
+
+std::vector<std::pair<ExactPoint, ExactPoint>> Incidences::fixed_lines_through(int p) const {
+  if (tabulated_) return lines_through_[std::size_t(p)];
+  std::vector<std::pair<ExactPoint, ExactPoint>> out;
+  const int P = find_point(p);
+  for (const auto& [point, line] : on_)
+    if (point == P)
+      if (const auto* fl = cached_fixed_line(line)) out.push_back(*fl);
+  return out;
+}
+
+bool Incidences::coincide(int p, int q) const {
+  if (tabulated_) return coincide_table_[std::size_t(p * points_ + q)] != 0;
+  return coincide_uncached(p, q);
+}
+
+bool Incidences::collinear(int p, int q, int r) const {
+  if (tabulated_) return collinear_table_[std::size_t((p * points_ + q) * points_ + r)] != 0;
+  return collinear_uncached(p, q, r);
+}
+
+bool Incidences::coincide_uncached(int p, int q) const {
+  if (find_point(p) == find_point(q)) return true;
+  const ExactPoint *a = cached_position(p), *b = cached_position(q);
+  return a && b && a->x == b->x && a->y == b->y;
+}
+
+bool Incidences::collinear_uncached(int p, int q, int r) const {
+  if (coincide(p, q) || coincide(q, r) || coincide(p, r)) return true;
+  const int P = find_point(p), Q = find_point(q), R = find_point(r);
+  for (const auto& [point, line] : on_) {
+    if (point != P) continue;
+    if (on_line(Q, line) && on_line(R, line)) return true;
+  }
+  const ExactPoint *a = cached_position(p), *b = cached_position(q), *c = cached_position(r);
+  if (a && b && c) return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x) == 0;
+  // Two of them on a fixed line, the third at a known position on it.
+  const int pts[3] = {P, Q, R};
+  for (int s = 0; s < 3; ++s) {
+    const int u = pts[s], v = pts[(s + 1) % 3], w = pts[(s + 2) % 3];
+    const ExactPoint* pw = cached_position(w);
+    if (!pw) continue;
+    for (const auto& [point, line] : on_) {
+      if (point != u || !on_line(v, line)) continue;
+      if (const auto* fl = cached_fixed_line(line)) {
+        const auto& [a0, a1] = *fl;
+        if ((a1.x - a0.x) * (pw->y - a0.y) - (a1.y - a0.y) * (pw->x - a0.x) == 0) return true;
+      }
+    }
+  }
+  return false;
+}
+
+bool Incidences::implies(const Fact& f) const {
+  switch (f.kind) {
+    case Fact::Kind::Length: return false;  // never implied: lengths must be equations
+    case Fact::Kind::LinkParallelToEdge: {
+      // The link lies on the edge's line.
+      const int e = f.q, k = f.p;
+      const int ea = a_point(e), eb = a_point(int(scene_->polygon.next(std::size_t(e))));
+      return collinear(chain_point(k), ea, eb) && collinear(chain_point(k + 1), ea, eb);
+    }
+    case Fact::Kind::AVertexAtLinkEnd: return coincide(a_point(f.p), chain_point(f.end));
+    case Fact::Kind::ChainAtEdgeEnd: return coincide(chain_point(f.p), a_point(f.end));
+    case Fact::Kind::ChainOnEdgeLine: {
+      const int e = f.q;
+      return collinear(chain_point(f.p), a_point(e), a_point(int(scene_->polygon.next(std::size_t(e)))));
+    }
+    case Fact::Kind::AVertexOnLink: return collinear(a_point(f.p), chain_point(f.q), chain_point(f.q + 1));
+    case Fact::Kind::ChainXAt: {
+      const auto& x = x_[std::size_t(find_point(chain_point(f.p)))];
+      return x && *x == f.value;
+    }
+    case Fact::Kind::ChainYAt: {
+      const auto& y = y_[std::size_t(find_point(chain_point(f.p)))];
+      return y && *y == f.value;
+    }
+  }
+  return false;
+}
+
+std::map<int, Rational> Incidences::fixed_coordinates() const {
+  std::map<int, Rational> out;
+  for (int j = 0; j <= n_; ++j) {
+    const int root = find_point(chain_point(j));
+    if (x_[std::size_t(root)]) out[2 * j] = *x_[std::size_t(root)];
+    if (y_[std::size_t(root)]) out[2 * j + 1] = *y_[std::size_t(root)];
+  }
+  return out;
+}
+
+}  // namespace csgen::proofs

@@ -1,0 +1,507 @@
+#include "csgen/proofs/verify.h"
+
+#include <algorithm>
+#include <cstdio>
+#include <cstdlib>
+#include <atomic>
+#include <chrono>
+#include <map>
+#include <mutex>
+#include <thread>
+
+#include "classify.h"
+#include "csgen/kernel/input_error.h"
+#include "graph_file.h"
+#include "krawczyk.h"
+#include "model.h"
+
+namespace csgen::proofs {
+namespace {
+
+// A failed check: the reason, as one line.
+struct Failed {
+  std::string reason;
+};
+[[noreturn]] void fail(const std::string& why) { throw Failed{why}; }
+
+// ------------------------------------------------------- equations and facts
+
+// The facts of a set of rows: each recognised row's meaning (unrecognised
+// rows, e.g. slices and progress rows, state nothing the checker uses).
+Incidences closure_of(const Scene& scene, const Catalogue& cat, const std::vector<Poly>& rows) {
+  Incidences inc(scene);
+  for (const Poly& p : rows)
+    for (const Fact& f : cat.recognise(p)) inc.add(f);
+  inc.close();
+  return inc;
+}
+
+bool has_proportional(const std::vector<Poly>& rows, const Poly& f) {
+  return std::any_of(rows.begin(), rows.end(), [&](const Poly& r) { return proportional(r, f); });
+}
+
+// Every equation of the CF (and every link length) holds wherever `rows`
+// vanish: present among them, or implied by their facts.
+void require_cf_equations(const Scene& scene, const Catalogue& cat, const std::set<Pc>& cf, const std::vector<Poly>& rows,
+                          const Incidences& inc, const std::string& what) {
+  for (const Fact& f : cat.lengths())
+    if (!has_proportional(rows, f.poly)) fail(what + " lacks the length equation of link e" + std::to_string(f.p));
+  for (const Pc& pc : cf) {
+    for (const Fact& f : cat.of_pc(pc)) {
+      if (!has_proportional(rows, f.poly) && !inc.implies(f)) {
+        if (std::getenv("CSGEN_VERIFY_DEBUG")) {
+          for (const Poly& r : rows) {
+            std::fprintf(stderr, "row %s -> %zu facts\n", r.to_string().c_str(), cat.recognise(r).size());
+          }
+          std::fprintf(stderr, "missing %s\n", f.poly.to_string().c_str());
+        }
+        fail(what + " does not force " + to_string(pc));
+      }
+    }
+  }
+  (void)scene;
+}
+
+// Every row holds on the CF's manifold: a CF equation or length, or a fact
+// the CF's equations imply. (So the rows define the CF's manifold, no more.)
+void require_only_cf_equations(const Scene& scene, const Catalogue& cat, const std::set<Pc>& cf, const std::vector<Poly>& rows,
+                               const std::string& what) {
+  Incidences mine(scene);
+  for (const Pc& pc : cf)
+    for (const Fact& f : cat.of_pc(pc)) mine.add(f);
+  mine.close();
+  for (const Poly& p : rows) {
+    const std::vector<Fact> facts = cat.recognise(p);
+    if (facts.empty()) fail(what + " has an equation that is not the CF's: " + p.to_string());
+    bool ok = false;
+    for (const Fact& f : facts) {
+      if (f.kind == Fact::Kind::Length) ok = true;
+      for (const Pc& pc : cf)
+        for (const Fact& g : cat.of_pc(pc)) ok = ok || proportional(g.poly, p);
+      ok = ok || mine.implies(f);
+    }
+    if (!ok) fail(what + " has an equation the CF does not imply: " + p.to_string());
+  }
+}
+
+// Rank of the Jacobian of polynomials at an exact point (exact elimination).
+int exact_rank(const std::vector<Poly>& f, const std::vector<Rational>& x) {
+  const std::size_t n = x.size();
+  std::vector<std::vector<Rational>> J(f.size(), std::vector<Rational>(n, Rational(0)));
+  for (std::size_t r = 0; r < f.size(); ++r) {
+    for (const Term& t : f[r].terms()) {
+      if (t.i < 0) continue;
+      if (t.j < 0) {
+        J[r][std::size_t(t.i)] += t.c;
+      } else {
+        J[r][std::size_t(t.i)] += t.c * x[std::size_t(t.j)];
+        J[r][std::size_t(t.j)] += t.c * x[std::size_t(t.i)];
+      }
+    }
+  }
+  int rank = 0;
+  for (std::size_t col = 0; col < n && std::size_t(rank) < J.size(); ++col) {
+    std::size_t piv = std::size_t(rank);
+    while (piv < J.size() && J[piv][col] == 0) ++piv;
+    if (piv == J.size()) continue;
+    std::swap(J[piv], J[std::size_t(rank)]);
+    for (std::size_t r = 0; r < J.size(); ++r) {
+      if (r == std::size_t(rank) || J[r][col] == 0) continue;
+      const Rational q = J[r][col] / J[std::size_t(rank)][col];
+      for (std::size_t k = col; k < n; ++k) J[r][k] -= q * J[std::size_t(rank)][k];
+    }
+    ++rank;
+  }
+  return rank;
+}
+
+std::vector<Ival> hull_of(const RBox& b) {
+  std::vector<Ival> out;
+  for (std::size_t i = 0; i < b.size(); ++i) out.push_back(Arith<Ival>::hull(b.lo[i], b.hi[i]));
+  return out;
+}
+
+RBox exact_box(const std::vector<Ival>& v) {
+  RBox b;
+  for (const auto& x : v) {
+    b.lo.push_back(x.lower_exact());
+    b.hi.push_back(x.upper_exact());
+  }
+  return b;
+}
+
+void require_classified(const ClassificationResult& c, const std::set<Pc>& expected, const std::string& what) {
+  if (!c.decided) fail(what + ": undecided (" + c.undecided_at + ")");
+  if (!c.free) fail(what + ": not free (" + c.violation + ")");
+  if (c.cf != expected) fail(what + " has CF " + to_string(c.cf) + ", not " + to_string(expected));
+}
+
+// ------------------------------------------------------------------ states
+
+void check_state(const Scene& scene, const Catalogue& cat, const FileState& s) {
+  const std::size_t vars = 2 * (scene.chain.links() + 1);
+  std::vector<Poly> cf_equations;
+  for (const Fact& f : cat.lengths()) cf_equations.push_back(f.poly);
+  for (const Pc& pc : s.cf)
+    for (const Fact& f : cat.of_pc(pc)) cf_equations.push_back(f.poly);
+  if (s.exact) {
+    for (const Poly& p : cf_equations)
+      if (p.evaluate(s.vertices) != 0) fail("the exact configuration does not satisfy " + p.to_string() + " = 0");
+    const int dimension = int(vars) - exact_rank(cf_equations, s.vertices);
+    if (dimension != s.dimension) fail("dimension " + std::to_string(s.dimension) + " claimed, " + std::to_string(dimension) + " found");
+    Incidences inc = closure_of(scene, cat, cf_equations);
+    require_classified(classify_configuration<Rational>(scene, inc, s.vertices), s.cf, "the exact configuration");
+    return;
+  }
+  // The system is the CF's (rebuilt here), no more and no less; with the
+  // slices it is square, and Krawczyk proves its unique zero in the box.
+  Incidences inc = closure_of(scene, cat, s.system);
+  require_cf_equations(scene, cat, s.cf, s.system, inc, "the state's system");
+  require_only_cf_equations(scene, cat, s.cf, s.system, "the state's system");
+  if (s.system.size() + s.slices.size() != vars) fail("the system with its slices is not square");
+  if (int(s.slices.size()) != s.dimension) {
+    fail("dimension " + std::to_string(s.dimension) + " claimed, the certificate fixes " + std::to_string(s.slices.size()));
+  }
+  std::vector<Poly> square = s.system;
+  square.insert(square.end(), s.slices.begin(), s.slices.end());
+  if (!point_krawczyk(square, s.box, s.centre)) fail("the Krawczyk test fails on the box");
+  require_classified(classify_configuration<Ival>(scene, inc, hull_of(s.box)), s.cf, "the box");
+}
+
+// ------------------------------------------------------------- transitions
+
+bool neighbouring(const Pc& p, const Pc& q, const Scene& scene) {
+  // Same element of one object, adjacent elements of the other (a vertex
+  // and an edge it bounds are adjacent).
+  auto adjacent_a = [&](char k1, int i1, char k2, int i2) {
+    const int m = int(scene.polygon.size());
+    if (k1 == k2) return false;
+    const int v = k1 == 'v' ? i1 : i2, e = k1 == 'e' ? i1 : i2;
+    return v == e || v == (e + 1) % m;
+  };
+  auto adjacent_b = [&](char k1, int i1, char k2, int i2) {
+    if (k1 == k2) return false;
+    const int v = k1 == 'v' ? i1 : i2, e = k1 == 'e' ? i1 : i2;
+    return v == e || v == e + 1;
+  };
+  if (p.kind_a == q.kind_a && p.a == q.a) return adjacent_b(p.kind_b, p.b, q.kind_b, q.b);
+  if (p.kind_b == q.kind_b && p.b == q.b) return adjacent_a(p.kind_a, p.a, q.kind_a, q.a);
+  return false;
+}
+
+int constraints(const Pc& p) { return (p.kind_a == 'v' && p.kind_b == 'v') || p.ee() ? 2 : 1; }
+
+// The paper's categories from the two PC types (v-e, e-v, v-v, e-e).
+int category(const Pc& from, const Pc& to) {
+  auto type = [](const Pc& p) { return std::string(1, p.kind_a) + "-" + std::string(1, p.kind_b); };
+  const std::string f = type(from), t = type(to);
+  if (f == "v-e" && t == "e-e") return 1;
+  if (f == "e-e" && t == "v-e") return 2;
+  if (f == "e-v" && t == "e-e") return 3;
+  if (f == "e-e" && t == "e-v") return 4;
+  if (f == "v-v" && t == "e-v") return 5;
+  if (f == "e-v" && t == "v-v") return 6;
+  if (f == "v-e" && t == "v-v") return 7;
+  if (f == "v-v" && t == "v-e") return 8;
+  return 0;
+}
+
+// The edge's claims: LN neighbours, and a keep/change/remove assignment that
+// turns CF_i into CF_j in the claimed direction.
+void check_claims(const Scene& scene, const FileTransition& t, const std::set<Pc>& cf_i, const std::set<Pc>& cf_j) {
+  if (cf_i == cf_j) fail("from and to have the same CF");
+  if (cf_j.size() > cf_i.size()) fail("CF_j has more PCs than CF_i: not an LN neighbour");
+  for (const Pc& q : cf_j) {
+    bool ok = cf_i.count(q) > 0;
+    for (const Pc& p : cf_i) ok = ok || neighbouring(p, q, scene);
+    if (!ok) fail(to_string(q) + " is neither in CF_i nor a neighbour of one of its PCs: not an LN neighbour");
+  }
+  std::set<Pc> result, seen;
+  int keeps = 0, removes = 0, ups = 0, downs = 0;
+  for (const FileChange& c : t.changes) {
+    if (!cf_i.count(c.from) || !seen.insert(c.from).second) fail("the changes do not name each PC of CF_i once");
+    if (c.action == "keep") {
+      ++keeps;
+      result.insert(c.from);
+    } else if (c.action == "remove") {
+      ++removes;
+      ++downs;
+    } else {
+      if (!neighbouring(c.from, c.to, scene)) fail(to_string(c.from) + " -> " + to_string(c.to) + " is not a change to a neighbouring PC");
+      if (category(c.from, c.to) != c.category) fail(to_string(c.from) + " -> " + to_string(c.to) + " is not of category " + std::to_string(c.category));
+      (constraints(c.to) > constraints(c.from) ? ups : downs) += 1;
+      result.insert(c.to);
+    }
+  }
+  if (seen.size() != cf_i.size()) fail("the changes do not name each PC of CF_i once");
+  if (keeps == int(cf_i.size())) fail("every PC is kept");
+  if (removes == int(cf_i.size())) fail("every PC is removed");
+  if (result != cf_j) fail("the changes give " + to_string(result) + ", not " + to_string(cf_j));
+  if (ups > 0 && downs > 0) fail("the changes mix gaining and losing constraints: not a neighbouring transition");
+  const std::string kind = ups > 0 ? "arrival" : "departure";
+  if (t.kind != kind) fail("claimed kind " + t.kind + ", the changes make it a " + kind);
+}
+
+std::vector<Poly> side(const FileSegment& s, bool at_one) {
+  std::vector<Poly> out;
+  for (const Row& r : s.rows) out.push_back(at_one ? r.p1 : r.p0);
+  return out;
+}
+
+// Each row of `next` vanishes wherever the rows of `prev` do: proportional
+// to one of them, a fact their facts imply, or zero once the coordinates
+// they fix are substituted.
+bool implied_by(const std::vector<Poly>& next, const std::vector<Poly>& prev, const Incidences& prev_inc, const Catalogue& cat) {
+  const std::map<int, Rational> fixed = prev_inc.fixed_coordinates();
+  for (const Poly& p : next) {
+    if (has_proportional(prev, p)) continue;
+    const std::vector<Fact> facts = cat.recognise(p);
+    if (std::any_of(facts.begin(), facts.end(), [&](const Fact& f) { return prev_inc.implies(f); })) continue;
+    if (p.substitute(fixed).is_zero()) continue;
+    return false;
+  }
+  return true;
+}
+
+bool same_rows(const std::vector<Poly>& a, const std::vector<Poly>& b) {
+  if (a.size() != b.size()) return false;
+  for (const Poly& p : a)
+    if (!has_proportional(b, p)) return false;
+  for (const Poly& p : b)
+    if (!has_proportional(a, p)) return false;
+  return true;
+}
+
+// Where the path is known to be at the start of a segment.
+struct Start {
+  std::optional<std::vector<Rational>> point;  // an exact zero of G(., 0)
+  RBox box;                                    // the zero lies in this box
+  bool unique_zero_of_g0 = false;              // the box holds exactly one zero of G(., 0)
+};
+
+bool chains(const Start& k, const Tube& tube, const RBox& image) {
+  const RBox tube0 = tube_at(tube, tube.s_lo);
+  if (k.point) {
+    for (std::size_t i = 0; i < k.point->size(); ++i)
+      if ((*k.point)[i] < tube0.lo[i] || (*k.point)[i] > tube0.hi[i]) return false;
+    return true;
+  }
+  if (inside(k.box, tube0)) return true;
+  return k.unique_zero_of_g0 && inside(enclosure_at(tube, image, tube.s_lo), k.box);
+}
+
+struct TransitionCounts {
+  std::size_t segments = 0, pieces = 0;
+};
+
+void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile& file, const FileTransition& t,
+                      TransitionCounts& counts) {
+  if (!t.certified) fail("marked uncertified");
+  const FileState &from = file.state(std::size_t(t.from)), &to = file.state(std::size_t(t.to));
+  check_claims(scene, t, from.cf, to.cf);
+  if (t.segments.empty()) fail("no witness path");
+  const std::size_t vars = 2 * (scene.chain.links() + 1);
+  // The segments' CFs: CF_i up to the last segment, whose changing end is
+  // s = 1 (arrival: CF_i on [0, 1), CF_j at 1) or s = 0 (departure: CF_i
+  // at 0, CF_j on (0, 1]).
+  for (std::size_t k = 0; k + 1 < t.segments.size(); ++k) {
+    if (t.segments[k].holds != from.cf || t.segments[k].end_cf) fail("segment " + std::to_string(k) + " does not stay in CF_i");
+  }
+  const FileSegment& last = t.segments.back();
+  if (!last.end_cf) fail("the last segment changes no CF");
+  if (t.kind == "arrival" && !(last.end_side > 0 && last.holds == from.cf && *last.end_cf == to.cf)) {
+    fail("the last segment is not an arrival from CF_i at CF_j");
+  }
+  if (t.kind == "departure" && !(last.end_side < 0 && last.holds == to.cf && *last.end_cf == from.cf)) {
+    fail("the last segment is not a departure from CF_i into CF_j");
+  }
+
+  Start start;
+  if (from.exact) {
+    for (const Row& r : t.segments[0].rows)
+      if (r.p0.evaluate(from.vertices) != 0) fail("segment 0: the from-state's exact configuration is not a zero of G(., 0)");
+    start.point = from.vertices;
+  } else {
+    std::vector<Poly> own = from.system;
+    own.insert(own.end(), from.slices.begin(), from.slices.end());
+    if (!same_rows(side(t.segments[0], false), own)) fail("segment 0: G(., 0) is not the from-state's system");
+    start.box = from.box;
+    start.unique_zero_of_g0 = true;
+  }
+  for (std::size_t k = 0; k < t.segments.size(); ++k) {
+    const FileSegment& seg = t.segments[k];
+    const std::string where = "segment " + std::to_string(k);
+    ++counts.segments;
+    if (seg.rows.size() != vars) fail(where + ": G is not square");
+    const std::vector<Poly> at0 = side(seg, false), at1 = side(seg, true);
+    if (k > 0) {
+      const FileSegment& prev = t.segments[k - 1];
+      const std::vector<Poly> prev1 = side(prev, true);
+      const Incidences prev_inc = closure_of(scene, cat, prev1);
+      if (!implied_by(at0, prev1, prev_inc, cat)) fail(where + ": G(., 0) does not vanish where the previous segment ends");
+      start.unique_zero_of_g0 = start.unique_zero_of_g0 && same_rows(at0, prev1);
+    }
+    // The CF held: its equations among the rows constant in s.
+    std::vector<Poly> constant;
+    for (const Row& r : seg.rows)
+      if (r.p0 == r.p1) constant.push_back(r.p0);
+    const Incidences holds = closure_of(scene, cat, constant);
+    require_cf_equations(scene, cat, seg.holds, constant, holds, where + " (rows constant in s)");
+    std::optional<Incidences> end;
+    if (seg.end_cf) {
+      const std::vector<Poly>& end_rows = seg.end_side > 0 ? at1 : at0;
+      end.emplace(closure_of(scene, cat, end_rows));
+      require_cf_equations(scene, cat, *seg.end_cf, end_rows, *end, where + " at its changing end");
+    }
+    if (seg.pieces.empty()) fail(where + ": no pieces");
+    const std::vector<CompiledRow> compiled = compile(seg.rows);
+    Rational s_expected(0);
+    RBox previous_enclosure;
+    for (std::size_t p = 0; p < seg.pieces.size(); ++p) {
+      const FilePiece& piece = seg.pieces[p];
+      const std::string pw = where + " piece " + std::to_string(p);
+      ++counts.pieces;
+      if (piece.tube.s_lo != s_expected || !(piece.tube.s_hi > piece.tube.s_lo) || piece.tube.s_hi > 1) {
+        fail(pw + ": the pieces do not cover [0, 1] in order");
+      }
+      MpfiPrecisionScope scope(std::max<int>(int(MpfiInterval::default_precision()), piece.precision_bits));
+      std::vector<Ival> K;
+      if (!parametric_krawczyk(seg.rows, compiled, piece.tube, K)) fail(pw + ": the parametric Krawczyk test fails");
+      if (!inside(exact_box(K), piece.image)) {
+        if (std::getenv("CSGEN_VERIFY_DEBUG")) {
+          for (std::size_t i = 0; i < K.size(); ++i)
+            std::fprintf(stderr, "K[%zu] = [%.17g, %.17g] image [%.17g, %.17g] r %.6g\n", i, K[i].lower(), K[i].upper(),
+                         to_double(piece.image.lo[i]), to_double(piece.image.hi[i]), to_double(piece.tube.r[i]));
+        }
+        fail(pw + ": the stored enclosure does not hold K");
+      }
+      if (p == 0) {
+        if (!chains(start, piece.tube, piece.image)) fail(pw + ": does not chain with where the path is at s = 0");
+      } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo))) {
+        fail(pw + ": does not chain with the previous piece");
+      }
+      previous_enclosure = enclosure_at(piece.tube, piece.image, piece.tube.s_hi);
+      const RBox hull = tube_hull(piece.tube);
+      const bool at_change = seg.end_cf && ((seg.end_side > 0 && piece.tube.s_hi == 1) || (seg.end_side < 0 && piece.tube.s_lo == 0));
+      ClassificationResult c;
+      if (at_change) {
+        if (!piece.velocity) fail(pw + ": no derivative enclosure next to the changing end");
+        std::optional<std::vector<Ival>> v = velocity_enclosure(seg.rows, compiled, piece.tube);
+        if (!v) fail(pw + ": no enclosure of q'(s) proven");
+        if (!inside(exact_box(*v), *piece.velocity)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
+        MeanValueEnd<Ival> mv;
+        mv.end = &*end;
+        mv.side = seg.end_side;
+        const std::vector<Ival> vel = hull_of(*piece.velocity);
+        for (std::size_t j = 0; 2 * j + 1 < vel.size(); ++j) mv.chain_velocity.push_back({vel[2 * j], vel[2 * j + 1]});
+        c = classify_configuration<Ival>(scene, holds, hull_of(hull), &mv);
+      } else {
+        c = classify_configuration<Ival>(scene, holds, hull_of(hull));
+      }
+      require_classified(c, seg.holds, pw);
+      s_expected = piece.tube.s_hi;
+    }
+    if (s_expected != 1) fail(where + ": the pieces end before s = 1");
+    // Where the segment ends: a point Krawczyk box of G(., 1) inside the last
+    // tube, or the last enclosure.
+    const Tube& last_tube = seg.pieces.back().tube;
+    if (seg.end_tightened) {
+      if (!inside(seg.end_box, tube_at(last_tube, Rational(1))) || !point_krawczyk(at1, seg.end_box, seg.end_centre)) {
+        fail(where + ": the end box is not a Krawczyk box of G(., 1) inside the last tube");
+      }
+      start = Start{std::nullopt, seg.end_box, true};
+    } else {
+      start = Start{std::nullopt, previous_enclosure, false};
+    }
+  }
+  // The endpoint: a certified configuration of CF_j.
+  const std::vector<Poly> end_rows = side(last, true);
+  if (t.endpoint_tightened) {
+    if (!inside(t.endpoint, tube_at(last.pieces.back().tube, Rational(1))) || !point_krawczyk(end_rows, t.endpoint, t.endpoint_centre)) {
+      fail("the endpoint box is not a Krawczyk box of G(., 1) inside the last tube");
+    }
+  } else if (!inside(start.box, t.endpoint)) {
+    fail("the endpoint box does not hold the path's end");
+  }
+  const Incidences end_inc = closure_of(scene, cat, end_rows);
+  require_cf_equations(scene, cat, to.cf, end_rows, end_inc, "G(., 1)");
+  require_classified(classify_configuration<Ival>(scene, end_inc, hull_of(t.endpoint)), to.cf, "the endpoint");
+}
+
+}  // namespace
+
+VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  VerifyReport out;
+  GraphFile file(path);
+  const Scene& scene = file.scene();
+  const Catalogue cat(scene);
+  const int bits = std::clamp(options.precision, 53, 1024);
+  auto record = [&](std::string item, std::string reason) { out.failures.push_back({std::move(item), std::move(reason)}); };
+
+  // States: ids in order, CFs distinct, every certificate checked.
+  std::map<std::set<Pc>, int> by_cf;
+  for (std::size_t i = 0; i < file.state_count(); ++i) {
+    const FileState& s = file.state(i);
+    const std::string item = "state " + std::to_string(s.id) + " " + to_string(s.cf);
+    ++out.states;
+    try {
+      if (s.id != int(i)) fail("its id is not its position " + std::to_string(i));
+      auto [it, fresh] = by_cf.emplace(s.cf, s.id);
+      if (!fresh) fail("duplicates state " + std::to_string(it->second) + " (states are identified by their CF)");
+      MpfiPrecisionScope scope(bits);
+      check_state(scene, cat, s);
+    } catch (const Failed& f) {
+      ++out.states_failed;
+      record(item, f.reason);
+      if (!options.all) break;
+    }
+  }
+
+  // Transitions, in parallel; failures reported in file order.
+  const std::size_t count = out.failures.empty() || options.all ? file.transition_count() : 0;
+  std::vector<std::optional<VerifyFailure>> results(count);
+  std::vector<TransitionCounts> counts(count);
+  std::atomic<std::size_t> next{0};
+  std::atomic<bool> stop{false};
+  std::mutex input_error_mutex;
+  std::optional<InputError> input_error;
+  auto work = [&]() {
+    MpfiPrecisionScope scope(bits);
+    for (std::size_t i = next++; i < count && !stop; i = next++) {
+      std::string item = "transition " + std::to_string(i);
+      try {
+        FileTransition t = file.transition(i);
+        item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
+        if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
+        check_transition(scene, cat, file, t, counts[i]);
+      } catch (const Failed& f) {
+        results[i] = VerifyFailure{item, f.reason};
+        if (!options.all) stop = true;
+      } catch (const InputError& e) {
+        std::lock_guard<std::mutex> lock(input_error_mutex);
+        if (!input_error) input_error = e;
+        stop = true;
+      }
+    }
+  };
+  std::vector<std::thread> pool;
+  for (int k = 1; k < std::max(1, options.threads); ++k) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+  if (input_error) throw *input_error;
+  for (std::size_t i = 0; i < count; ++i) {
+    ++out.transitions;
+    out.segments += counts[i].segments;
+    out.pieces += counts[i].pieces;
+    if (results[i]) {
+      ++out.transitions_failed;
+      if (options.all || out.failures.empty()) out.failures.push_back(*results[i]);
+    }
+  }
+  out.ok = out.failures.empty();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+}  // namespace csgen::proofs
