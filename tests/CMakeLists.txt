@@ -36,6 +36,11 @@ csgen_test(graph_tests
   SOURCES graph/graph_test.cpp
   LIBS csgen_graph)
 
+csgen_test(proofs_tests
+  SOURCES proofs/verify_test.cpp
+  LIBS csgen_proofs csgen_graph nlohmann_json::nlohmann_json)
+add_dependencies(proofs_tests csgen)
+
 csgen_test(cli_tests
   SOURCES cli/cli_test.cpp
   LIBS csgen_kernel nlohmann_json::nlohmann_json)

@@ -9,8 +9,6 @@
 // mean value form with an enclosure of q'(s).
 
 #include <cmath>
-#include <cstdio>
-#include <cstdlib>
 #include <optional>
 #include <set>
 #include <string>
@@ -93,13 +91,6 @@ class Classifier {
       NT d = (dQ.x - dP.x) * (R.y - P.y) - (dQ.y - dP.y) * (R.x - P.x) + (Q.x - P.x) * (dR.y - dP.y) -
              (Q.y - P.y) * (dR.x - dP.x);
       s = by_mean_value(d);
-      if (std::getenv("CSGEN_VERIFY_DEBUG")) {
-        const MpfiInterval dm = Arith<NT>::to_mpfi(d), vm = Arith<NT>::to_mpfi(v);
-        std::fprintf(stderr, "orient(%d,%d,%d) value [%g, %g] derivative [%g, %g]\n", p, q, r, vm.lower(), vm.upper(), dm.lower(), dm.upper());
-      }
-    } else if (s == Sgn::Unknown && std::getenv("CSGEN_VERIFY_DEBUG")) {
-      const MpfiInterval vm = Arith<NT>::to_mpfi(v);
-      std::fprintf(stderr, "orient(%d,%d,%d) value [%g, %g] (no mean value: %d)\n", p, q, r, vm.lower(), vm.upper(), mv_ != nullptr);
     }
     return s;
   }

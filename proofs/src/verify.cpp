@@ -1,8 +1,6 @@
 #include "csgen/proofs/verify.h"
 
 #include <algorithm>
-#include <cstdio>
-#include <cstdlib>
 #include <atomic>
 #include <chrono>
 #include <map>
@@ -48,15 +46,7 @@ void require_cf_equations(const Scene& scene, const Catalogue& cat, const std::s
     if (!has_proportional(rows, f.poly)) fail(what + " lacks the length equation of link e" + std::to_string(f.p));
   for (const Pc& pc : cf) {
     for (const Fact& f : cat.of_pc(pc)) {
-      if (!has_proportional(rows, f.poly) && !inc.implies(f)) {
-        if (std::getenv("CSGEN_VERIFY_DEBUG")) {
-          for (const Poly& r : rows) {
-            std::fprintf(stderr, "row %s -> %zu facts\n", r.to_string().c_str(), cat.recognise(r).size());
-          }
-          std::fprintf(stderr, "missing %s\n", f.poly.to_string().c_str());
-        }
-        fail(what + " does not force " + to_string(pc));
-      }
+      if (!has_proportional(rows, f.poly) && !inc.implies(f)) fail(what + " does not force " + to_string(pc));
     }
   }
   (void)scene;
@@ -367,14 +357,7 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
       MpfiPrecisionScope scope(std::max<int>(int(MpfiInterval::default_precision()), piece.precision_bits));
       std::vector<Ival> K;
       if (!parametric_krawczyk(seg.rows, compiled, piece.tube, K)) fail(pw + ": the parametric Krawczyk test fails");
-      if (!inside(exact_box(K), piece.image)) {
-        if (std::getenv("CSGEN_VERIFY_DEBUG")) {
-          for (std::size_t i = 0; i < K.size(); ++i)
-            std::fprintf(stderr, "K[%zu] = [%.17g, %.17g] image [%.17g, %.17g] r %.6g\n", i, K[i].lower(), K[i].upper(),
-                         to_double(piece.image.lo[i]), to_double(piece.image.hi[i]), to_double(piece.tube.r[i]));
-        }
-        fail(pw + ": the stored enclosure does not hold K");
-      }
+      if (!inside(exact_box(K), piece.image)) fail(pw + ": the stored enclosure does not hold K");
       if (p == 0) {
         if (!chains(start, piece.tube, piece.image)) fail(pw + ": does not chain with where the path is at s = 0");
       } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo))) {

@@ -1,0 +1,340 @@
+// The independent checker: it accepts what csgen generate writes, rejects
+// every mutant of it (naming the right item), and treats hostile files as
+// input errors. The generation here uses graph/; the checker links kernel/ only.
+
+#include <gtest/gtest.h>
+#include <nlohmann/json.hpp>
+
+#include <cstdio>
+#include <fstream>
+#include <functional>
+#include <string>
+
+#include <unistd.h>
+
+#include "csgen/graph/graph_io.h"
+#include "csgen/kernel/input_error.h"
+#include "csgen/kernel/scene_io.h"
+#include "csgen/proofs/verify.h"
+
+namespace csgen {
+namespace {
+
+using json = nlohmann::json;
+
+std::string temp_path(const std::string& name) {
+  return ::testing::TempDir() + "/csgen_verify_" + std::to_string(getpid()) + "_" + name + ".json";
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream out(path, std::ios::binary);
+  out << text;
+}
+
+// One generated graph per scene, shared by the tests of this binary.
+const std::string& generated(const std::string& scene_file) {
+  static std::map<std::string, std::string> files;
+  auto it = files.find(scene_file);
+  if (it != files.end()) return it->second;
+  GenerateOptions o;
+  o.threads = 2;
+  const Scene s = scene_file == "paper" ? builtin_paper_scene()
+                                        : read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/" + scene_file);
+  const std::string path = temp_path(scene_file == "paper" ? "paper" : scene_file.substr(0, scene_file.find('.')));
+  write(path, graph_file_text(generate_graph(s, o)));
+  return files.emplace(scene_file, path).first->second;
+}
+
+proofs::VerifyReport verify(const std::string& path, bool all = false) {
+  proofs::VerifyOptions o;
+  o.all = all;
+  o.threads = 2;
+  return proofs::verify_graph_file(path, o);
+}
+
+TEST(Verify, AcceptsTheGeneratedGraphs) {
+  for (const char* scene : {"segment_triangle.json", "notch_two_links.json"}) {
+    const proofs::VerifyReport r = verify(generated(scene), true);
+    EXPECT_TRUE(r.ok) << scene << ": " << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+    EXPECT_GT(r.states, 0u);
+    EXPECT_GT(r.pieces, r.transitions);  // every witness has pieces, and they were all checked
+  }
+}
+
+TEST(Verify, AcceptsThePapersExample) {
+  const proofs::VerifyReport r = verify(generated("paper"), true);
+  EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+  EXPECT_EQ(r.transitions_failed, 0u);
+  std::printf("paper example: %zu states, %zu transitions, %zu pieces verified in %.1f s\n", r.states, r.transitions,
+              r.pieces, r.seconds);
+}
+
+// ------------------------------------------------------------- mutations
+
+struct Mutation {
+  std::string name;
+  std::function<void(json&)> apply;
+  std::string item;    // the failing item must start with this
+  std::string reason;  // and its reason contain this
+};
+
+json& first_box_state(json& g) {
+  for (auto& s : g["states"])
+    if (s["certificate"]["kind"] == "box") return s;
+  throw std::runtime_error("no box state");
+}
+int first_box_state_id(const json& g) {
+  for (const auto& s : g["states"])
+    if (s["certificate"]["kind"] == "box") return s["id"].get<int>();
+  return -1;
+}
+// The first transition with a segment of at least two pieces.
+json& transition_with_pieces(json& g, std::size_t& segment) {
+  for (auto& t : g["transitions"]) {
+    for (std::size_t k = 0; k < t["certificate"]["segments"].size(); ++k) {
+      if (t["certificate"]["segments"][k]["pieces"].size() >= 2) {
+        segment = k;
+        return t;
+      }
+    }
+  }
+  throw std::runtime_error("no transition with two pieces");
+}
+std::string tid(const json& t) {
+  return "transition " + std::to_string(t["id"].get<int>()) + " (" + std::to_string(t["from"].get<int>()) + " -> " +
+         std::to_string(t["to"].get<int>()) + ")";
+}
+Rational num(const json& v) { return parse_exact_number(v.get<std::string>()).value.value(); }
+std::string str(const Rational& q) { return to_exact_string(q); }
+
+std::vector<Mutation> mutations(const json& original) {
+  std::vector<Mutation> m;
+  const int box_id = first_box_state_id(original);
+  const std::string box_item = "state " + std::to_string(box_id);
+  m.push_back({"shift a state box so it misses the zero",
+               [](json& g) {
+                 json& b = first_box_state(g)["certificate"]["box"];
+                 for (auto& iv : b) {
+                   const Rational w = num(iv[1]) - num(iv[0]);
+                   iv[0] = str(num(iv[0]) + 3 * w);
+                   iv[1] = str(num(iv[1]) + 3 * w);
+                 }
+               },
+               box_item, "Krawczyk"});
+  m.push_back({"shrink a box below the solution",
+               [](json& g) {
+                 json& c = first_box_state(g)["certificate"];
+                 // A thousandth of the box at its lower corner: the zero (near the centre) is outside.
+                 for (std::size_t i = 0; i < c["box"].size(); ++i) {
+                   const Rational lo = num(c["box"][i][0]), w = (num(c["box"][i][1]) - lo) / 1000;
+                   c["box"][i] = {str(lo), str(lo + w)};
+                   c["centre"][i] = str(lo + w / 2);
+                 }
+               },
+               box_item, ""});
+  m.push_back({"change a PC in a state's CF",
+               [](json& g) {
+                 json& s = g["states"][0];
+                 std::string pc = s["cf"][0];
+                 pc[1] = pc[1] == '0' ? '1' : '0';  // another element of A, of the same kind
+                 s["cf"][0] = pc;
+               },
+               "state 0", ""});
+  m.push_back({"drop a slice",
+               [](json& g) {
+                 json& c = first_box_state(g)["certificate"];
+                 c["slices"].erase(c["slices"].size() - 1);
+               },
+               box_item, ""});
+  m.push_back({"alter a slice",
+               [](json& g) {
+                 json& terms = first_box_state(g)["certificate"]["slices"][0]["terms"];
+                 for (auto& t : terms)
+                   if (t.size() == 1) t[0] = str(num(t[0]) + Rational(1, 1000));
+               },
+               box_item, "Krawczyk"});
+  m.push_back({"change a link length in the embedded scene",
+               [](json& g) { g["scene"]["chain"]["links"][0] = str(num(g["scene"]["chain"]["links"][0]) + Rational(1, 100)); },
+               "state ", ""});
+  m.push_back({"move a polygon vertex in the embedded scene",
+               [](json& g) {
+                 auto& v = g["scene"]["polygon"]["vertices"][2];
+                 v[0] = str(num(v[0]) + Rational(1, 100));
+               },
+               "state ", ""});
+  m.push_back({"remove a path piece",
+               [](json& g) {
+                 std::size_t k = 0;
+                 json& t = transition_with_pieces(g, k);
+                 t["certificate"]["segments"][k]["pieces"].erase(1);
+               },
+               "transition ", "cover [0, 1] in order"});
+  m.push_back({"break chaining between two pieces",
+               [](json& g) {
+                 std::size_t k = 0;
+                 json& p = transition_with_pieces(g, k)["certificate"]["segments"][k]["pieces"][1];
+                 for (std::size_t i = 0; i < p["centre"].size(); ++i) p["centre"][i] = str(num(p["centre"][i]) + 10 * num(p["radius"][i]));
+               },
+               "transition ", ""});
+  m.push_back({"swap an edge's from and to",
+               [](json& g) {
+                 json& t = g["transitions"][0];
+                 const json from = t["from"];
+                 t["from"] = t["to"];
+                 t["to"] = from;
+               },
+               "transition 0", ""});
+  m.push_back({"change an edge's kind from arrival to departure",
+               [](json& g) {
+                 for (auto& t : g["transitions"])
+                   if (t["kind"] == "arrival") {
+                     t["kind"] = "departure";
+                     return;
+                   }
+               },
+               "transition ", "kind"});
+  m.push_back({"drop a derivative enclosure",
+               [](json& g) {
+                 for (auto& t : g["transitions"])
+                   for (auto& s : t["certificate"]["segments"])
+                     for (auto& p : s["pieces"])
+                       if (p.contains("velocity")) {
+                         p.erase("velocity");
+                         return;
+                       }
+               },
+               "transition ", "derivative enclosure"});
+  m.push_back({"claim an edge between non-neighbours",
+               [](json& g) {
+                 // An edge from a state to one whose CF shares no element with it.
+                 json& t = g["transitions"][0];
+                 const auto& from_cf = g["states"][t["from"].get<int>()]["cf"];
+                 for (const auto& s : g["states"]) {
+                   if (s["cf"] == from_cf) continue;
+                   const std::string a = from_cf[0], b = s["cf"][0];
+                   if (a.substr(0, a.find('-')) != b.substr(0, b.find('-')) && a.substr(a.find('-')) != b.substr(b.find('-'))) {
+                     t["to"] = s["id"];
+                     return;
+                   }
+                 }
+               },
+               "transition 0", "not an LN neighbour"});
+  m.push_back({"duplicate a state",
+               [](json& g) {
+                 json copy = g["states"][0];
+                 copy["id"] = g["states"].size();
+                 g["states"].push_back(copy);
+               },
+               "state ", "duplicates state 0"});
+  m.push_back({"claim an uncertified edge is certified, with no witness",
+               [](json& g) { g["transitions"][0].erase("certificate"); },
+               "transition 0", ""});
+  return m;
+}
+
+TEST(Verify, RejectsEveryMutantAndNamesTheItem) {
+  std::ifstream in(generated("segment_triangle.json"));
+  const json original = json::parse(in);
+  int killed = 0, total = 0;
+  for (const Mutation& mu : mutations(original)) {
+    json g = original;
+    mu.apply(g);
+    const std::string path = temp_path("mutant");
+    write(path, g.dump());
+    ++total;
+    proofs::VerifyReport r;
+    try {
+      r = verify(path);
+    } catch (const InputError& e) {
+      ADD_FAILURE() << mu.name << ": unreadable instead of rejected: " << e.what();
+      continue;
+    }
+    std::remove(path.c_str());
+    if (r.ok) {
+      ADD_FAILURE() << mu.name << ": accepted";
+      continue;
+    }
+    ++killed;
+    const proofs::VerifyFailure& f = r.failures.at(0);
+    EXPECT_EQ(f.item.rfind(mu.item, 0), 0u) << mu.name << ": named " << f.item << ": " << f.reason;
+    EXPECT_NE(f.reason.find(mu.reason), std::string::npos) << mu.name << ": " << f.item << ": " << f.reason;
+  }
+  std::printf("mutation kill rate: %d / %d\n", killed, total);
+  EXPECT_EQ(killed, total);
+}
+
+// ---------------------------------------------------------- hostile files
+
+void expect_input_error(const std::string& text, const std::string& fragment) {
+  const std::string path = temp_path("hostile");
+  write(path, text);
+  try {
+    verify(path);
+    ADD_FAILURE() << "accepted: " << text.substr(0, 200);
+  } catch (const InputError& e) {
+    EXPECT_NE(std::string(e.what()).find(fragment), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(path), std::string::npos) << "the message names the file: " << e.what();
+  }
+  std::remove(path.c_str());
+}
+
+TEST(Verify, HostileFilesAreInputErrors) {
+  std::ifstream in(generated("segment_triangle.json"));
+  const json original = json::parse(in);
+  const std::string text = original.dump();
+  expect_input_error(text.substr(0, text.size() / 2), "");  // truncated
+  expect_input_error("[1, 2, 3]", "");
+  {
+    json g = original;
+    g["format"] = "csgen-graph/9";
+    expect_input_error(g.dump(), "not a csgen-graph/1 file");
+  }
+  {
+    json g = original;
+    g["transitions"][0]["from"] = 100000;
+    expect_input_error(g.dump(), "transitions[0].from");
+  }
+  {
+    json g = original;
+    g["states"][0]["cf"][0] = "v9-e0";
+    expect_input_error(g.dump(), "states[0].cf[0]");
+  }
+  {
+    json g = original;
+    g["transitions"][0]["certificate"]["segments"][0]["pieces"][0]["centre"][0] = std::string(5000, '7');
+    expect_input_error(g.dump(), "pieces[0].centre[0]");
+  }
+  {
+    json g = original;
+    g["transitions"][0]["certificate"]["segments"][0]["pieces"][0]["precision_bits"] = 1 << 30;
+    expect_input_error(g.dump(), "precision_bits");
+  }
+  {
+    json g = original;
+    g["transitions"][0]["certificate"]["segments"][0]["rows"][0]["p0"][0] = json::array({"1", "x9"});
+    expect_input_error(g.dump(), "not a coordinate of the chain");
+  }
+  {
+    std::string deep(100000, '[');
+    expect_input_error(deep, "");
+  }
+}
+
+TEST(Verify, CommandLineExitCodes) {
+  auto code = [](const std::string& args) {
+    const int status = std::system((std::string(CSGEN_BINARY) + " verify " + args + " > /dev/null 2>&1").c_str());
+    return WEXITSTATUS(status);
+  };
+  EXPECT_EQ(code(generated("segment_triangle.json")), 0);
+  std::ifstream in(generated("segment_triangle.json"));
+  json g = json::parse(in);
+  g["transitions"][0]["kind"] = g["transitions"][0]["kind"] == "arrival" ? "departure" : "arrival";
+  const std::string path = temp_path("cli_mutant");
+  write(path, g.dump());
+  EXPECT_EQ(code(path), 1);
+  EXPECT_EQ(code(path + ".missing"), 2);
+  std::remove(path.c_str());
+}
+
+}  // namespace
+}  // namespace csgen
