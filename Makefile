@@ -24,6 +24,9 @@ test: build
 demo: build
 	@echo "== csgen generate --threads $(JOBS) -o $(BUILD_DIR)/paper-graph.json --dot $(BUILD_DIR)/paper-graph.dot"
 	@$(BUILD_DIR)/csgen generate --threads $(JOBS) -o $(BUILD_DIR)/paper-graph.json --dot $(BUILD_DIR)/paper-graph.dot
+	@echo
+	@echo "== csgen verify $(BUILD_DIR)/paper-graph.json --threads $(JOBS)"
+	@$(BUILD_DIR)/csgen verify $(BUILD_DIR)/paper-graph.json --threads $(JOBS)
 
 # Benchmarks (medians of 5 repetitions); numbers go into docs/performance.md.
 bench: build

@@ -229,7 +229,7 @@ void check_claims(const Scene& scene, const FileTransition& t, const std::set<Pc
   if (result != cf_j) fail("the changes give " + to_string(result) + ", not " + to_string(cf_j));
   if (ups > 0 && downs > 0) fail("the changes mix gaining and losing constraints: not a neighbouring transition");
   const std::string kind = ups > 0 ? "arrival" : "departure";
-  if (t.kind != kind) fail("claimed kind " + t.kind + ", the changes make it a " + kind);
+  if (t.kind != kind) fail("claimed kind " + t.kind + ", but the changes make it " + (kind == "arrival" ? "an arrival" : "a departure"));
 }
 
 std::vector<Poly> side(const FileSegment& s, bool at_one) {
