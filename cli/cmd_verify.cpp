@@ -1,4 +1,4 @@
-// csgen verify graph.json [--all] [--threads N] [--precision BITS] [--json]
+// csgen verify graph.json [--all] [--threads N] [--json]
 //
 // The independent checker (proofs/): exit 0 when every certificate checks,
 // 1 when one fails (the first failing item and why; --all lists all), 2 when
@@ -19,16 +19,14 @@ namespace {
 struct VerifyCliOptions {
   std::string graph;
   bool all = false, json = false;
-  int threads = 1, precision = 128;
+  int threads = 1;
 };
 
 int run_verify(const VerifyCliOptions& o) {
   if (o.threads < 1 || o.threads > 256) throw ArgumentError("--threads", "must be between 1 and 256");
-  if (o.precision < 53 || o.precision > 1024) throw ArgumentError("--precision", "must be between 53 and 1024 bits");
   proofs::VerifyOptions opts;
   opts.all = o.all;
   opts.threads = o.threads;
-  opts.precision = o.precision;
   const proofs::VerifyReport r = proofs::verify_graph_file(o.graph, opts);
   if (o.json) {
     nlohmann::json j = {{"ok", r.ok},
@@ -60,7 +58,6 @@ Runner add_verify(CLI::App& app) {
   app.add_option("graph", o->graph, "graph file (csgen-graph/1)")->required();
   app.add_flag("--all", o->all, "check everything and list every failure");
   app.add_option("--threads", o->threads, "worker threads for the transitions (default 1)");
-  app.add_option("--precision", o->precision, "MPFI precision in bits (default 128)");
   app.add_flag("--json", o->json, "print the report as JSON");
   return [o]() { return run_verify(*o); };
 }

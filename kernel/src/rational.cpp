@@ -3,6 +3,8 @@
 #include <cctype>
 #include <cmath>
 #include <cstdint>
+#include <numeric>
+#include <optional>
 #include <stdexcept>
 #include <string>
 
@@ -79,6 +81,49 @@ ParsedNumber parse_decimal(std::string_view t, const NumberLimits& limits) {
   return {value, {}};
 }
 
+// The common case in certificates: "[-]digits", "[-]digits/digits" or
+// "[-]digits.digits" with at most 18 digits in each integer, read in 64-bit
+// arithmetic (no string copies, no big-integer parsing) and reduced by a
+// 64-bit gcd. Anything else (or a zero denominator) returns nullopt and
+// takes the general path, which also words the errors.
+std::optional<Rational> parse_short(std::string_view t) {
+  std::size_t i = 0;
+  const bool negative = !t.empty() && t[0] == '-';
+  if (negative) ++i;
+  auto digits = [&](std::uint64_t& v, std::size_t& count) {
+    v = 0;
+    count = 0;
+    while (i < t.size() && t[i] >= '0' && t[i] <= '9') {
+      if (++count > 18) return false;
+      v = v * 10 + std::uint64_t(t[i] - '0');
+      ++i;
+    }
+    return count > 0;
+  };
+  std::uint64_t num = 0, den = 1;
+  std::size_t count = 0;
+  if (!digits(num, count)) return std::nullopt;
+  if (i < t.size() && t[i] == '/') {
+    ++i;
+    if (!digits(den, count) || den == 0) return std::nullopt;
+  } else if (i < t.size() && t[i] == '.') {
+    ++i;
+    std::uint64_t frac = 0;
+    std::size_t places = 0;
+    if (!digits(frac, places)) return std::nullopt;
+    for (std::size_t k = 0; k < places; ++k) den *= 10;  // <= 10^18
+    if (num > (UINT64_MAX - frac) / den) return std::nullopt;
+    num = num * den + frac;
+  }
+  if (i != t.size()) return std::nullopt;
+  const std::uint64_t g = std::gcd(num, den);
+  Rational q;
+  mpz_set_ui(mpq_numref(q.get_mpq_t()), num / (g == 0 ? 1 : g));
+  mpz_set_ui(mpq_denref(q.get_mpq_t()), den / (g == 0 ? 1 : g));
+  if (negative) mpq_neg(q.get_mpq_t(), q.get_mpq_t());
+  return q;
+}
+
 }  // namespace
 
 ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limits) {
@@ -87,6 +132,7 @@ ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limit
     return fail("number has " + std::to_string(text.size()) + " characters (at most " +
                 std::to_string(limits.max_chars) + " accepted)");
   }
+  if (std::optional<Rational> q = parse_short(text)) return {std::move(*q), {}};
   std::string lower;
   for (char c : text) lower += static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
   if (lower.find("nan") != std::string::npos || lower.find("inf") != std::string::npos) {

@@ -285,16 +285,18 @@ json read_json_file_exact(const std::string& path, const JsonLimits& limits) {
 
 Rational json_exact_number(const json& v, const std::string& file, const std::string& place,
                            const NumberLimits& limits) {
-  std::string text;
+  std::string dumped;
+  std::string_view text;
   if (v.is_string()) {
-    text = v.get<std::string>();
+    text = v.get_ref<const std::string&>();  // (no copy: certificates hold millions of numbers)
   } else if (v.is_number_integer() || v.is_number_unsigned()) {
-    text = v.dump();
+    dumped = v.dump();
+    text = dumped;
   } else {
     throw InputError(file, place, "expected a number");
   }
   ParsedNumber p = parse_exact_number(text, limits);
-  if (!p.value) throw InputError(file, place, p.error + ": \"" + text.substr(0, 40) + (text.size() > 40 ? "..." : "") + "\"");
+  if (!p.value) throw InputError(file, place, p.error + ": \"" + std::string(text.substr(0, 40)) + (text.size() > 40 ? "..." : "") + "\"");
   return *p.value;
 }
 

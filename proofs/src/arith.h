@@ -1,11 +1,12 @@
 #pragma once
-// The checker's two number types: exact rationals (exact states) and MPFI
-// intervals at the thread's precision (boxes and path pieces). A sign is
+// The checker's two number types: exact rationals (exact states) and
+// 128-bit MPFR intervals (boxes and path pieces, see ival.h). A sign is
 // certain or Unknown; an interval never proves a zero (zeros come from the
 // equations, see Incidences).
 
 #include "csgen/kernel/mpfi_interval.h"
 #include "csgen/kernel/rational.h"
+#include "ival.h"
 
 namespace csgen::proofs {
 
@@ -19,21 +20,21 @@ template <>
 struct Arith<Rational> {
   static Rational from(const Rational& q) { return q; }
   static Sgn sign(const Rational& v) { return v < 0 ? Sgn::Neg : v > 0 ? Sgn::Pos : Sgn::Zero; }
+  static bool less(const Rational& a, const Rational& b) { return a < b; }
   static MpfiInterval to_mpfi(const Rational& v) { return MpfiInterval(v, 256); }
 };
 
 template <>
-struct Arith<MpfiInterval> {
-  static MpfiInterval from(const Rational& q) { return MpfiInterval(q, MpfiInterval::default_precision()); }
-  static MpfiInterval hull(const Rational& lo, const Rational& hi) {
-    return MpfiInterval(lo, hi, MpfiInterval::default_precision());
-  }
-  static Sgn sign(const MpfiInterval& v) {
-    if (v.lower() > 0) return Sgn::Pos;
-    if (v.upper() < 0) return Sgn::Neg;
+struct Arith<Ival> {
+  static Ival from(const Rational& q) { return Ival(q); }
+  static Ival hull(const Rational& lo, const Rational& hi) { return Ival(lo, hi); }
+  static Sgn sign(const Ival& v) {
+    if (v.certainly_positive()) return Sgn::Pos;
+    if (v.certainly_negative()) return Sgn::Neg;
     return Sgn::Unknown;
   }
-  static MpfiInterval to_mpfi(const MpfiInterval& v) { return v; }
+  static MpfiInterval to_mpfi(const Ival& v) { return v.to_mpfi(); }
+  static bool less(const Ival& a, const Ival& b) { return certainly_less(a, b); }
 };
 
 template <class NT>

@@ -1,6 +1,6 @@
 #pragma once
 // The checker's classification of a configuration, exact (NT = Rational)
-// or over a box (NT = MpfiInterval): which pairs touch, which touching
+// or over a box (NT = Ival): which pairs touch, which touching
 // pairs are principal, and whether the configuration is free, following
 // DESIGN.md §3-§4 literally. Predicates that the equations force to zero
 // are taken from the incidences; every other sign must be certain, or the
@@ -120,6 +120,16 @@ class Classifier {
     }
     return s;
   }
+  // The segments [p, q] and [r, s] (p == q for a point) are certainly apart:
+  // their bounding boxes are separated along x or y. Then no pair of their
+  // elements touches or crosses: a cheap filter that needs no products.
+  bool apart(int p, int q, int r, int s) const {
+    const P2<NT>&P = pts_[std::size_t(p)], &Q = pts_[std::size_t(q)], &R = pts_[std::size_t(r)], &S = pts_[std::size_t(s)];
+    auto below = [](const NT& a1, const NT& a2, const NT& b1, const NT& b2) {
+      return Arith<NT>::less(a1, b1) && Arith<NT>::less(a1, b2) && Arith<NT>::less(a2, b1) && Arith<NT>::less(a2, b2);
+    };
+    return below(P.x, Q.x, R.x, S.x) || below(R.x, S.x, P.x, Q.x) || below(P.y, Q.y, R.y, S.y) || below(R.y, S.y, P.y, Q.y);
+  }
   // Do p and q coincide? true / false, or nullopt when undecided.
   std::optional<bool> same_point(int p, int q) const {
     if (inc_.coincide(p, q)) return true;
@@ -200,6 +210,7 @@ class Classifier {
   void touching_pairs() {
     for (int v = 0; v < m_; ++v) {
       for (int j = 0; j <= n_; ++j) {
+        if (apart(A(v), A(v), B(j), B(j))) continue;
         std::optional<bool> t = same_point(A(v), B(j));
         if (!t && excluded_from_point(j, A_.vertex(std::size_t(v)))) t = false;
         if (!t) unsure_.insert(Pc{'v', 'v', v, j});
@@ -207,6 +218,7 @@ class Classifier {
       }
       for (int k = 0; k < n_; ++k) {
         // A's vertex on the open link: on its line and strictly between its ends.
+        if (apart(A(v), A(v), B(k), B(k + 1))) continue;
         const Sgn o = orient(B(k), B(k + 1), A(v));
         std::optional<bool> between = strictly_between(A(v), B(k), B(k + 1));
         if (o == Sgn::Zero && between) {
@@ -220,7 +232,7 @@ class Classifier {
     for (int e = 0; e < m_; ++e) {
       const int a0 = A(e), a1 = A(next(e));
       for (int j = 0; j <= n_; ++j) {
-        if (excluded_from_open_edge(j, e)) continue;
+        if (apart(a0, a1, B(j), B(j)) || excluded_from_open_edge(j, e)) continue;
         const Sgn o = orient(a0, a1, B(j));
         std::optional<bool> between = strictly_between(B(j), a0, a1);
         if (o == Sgn::Zero && between) {
@@ -233,6 +245,7 @@ class Classifier {
       for (int k = 0; k < n_; ++k) {
         // Collinear with an overlap of positive length: both link ends on the
         // edge's line, the link's projection reaching past a0 and short of a1.
+        if (apart(a0, a1, B(k), B(k + 1))) continue;
         const Sgn o0 = orient(a0, a1, B(k)), o1 = orient(a0, a1, B(k + 1));
         const Sgn t0 = dot(a0, B(k), a1), t1 = dot(a0, B(k + 1), a1);  // > 0: past a0
         const Sgn u0 = dot(a1, B(k), a0), u1 = dot(a1, B(k + 1), a0);  // > 0: short of a1
@@ -357,6 +370,7 @@ class Classifier {
   void crossings() {
     for (int e = 0; e < m_; ++e) {
       for (int k = 0; k < n_; ++k) {
+        if (apart(A(e), A(next(e)), B(k), B(k + 1))) continue;
         const Tri crosses =
             tri_and(strictly_opposite(orient(A(e), A(next(e)), B(k)), orient(A(e), A(next(e)), B(k + 1))),
                     strictly_opposite(orient(B(k), B(k + 1), A(e)), orient(B(k), B(k + 1), A(next(e)))));
@@ -445,6 +459,9 @@ class Classifier {
     if (!scene_.chain.has_joint_limits()) return;
     for (int j = 1; j < n_; ++j) {
       const JointLimit& lim = scene_.chain.joint_limit(std::size_t(j));
+      // Cheap and trig-free first: a turn of less than 90 degrees either way
+      // (u . w > 0) is inside limits that reach 90 degrees on both sides.
+      if (lim.lo_deg <= -90 && lim.hi_deg >= 90 && dot(B(j), B(j + 1), B(j - 1)) == Sgn::Neg) continue;
       // theta = atan2(cross(u, w), u . w), u = p_j - p_(j-1), w = p_(j+1) - p_j, in MPFI.
       P2<MpfiInterval> p0{Arith<NT>::to_mpfi(pts_[std::size_t(B(j - 1))].x), Arith<NT>::to_mpfi(pts_[std::size_t(B(j - 1))].y)};
       P2<MpfiInterval> p1{Arith<NT>::to_mpfi(pts_[std::size_t(B(j))].x), Arith<NT>::to_mpfi(pts_[std::size_t(B(j))].y)};

@@ -48,10 +48,26 @@ struct Reader {
   }
   Rational number(const json& j, const std::string& place) const { return json_exact_number(j, file, place); }
 
+  // The common case, all strings that parse, without spelling out places;
+  // false on anything else, which then goes the way that names the place.
+  bool try_numbers(const json& j, std::size_t count, std::vector<Rational>& out) const {
+    if (!j.is_array() || j.size() != count) return false;
+    out.clear();
+    out.reserve(count);
+    for (const json& x : j) {
+      if (!x.is_string()) return false;
+      ParsedNumber p = parse_exact_number(x.get_ref<const std::string&>());
+      if (!p.value) return false;
+      out.push_back(std::move(*p.value));
+    }
+    return true;
+  }
   std::vector<Rational> numbers(const json& j, const std::string& place, std::size_t count) const {
+    std::vector<Rational> out;
+    if (try_numbers(j, count, out)) return out;
     array(j, place, count);
     if (j.size() != count) fail(place, "expected " + std::to_string(count) + " numbers, found " + std::to_string(j.size()));
-    std::vector<Rational> out;
+    out.clear();
     for (std::size_t i = 0; i < j.size(); ++i) out.push_back(number(j[i], place + "[" + std::to_string(i) + "]"));
     return out;
   }
@@ -60,12 +76,15 @@ struct Reader {
     array(j, place, variables);
     if (j.size() != variables) fail(place, "expected " + std::to_string(variables) + " intervals, found " + std::to_string(j.size()));
     RBox b;
+    b.lo.reserve(j.size());
+    b.hi.reserve(j.size());
     for (std::size_t i = 0; i < j.size(); ++i) {
-      const std::string p = place + "[" + std::to_string(i) + "]";
-      std::vector<Rational> lh = numbers(j[i], p, 2);
-      if (lh[0] > lh[1]) fail(p, "lower bound above upper bound");
-      b.lo.push_back(lh[0]);
-      b.hi.push_back(lh[1]);
+      auto p = [&] { return place + "[" + std::to_string(i) + "]"; };
+      std::vector<Rational> lh;
+      if (!try_numbers(j[i], 2, lh)) lh = numbers(j[i], p(), 2);
+      if (lh[0] > lh[1]) fail(p(), "lower bound above upper bound");
+      b.lo.push_back(std::move(lh[0]));
+      b.hi.push_back(std::move(lh[1]));
     }
     return b;
   }
@@ -164,10 +183,17 @@ GraphFile::GraphFile(const std::string& path, const Limits& limits)
     }
     states_.push_back(std::move(s));
   }
-  transitions_json_ = &r.array(r.member(root_, "transitions", ""), "transitions", limits_.max_transitions);
+  r.array(r.member(root_, "transitions", ""), "transitions", limits_.max_transitions);
+  transitions_json_ = &root_.at("transitions");
 }
 
-FileTransition GraphFile::transition(std::size_t i) const {
+FileTransition GraphFile::take_transition(std::size_t i) {
+  FileTransition t = convert_transition(i);
+  (*transitions_json_)[i] = nullptr;  // frees this transition's subtree only
+  return t;
+}
+
+FileTransition GraphFile::convert_transition(std::size_t i) const {
   Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
   const std::string place = "transitions[" + std::to_string(i) + "]";
   const json& tj = (*transitions_json_)[i];
@@ -202,6 +228,7 @@ FileTransition GraphFile::transition(std::size_t i) const {
   if (!cert) return t;  // uncertified: the checker reports it
   const std::string cp = place + ".certificate";
   const json& segs = r.array(r.member(*cert, "segments", cp), cp + ".segments", limits_.max_segments);
+  t.segments.reserve(segs.size());  // (a reallocation would copy the pieces)
   for (std::size_t k = 0; k < segs.size(); ++k) {
     const std::string sp = cp + ".segments[" + std::to_string(k) + "]";
     const json& sj = segs[k];
@@ -219,6 +246,7 @@ FileTransition GraphFile::transition(std::size_t i) const {
       s.rows.push_back({r.poly(r.member(rows[w], "p0", rp), rp + ".p0"), r.poly(r.member(rows[w], "p1", rp), rp + ".p1")});
     }
     const json& pieces = r.array(r.member(sj, "pieces", sp), sp + ".pieces", limits_.max_pieces);
+    s.pieces.reserve(pieces.size());
     for (std::size_t p = 0; p < pieces.size(); ++p) {
       const std::string pp = sp + ".pieces[" + std::to_string(p) + "]";
       const json& pj = pieces[p];

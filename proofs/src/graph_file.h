@@ -78,17 +78,21 @@ class GraphFile {
   std::size_t state_count() const { return states_.size(); }
   std::size_t transition_count() const { return transitions_json_->size(); }
   const FileState& state(std::size_t i) const { return states_[i]; }
-  // Converted on demand (the file's transitions are most of it); safe to
-  // call from several threads.
-  FileTransition transition(std::size_t i) const;
+  // Converted on demand (the file's transitions are most of it), and the
+  // transition's JSON released once converted, so the DOM shrinks as the
+  // check goes and its teardown is spread over the workers. Safe to call
+  // from several threads for distinct i; each i once.
+  FileTransition take_transition(std::size_t i);
 
  private:
+  FileTransition convert_transition(std::size_t i) const;
+
   std::string path_;
   Limits limits_;
   nlohmann::json root_;
   Scene scene_;
   std::vector<FileState> states_;
-  const nlohmann::json* transitions_json_ = nullptr;
+  nlohmann::json* transitions_json_ = nullptr;
 };
 
 }  // namespace csgen::proofs

@@ -15,7 +15,7 @@ std::vector<double> to_doubles(const std::vector<Rational>& v) {
 }  // namespace
 
 CompiledPoly::CompiledPoly(const Poly& p) {
-  for (const Term& t : p.terms()) terms.push_back({num(t.c), t.i, t.j});
+  for (const Term& t : p.terms()) terms.push_back({num(t.c), to_double(t.c), t.i, t.j});
 }
 
 std::vector<CompiledRow> compile(const std::vector<Row>& rows) {
@@ -25,6 +25,27 @@ std::vector<CompiledRow> compile(const std::vector<Row>& rows) {
 }
 
 namespace {
+// The float Jacobian of (1 - s) p0 + s p1 at x (guides the preconditioner only).
+std::vector<double> float_jacobian_blend(const std::vector<CompiledRow>& rows, const std::vector<double>& x, double s) {
+  const std::size_t n = x.size();
+  std::vector<double> J(rows.size() * n, 0.0);
+  for (std::size_t r = 0; r < rows.size(); ++r) {
+    for (int side = 0; side < 2; ++side) {
+      const double w = side == 0 ? 1 - s : s;
+      for (const auto& t : (side == 0 ? rows[r].p0 : rows[r].p1).terms) {
+        if (t.i < 0) continue;
+        if (t.j < 0) {
+          J[r * n + std::size_t(t.i)] += w * t.cd;
+        } else {
+          J[r * n + std::size_t(t.i)] += w * t.cd * x[std::size_t(t.j)];
+          J[r * n + std::size_t(t.j)] += w * t.cd * x[std::size_t(t.i)];
+        }
+      }
+    }
+  }
+  return J;
+}
+
 // In place, with one scratch value: no temporaries in the hot loops.
 void eval_into(const CompiledPoly& p, const std::vector<Ival>& x, Ival& out, Ival& m) {
   out = Ival(0);
@@ -41,21 +62,17 @@ void add_gradient_into(const CompiledPoly& p, const std::vector<Ival>& x, std::v
     if (t.j < 0) {
       g[std::size_t(t.i)] += t.c;
     } else {
-      m = t.c;
-      m *= x[std::size_t(t.j)];
+      Ival::mul(m, t.c, x[std::size_t(t.j)]);
       g[std::size_t(t.i)] += m;
-      m = t.c;
-      m *= x[std::size_t(t.i)];
+      Ival::mul(m, t.c, x[std::size_t(t.i)]);
       g[std::size_t(t.j)] += m;
     }
   }
 }
 // out = (1 - S) a + S b
 void blend_into(const Ival& one_minus_s, const Ival& s, const Ival& a, const Ival& b, Ival& out, Ival& m) {
-  out = one_minus_s;
-  out *= a;
-  m = s;
-  m *= b;
+  Ival::mul(out, one_minus_s, a);
+  Ival::mul(m, s, b);
   out += m;
 }
 }  // namespace
@@ -154,13 +171,13 @@ bool point_krawczyk(const std::vector<Poly>& F, const RBox& X, const std::vector
   }
   for (std::size_t i = 0; i < n; ++i) {
     Ival k = c[i];
-    for (std::size_t j = 0; j < n; ++j) k -= Ival((*Y)[i * n + j], (*Y)[i * n + j], c[i].precision()) * Fc[j];
+    for (std::size_t j = 0; j < n; ++j) k -= Ival((*Y)[i * n + j], (*Y)[i * n + j]) * Fc[j];
     for (std::size_t j = 0; j < n; ++j) {
       Ival m(i == j ? 1 : 0);
-      for (std::size_t l = 0; l < n; ++l) m -= Ival((*Y)[i * n + l], (*Y)[i * n + l], c[i].precision()) * J[l * n + j];
+      for (std::size_t l = 0; l < n; ++l) m -= Ival((*Y)[i * n + l], (*Y)[i * n + l]) * J[l * n + j];
       k += m * (box[j] - c[j]);
     }
-    if (!(k.lower_exact() > X.lo[i] && k.upper_exact() < X.hi[i])) return false;
+    if (!k.strictly_within(X.lo[i], X.hi[i])) return false;
   }
   return true;
 }
@@ -210,15 +227,11 @@ bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRo
   const std::size_t n = tube.c.size();
   if (G.size() != n || rows.size() != n || tube.t.size() != n || tube.r.size() != n || !(tube.s_lo < tube.s_hi)) return false;
   const Rational sm_q = tube.s_mid();
-  std::vector<double> centre = to_doubles(tube.c);
   // The preconditioner: float inverse of G_q(c, s_mid).
-  std::vector<Poly> mid_rows;
-  for (const Row& r : G) mid_rows.push_back(r.p0 * (Rational(1) - sm_q) + r.p1 * sm_q);
-  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian(mid_rows, centre), n);
+  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian_blend(rows, to_doubles(tube.c), to_double(sm_q)), n);
   if (!Yd) return false;
-  const int bits = int(MpfiInterval::default_precision());
   std::vector<Ival> Y;
-  for (double y : *Yd) Y.push_back(Ival(y, y, bits));
+  for (double y : *Yd) Y.push_back(Ival(y, y));
   std::vector<Ival> c, t, R;
   for (std::size_t i = 0; i < n; ++i) {
     if (!(tube.r[i] > 0)) return false;
@@ -276,21 +289,19 @@ bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRo
   for (std::size_t i = 0; i < n; ++i) {
     k = Ival(0);
     for (std::size_t j = 0; j < n; ++j) {
-      m = Y[i * n + j];
-      m *= H0[j];
+      Ival::mul(m, Y[i * n + j], H0[j]);
       k -= m;
     }
     for (std::size_t j = 0; j < n; ++j) {
       row = Ival(i == j ? 1 : 0);
       for (std::size_t l = 0; l < n; ++l) {
-        m = Y[i * n + l];
-        m *= J[l * n + j];
+        Ival::mul(m, Y[i * n + l], J[l * n + j]);
         row -= m;
       }
-      row *= R[j];
-      k += row;
+      Ival::mul(m, row, R[j]);
+      k += m;
     }
-    if (!(k.lower_exact() > -tube.r[i] && k.upper_exact() < tube.r[i])) return false;
+    if (!k.strictly_within_radius(tube.r[i])) return false;
     image.push_back(k);
   }
   return true;
@@ -304,12 +315,8 @@ std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, c
   if (G.size() != n || rows.size() != n) return std::nullopt;
   std::vector<Ival> X;
   for (std::size_t i = 0; i < n; ++i) X.push_back(hull(box.lo[i], box.hi[i]));
-  const Rational sm = tube.s_mid();
-  std::vector<Poly> mid_rows;
-  for (const Row& r : G) mid_rows.push_back(r.p0 * (Rational(1) - sm) + r.p1 * sm);
-  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian(mid_rows, to_doubles(tube.c)), n);
+  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian_blend(rows, to_doubles(tube.c), to_double(tube.s_mid())), n);
   if (!Yd) return std::nullopt;
-  const int bits = int(MpfiInterval::default_precision());
   const Ival S = hull(s_lo, s_hi), one(1);
   // A contains G_q, b contains -G_s = -(p1 - p0), over the box and S.
   std::vector<Ival> A(n * n, Ival(0)), b(n);
@@ -333,21 +340,22 @@ std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, c
     Ival row(0);
     for (std::size_t j = 0; j < n; ++j) {
       Ival m(i == j ? 1 : 0);
-      for (std::size_t l = 0; l < n; ++l) m -= Ival((*Yd)[i * n + l], (*Yd)[i * n + l], bits) * A[l * n + j];
+      for (std::size_t l = 0; l < n; ++l) m -= Ival((*Yd)[i * n + l], (*Yd)[i * n + l]) * A[l * n + j];
       C[i * n + j] = m;
-      row += Ival(0, std::max(std::fabs(m.lower()), std::fabs(m.upper())), bits);
+      row += Ival(0.0, m.magnitude());
     }
-    for (std::size_t l = 0; l < n; ++l) z[i] += Ival((*Yd)[i * n + l], (*Yd)[i * n + l], bits) * b[l];
+    for (std::size_t l = 0; l < n; ++l) z[i] += Ival((*Yd)[i * n + l], (*Yd)[i * n + l]) * b[l];
     rho = std::max(rho, row.upper());
   }
   if (!(rho < 1)) return std::nullopt;
-  Ival zmax(0);
-  for (const auto& v : z) zmax = Ival(0, std::max({zmax.upper(), std::fabs(v.lower()), std::fabs(v.upper())}), bits);
-  const double beta = (zmax / (one - Ival(rho, rho, bits))).upper();
+  double zmax = 0;
+  for (const auto& v : z) zmax = std::max(zmax, v.magnitude());
+  // beta >= zmax / (1 - rho), rounded up (in MPFI: the one division here).
+  const double beta = (MpfiInterval(zmax, zmax, 128) / (MpfiInterval(1) - MpfiInterval(rho, rho, 128))).upper();
   std::vector<Ival> out;
   for (std::size_t i = 0; i < n; ++i) {
     Ival q = z[i];
-    for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * Ival(-beta, beta, bits);
+    for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * Ival(-beta, beta);
     out.push_back(q);
   }
   return out;

@@ -1,5 +1,5 @@
 #pragma once
-// The checker's Krawczyk tests, in MPFI at the thread's precision: the point
+// The checker's Krawczyk tests, in 128-bit MPFR intervals (ival.h): the point
 // test for a state box, the parametric test for a path piece, and the
 // enclosure of q'(s) next to a changing end. The preconditioner is the
 // checker's own float inverse of the Jacobian (any matrix makes the tests
@@ -12,8 +12,6 @@
 #include "poly.h"
 
 namespace csgen::proofs {
-
-using Ival = MpfiInterval;
 
 struct RBox {  // exact bounds
   std::vector<Rational> lo, hi;
@@ -35,6 +33,7 @@ struct Tube {  // a path piece: centre line c + (s - s_mid) t, half-widths r
 struct CompiledPoly {
   struct T {
     Ival c;
+    double cd;  // the coefficient rounded to a double (for float Jacobians)
     int i, j;
   };
   std::vector<T> terms;

@@ -1,5 +1,7 @@
 #include "model.h"
 
+#include <stdexcept>
+
 #include <array>
 #include <cctype>
 
@@ -266,7 +268,7 @@ void Incidences::close() {
   collinear_table_.assign(std::size_t(points_ * points_ * points_), 0);
   lines_through_.assign(std::size_t(points_), {});
   for (int p = 0; p < points_; ++p) {
-    lines_through_[std::size_t(p)] = fixed_lines_through(p);
+    lines_through_[std::size_t(p)] = fixed_lines_through_uncached(p);
     for (int q = 0; q < points_; ++q) coincide_table_[std::size_t(p * points_ + q)] = coincide_uncached(p, q);
   }
   tabulated_ = true;  // coincide() from the table from here on
@@ -366,8 +368,12 @@ void Incidences::close_rules() {
   }
 }
 
-std::vector<std::pair<ExactPoint, ExactPoint>> Incidences::fixed_lines_through(int p) const {
-  if (tabulated_) return lines_through_[std::size_t(p)];
+const std::vector<std::pair<ExactPoint, ExactPoint>>& Incidences::fixed_lines_through(int p) const {
+  if (!tabulated_) throw std::logic_error("Incidences::fixed_lines_through before close()");
+  return lines_through_[std::size_t(p)];
+}
+
+std::vector<std::pair<ExactPoint, ExactPoint>> Incidences::fixed_lines_through_uncached(int p) const {
   std::vector<std::pair<ExactPoint, ExactPoint>> out;
   const int P = find_point(p);
   for (const auto& [point, line] : on_)

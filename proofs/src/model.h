@@ -78,8 +78,8 @@ class Incidences {
   std::optional<ExactPoint> position(int p) const;
   bool implies(const Fact& f) const;
   // The fixed lines (each given by two distinct exact points) the point is
-  // known to lie on.
-  std::vector<std::pair<ExactPoint, ExactPoint>> fixed_lines_through(int p) const;
+  // known to lie on. After close() only (a reference into its table).
+  const std::vector<std::pair<ExactPoint, ExactPoint>>& fixed_lines_through(int p) const;
   // Chain coordinates fixed by the facts (variable -> value).
   std::map<int, Rational> fixed_coordinates() const;
 
@@ -88,6 +88,7 @@ class Incidences {
   const ExactPoint* cached_position(int p) const;
   const std::pair<ExactPoint, ExactPoint>* cached_fixed_line(int l) const;
   bool coincide_uncached(int p, int q) const;
+  std::vector<std::pair<ExactPoint, ExactPoint>> fixed_lines_through_uncached(int p) const;
   bool collinear_uncached(int p, int q, int r) const;
   int find_point(int p) const;
   int find_line(int l) const;

@@ -111,13 +111,12 @@ std::vector<Ival> hull_of(const RBox& b) {
   return out;
 }
 
-RBox exact_box(const std::vector<Ival>& v) {
-  RBox b;
-  for (const auto& x : v) {
-    b.lo.push_back(x.lower_exact());
-    b.hi.push_back(x.upper_exact());
-  }
-  return b;
+// Every interval of v lies in the stored box b (exact comparisons).
+bool encloses(const RBox& b, const std::vector<Ival>& v) {
+  if (b.size() != v.size()) return false;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!v[i].within(b.lo[i], b.hi[i])) return false;
+  return true;
 }
 
 void require_classified(const ClassificationResult& c, const std::set<Pc>& expected, const std::string& what) {
@@ -354,10 +353,11 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
       if (piece.tube.s_lo != s_expected || !(piece.tube.s_hi > piece.tube.s_lo) || piece.tube.s_hi > 1) {
         fail(pw + ": the pieces do not cover [0, 1] in order");
       }
-      MpfiPrecisionScope scope(std::max<int>(int(MpfiInterval::default_precision()), piece.precision_bits));
+      // (The checker works at 128 bits; a piece the generator proved at more
+      // bits may fail here: a false alarm, never a false acceptance.)
       std::vector<Ival> K;
       if (!parametric_krawczyk(seg.rows, compiled, piece.tube, K)) fail(pw + ": the parametric Krawczyk test fails");
-      if (!inside(exact_box(K), piece.image)) fail(pw + ": the stored enclosure does not hold K");
+      if (!encloses(piece.image, K)) fail(pw + ": the stored enclosure does not hold K");
       if (p == 0) {
         if (!chains(start, piece.tube, piece.image)) fail(pw + ": does not chain with where the path is at s = 0");
       } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo))) {
@@ -371,7 +371,7 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
         if (!piece.velocity) fail(pw + ": no derivative enclosure next to the changing end");
         std::optional<std::vector<Ival>> v = velocity_enclosure(seg.rows, compiled, piece.tube);
         if (!v) fail(pw + ": no enclosure of q'(s) proven");
-        if (!inside(exact_box(*v), *piece.velocity)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
+        if (!encloses(*piece.velocity, *v)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
         MeanValueEnd<Ival> mv;
         mv.end = &*end;
         mv.side = seg.end_side;
@@ -416,10 +416,9 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
 VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   VerifyReport out;
-  GraphFile file(path);
+  GraphFile file(path);  // (not const: transitions are taken out one by one)
   const Scene& scene = file.scene();
   const Catalogue cat(scene);
-  const int bits = std::clamp(options.precision, 53, 1024);
   auto record = [&](std::string item, std::string reason) { out.failures.push_back({std::move(item), std::move(reason)}); };
 
   // States: ids in order, CFs distinct, every certificate checked.
@@ -432,7 +431,6 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
       if (s.id != int(i)) fail("its id is not its position " + std::to_string(i));
       auto [it, fresh] = by_cf.emplace(s.cf, s.id);
       if (!fresh) fail("duplicates state " + std::to_string(it->second) + " (states are identified by their CF)");
-      MpfiPrecisionScope scope(bits);
       check_state(scene, cat, s);
     } catch (const Failed& f) {
       ++out.states_failed;
@@ -450,11 +448,10 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   std::mutex input_error_mutex;
   std::optional<InputError> input_error;
   auto work = [&]() {
-    MpfiPrecisionScope scope(bits);
     for (std::size_t i = next++; i < count && !stop; i = next++) {
       std::string item = "transition " + std::to_string(i);
       try {
-        FileTransition t = file.transition(i);
+        FileTransition t = file.take_transition(i);
         item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
         if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
         check_transition(scene, cat, file, t, counts[i]);

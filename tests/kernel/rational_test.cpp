@@ -130,5 +130,22 @@ TEST(RationalSquare, RecognisesSquaresOfRationals) {
   EXPECT_FALSE(is_rational_square(Rational(-4)));
 }
 
+// Short numbers take a 64-bit fast path; the value must not depend on which
+// path read it. 18 digits is the fast path's limit, 19 the general path's
+// first case, so the pairs below straddle it and must agree.
+TEST(ExactDecimal, ShortAndLongTextsReadTheSame) {
+  EXPECT_EQ(parse("123456789012345678/4"), ratio(61728394506172839, 2));   // fast: reduced by gcd 2
+  EXPECT_EQ(parse("1234567890123456780/40"), ratio(61728394506172839, 2));  // 19 digits: general path
+  EXPECT_EQ(parse("0.000000000000000001"), Rational(mpz_class(1), mpz_class("1000000000000000000")));
+  EXPECT_EQ(parse("0.0000000000000000010"), parse("0.000000000000000001"));  // 19 places: general path
+  EXPECT_EQ(parse("-0"), Rational(0));
+  EXPECT_EQ(parse("0/7"), Rational(0));
+  EXPECT_EQ(parse("-12.50"), ratio(-25, 2));
+  EXPECT_EQ(parse("999999999999999999.999999999999999999"),
+            Rational(mpz_class("999999999999999999999999999999999999"), mpz_class("1000000000000000000")));
+  EXPECT_EQ(error_of("0/0"), "zero denominator");  // the fast path declines, the general path words it
+  EXPECT_EQ(error_of("1.2.3"), "unexpected character '.'");
+}
+
 }  // namespace
 }  // namespace csgen

@@ -12,7 +12,6 @@ namespace csgen::proofs {
 struct VerifyOptions {
   bool all = false;     // report every failure, not just the first
   int threads = 1;      // transitions checked in parallel
-  int precision = 128;  // MPFI bits of the box and piece tests (53..1024)
 };
 
 struct VerifyFailure {
