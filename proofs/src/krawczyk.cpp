@@ -1,5 +1,7 @@
 #include "krawczyk.h"
 
+#include <algorithm>
+
 #include <cmath>
 
 namespace csgen::proofs {
@@ -16,6 +18,15 @@ std::vector<double> to_doubles(const std::vector<Rational>& v) {
 
 CompiledPoly::CompiledPoly(const Poly& p) {
   for (const Term& t : p.terms()) terms.push_back({num(t.c), to_double(t.c), t.i, t.j});
+}
+
+CompiledRow::CompiledRow(const Row& r) : p0(r.p0), p1(r.p1), constant(r.p0 == r.p1) {
+  for (const CompiledPoly* p : {&p0, &p1})
+    for (const auto& t : p->terms)
+      for (int v : {t.i, t.j})
+        if (v >= 0) vars.push_back(v);
+  std::sort(vars.begin(), vars.end());
+  vars.erase(std::unique(vars.begin(), vars.end()), vars.end());
 }
 
 std::vector<CompiledRow> compile(const std::vector<Row>& rows) {
@@ -70,6 +81,14 @@ void add_gradient_into(const CompiledPoly& p, const std::vector<Ival>& x, std::v
   }
 }
 // out = (1 - S) a + S b
+std::vector<std::vector<std::size_t>> rows_mentioning(const std::vector<CompiledRow>& rows, std::size_t n) {
+  std::vector<std::vector<std::size_t>> out(n);
+  for (std::size_t l = 0; l < rows.size(); ++l)
+    for (int v : rows[l].vars)
+      if (std::size_t(v) < n) out[std::size_t(v)].push_back(l);
+  return out;
+}
+
 void blend_into(const Ival& one_minus_s, const Ival& s, const Ival& a, const Ival& b, Ival& out, Ival& m) {
   Ival::mul(out, one_minus_s, a);
   Ival::mul(m, s, b);
@@ -248,6 +267,14 @@ bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRo
   std::vector<Ival> H0(n);
   for (std::size_t i = 0; i < n; ++i) {
     expand_along(rows[i].p0, c, t, a0, b0, g0, m, u);
+    if (rows[i].constant) {  // a quadratic in sigma: a0 + sigma (b0 + sigma g0)
+      H0[i] = g0;
+      H0[i] *= sigma;
+      H0[i] += b0;
+      H0[i] *= sigma;
+      H0[i] += a0;
+      continue;
+    }
     expand_along(rows[i].p1, c, t, a1, b1, g1, m, u);
     blend_into(one_minus_sm, sm, a0, a1, k0, m);
     blend_into(one_minus_sm, sm, b0, b1, k1, m);
@@ -281,9 +308,15 @@ bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRo
       gr1[j] = Ival(0);
     }
     add_gradient_into(rows[i].p0, X, gr0, m);
+    if (rows[i].constant) {
+      for (std::size_t j = 0; j < n; ++j) J[i * n + j] = gr0[j];
+      continue;
+    }
     add_gradient_into(rows[i].p1, X, gr1, m);
     for (std::size_t j = 0; j < n; ++j) blend_into(one_minus_S, S, gr0[j], gr1[j], J[i * n + j], m);
   }
+  // J's column j is zero outside the rows that mention variable j.
+  const std::vector<std::vector<std::size_t>> rows_of = rows_mentioning(rows, n);
   image.clear();
   Ival k, row;
   for (std::size_t i = 0; i < n; ++i) {
@@ -294,7 +327,7 @@ bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRo
     }
     for (std::size_t j = 0; j < n; ++j) {
       row = Ival(i == j ? 1 : 0);
-      for (std::size_t l = 0; l < n; ++l) {
+      for (std::size_t l : rows_of[j]) {
         Ival::mul(m, Y[i * n + l], J[l * n + j]);
         row -= m;
       }
@@ -325,6 +358,11 @@ std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, c
   for (std::size_t i = 0; i < n; ++i) {
     std::vector<Ival> g0(n, Ival(0)), g1(n, Ival(0));
     add_gradient_into(rows[i].p0, X, g0, m);
+    if (rows[i].constant) {  // G_s = p1 - p0 = 0 exactly
+      for (std::size_t j = 0; j < n; ++j) A[i * n + j] = g0[j];
+      b[i] = Ival(0);
+      continue;
+    }
     add_gradient_into(rows[i].p1, X, g1, m);
     for (std::size_t j = 0; j < n; ++j) blend_into(one_minus_S, S, g0[j], g1[j], A[i * n + j], m);
     eval_into(rows[i].p0, X, e0, m);

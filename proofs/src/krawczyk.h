@@ -41,7 +41,9 @@ struct CompiledPoly {
 };
 struct CompiledRow {
   CompiledPoly p0, p1;
-  explicit CompiledRow(const Row& r) : p0(r.p0), p1(r.p1) {}
+  bool constant;          // p0 == p1: the row does not depend on s (no blending)
+  std::vector<int> vars;  // the variables p0 or p1 mention (the Jacobian row's nonzeros)
+  explicit CompiledRow(const Row& r);
 };
 std::vector<CompiledRow> compile(const std::vector<Row>& rows);
 

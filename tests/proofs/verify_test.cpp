@@ -100,10 +100,6 @@ json& transition_with_pieces(json& g, std::size_t& segment) {
   }
   throw std::runtime_error("no transition with two pieces");
 }
-std::string tid(const json& t) {
-  return "transition " + std::to_string(t["id"].get<int>()) + " (" + std::to_string(t["from"].get<int>()) + " -> " +
-         std::to_string(t["to"].get<int>()) + ")";
-}
 Rational num(const json& v) { return parse_exact_number(v.get<std::string>()).value.value(); }
 std::string str(const Rational& q) { return to_exact_string(q); }
 
