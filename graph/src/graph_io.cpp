@@ -28,18 +28,6 @@ json box_json(const Box& b) {
   return a;
 }
 
-json box_json(const DoubleBox& b) {
-  json a = json::array();
-  for (std::size_t i = 0; i < b.size(); ++i) a.push_back({to_exact_string(b.lo[i]), to_exact_string(b.hi[i])});
-  return a;
-}
-
-json exact_vector(const std::vector<double>& v) {
-  json a = json::array();
-  for (double x : v) a.push_back(to_exact_string(x));
-  return a;
-}
-
 
 json cf_json(const ContactFormation& cf) {
   json a = json::array();
@@ -258,7 +246,15 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
   json states = json::array();
   for (const auto& s : g.states) {
     json sj = {{"id", s.id}, {"cf", cf_json(s.cf)}, {"dimension", s.dimension}, {"seed", s.seed}, {"vertices", s.vertices}};
-    if (s.certificate) sj["certificate"] = state_certificate_to_json(*s.certificate, ConstraintSystem(g.scene, s.cf));
+    if (s.certificate) {
+      // Certified labels, for pictures and reports ("?": the box could not decide it).
+      json joints = json::array(), labels = json::array();
+      for (const auto& js : s.certificate->joint_states) joints.push_back(js ? std::string(to_string(*js)) : "?");
+      for (VertexLabel l : s.certificate->b_labels) labels.push_back(std::string(to_string(l)));
+      sj["joint_states"] = joints;
+      sj["b_vertex_labels"] = labels;
+      sj["certificate"] = state_certificate_to_json(*s.certificate, ConstraintSystem(g.scene, s.cf));
+    }
     states.push_back(sj);
   }
   j["states"] = states;

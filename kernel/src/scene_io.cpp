@@ -2,6 +2,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <cstdint>
 #include <fstream>
 #include <set>
 #include <sstream>
@@ -17,8 +19,9 @@ using json = nlohmann::json;
 // Builds a json DOM; float literals become strings with their exact text.
 class ExactDomBuilder : public nlohmann::json_sax<json> {
  public:
-  ExactDomBuilder(std::string file, std::string_view text, const JsonLimits& limits)
-      : file_(std::move(file)), text_(text), limits_(limits) {}
+  ExactDomBuilder(std::string file, std::string_view text, const JsonLimits& limits,
+                  const std::vector<std::string>& count_only)
+      : file_(std::move(file)), text_(text), limits_(limits), count_only_(count_only) {}
 
   json take() { return std::move(root_); }
 
@@ -30,12 +33,14 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
   bool string(string_t& s) override { return value(json(std::move(s))); }
   bool binary(binary_t&) override { return fail_here("binary values are not accepted"); }
 
-  bool start_object(std::size_t) override { return open(json::object()); }
-  bool end_object() override { return close(); }
-  bool start_array(std::size_t) override { return open(json::array()); }
-  bool end_array() override { return close(); }
+  bool start_object(std::size_t) override { return counting_open() || open(json::object()); }
+  bool end_object() override { return counting_close() || close(); }
+  bool start_array(std::size_t) override { return counting_open() || open(json::array()); }
+  bool end_array() override { return counting_close() || close(); }
 
   bool key(string_t& k) override {
+    if (counting_depth_ > 0) return true;
+    count_next_ = std::find(count_only_.begin(), count_only_.end(), k) != count_only_.end();
     json* top = stack_.back();
     if (top->contains(k)) return fail_here("duplicate key \"" + k + "\"");
     key_ = std::move(k);
@@ -81,7 +86,35 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
   }
 
   bool value(json v) {
+    if (counting_depth_ > 0) {
+      if (counting_depth_ == 1) ++counted_;
+      return true;
+    }
+    count_next_ = false;
     insert(std::move(v));
+    return true;
+  }
+
+  // Inside a counted container only its direct elements are counted; true
+  // when the event was taken here.
+  bool counting_open() {
+    if (counting_depth_ > 0) {
+      if (counting_depth_ == 1) ++counted_;
+      ++counting_depth_;
+      if (counting_depth_ + stack_.size() > limits_.max_depth) {
+        fail_here("JSON nesting deeper than " + std::to_string(limits_.max_depth) + " levels");
+      }
+      return true;
+    }
+    if (!count_next_) return false;
+    count_next_ = false;
+    counting_depth_ = 1;
+    counted_ = 0;
+    return true;
+  }
+  bool counting_close() {
+    if (counting_depth_ == 0) return false;
+    if (--counting_depth_ == 0) insert(json(counted_));
     return true;
   }
 
@@ -101,6 +134,10 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
   std::string file_;
   std::string_view text_;
   JsonLimits limits_;
+  std::vector<std::string> count_only_;
+  bool count_next_ = false;          // the key just read is one of count_only_
+  std::size_t counting_depth_ = 0;   // > 0: inside a counted container
+  std::uint64_t counted_ = 0;
   json root_;
   std::vector<json*> stack_;
   std::string key_;
@@ -258,16 +295,17 @@ SeedSpec read_seed(const json& j, std::size_t chain_vertices, const std::string&
 
 }  // namespace
 
-json parse_json_exact(std::string_view text, const std::string& file, const JsonLimits& limits) {
+json parse_json_exact(std::string_view text, const std::string& file, const JsonLimits& limits,
+                      const std::vector<std::string>& count_only) {
   if (text.size() > limits.max_bytes) {
     throw InputError(file, "", "file is larger than " + std::to_string(limits.max_bytes >> 20) + " MiB");
   }
-  ExactDomBuilder builder(file, text, limits);
+  ExactDomBuilder builder(file, text, limits, count_only);
   json::sax_parse(text.begin(), text.end(), &builder, nlohmann::detail::input_format_t::json, true);
   return builder.take();
 }
 
-json read_json_file_exact(const std::string& path, const JsonLimits& limits) {
+json read_json_file_exact(const std::string& path, const JsonLimits& limits, const std::vector<std::string>& count_only) {
   std::ifstream in(path, std::ios::binary);
   if (!in) throw InputError(path, "", "cannot open file");
   in.seekg(0, std::ios::end);
@@ -280,7 +318,7 @@ json read_json_file_exact(const std::string& path, const JsonLimits& limits) {
   std::string text(static_cast<std::size_t>(size), '\0');
   in.read(text.data(), size);
   if (!in) throw InputError(path, "", "cannot read file");
-  return parse_json_exact(text, path, limits);
+  return parse_json_exact(text, path, limits, count_only);
 }
 
 Rational json_exact_number(const json& v, const std::string& file, const std::string& place,

@@ -21,7 +21,7 @@ template <class NT>
 BoxClassification run(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits,
                       const detail::MeanValueEnd<NT>* end = nullptr, bool record_facts = true) {
   detail::BoxSigns<NT> signs(scene, inc, box, bits, end, record_facts);
-  BoxClassification out{classify(signs), {}};
+  BoxClassification out{classify(signs), {}, joint_states(signs)};
   out.tally = signs.tally();
   for (const auto& f : signs.facts()) out.tally.forced.push_back(describe(f));
   return out;
@@ -58,7 +58,7 @@ std::vector<Point2<Interval>> chain_of(const DoubleBox& b) {
 BoxClassification run_piece(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box,
                             const detail::MeanValueEnd<Interval>* end) {
   detail::BoxSigns<Interval> signs(scene, inc, chain_of(box), false, end);
-  BoxClassification out{classify(signs), {}};
+  BoxClassification out{classify(signs), {}, {}};  // (pieces need no joint states)
   out.tally = signs.tally();
   return out;
 }

@@ -179,8 +179,11 @@ std::optional<Configuration> find_exact_configuration(const Scene& scene, const 
 
 namespace {
 
-StateCertificate exact_certificate(const ConstraintSystem& sys, const Configuration& config) {
+StateCertificate exact_certificate(const Scene& scene, const ConstraintSystem& sys, const Configuration& config) {
   StateCertificate cert;
+  const ExactSigns signs(scene.polygon, scene.chain, config);
+  cert.joint_states = joint_states(signs);
+  cert.b_labels = classify(signs).b_labels;
   cert.kind = StateCertificate::Kind::Exact;
   cert.cf = sys.cf();
   cert.dimension = sys.dimension();
@@ -229,6 +232,8 @@ BoxAttempt try_box(const Scene& scene, const ConstraintSystem& sys, const std::v
   cert.preconditioner = Y;
   cert.precision_bits = bits;
   cert.predicates = std::move(bc.tally);
+  cert.joint_states = std::move(bc.joint_states);
+  cert.b_labels = c.b_labels;
   for (std::size_t j = 0; j + 1 < centre.size(); j += 2) cert.vertices_float.push_back({to_double(centre[j]), to_double(centre[j + 1])});
   return {BoxAttempt::Outcome::Certified, {}, std::move(cert)};
 }
@@ -338,7 +343,7 @@ CertifyResult certify_near(const Scene& scene, const ConstraintSystem& sys, cons
     if (auto config = find_exact_configuration(scene, sys.cf(), qs)) {
       CertifyResult r;
       r.certified = true;
-      r.certificate = exact_certificate(sys, *config);
+      r.certificate = exact_certificate(scene, sys, *config);
       return r;
     }
   }

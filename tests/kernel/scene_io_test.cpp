@@ -200,5 +200,21 @@ TEST(SceneRejects, MissingFile) {
   }
 }
 
+// count_only: the listed keys' arrays and objects are parsed but stored as
+// their element counts (direct elements only); everything else is kept.
+TEST(ExactJson, CountOnlyKeysKeepTheirSizeNotTheirContent) {
+  const nlohmann::json j = parse_json_exact(
+      R"({"a": {"pieces": [{"x": [1, 2, 3]}, [4, [5]], 6], "rows": {"p": 1, "q": 2}, "keep": [1.5, 2]},
+          "pieces": 7, "b": [{"pieces": []}]})",
+      "t.json", {}, {"pieces", "rows"});
+  EXPECT_EQ(j["a"]["pieces"], 3);          // an object, an array and a number
+  EXPECT_EQ(j["a"]["rows"], 2);            // an object's members count too
+  EXPECT_EQ(j["a"]["keep"][0], "1.5");     // float literals stay exact text
+  EXPECT_EQ(j["pieces"], 7);               // a scalar under the key is kept as it is
+  EXPECT_EQ(j["b"][0]["pieces"], 0);
+  // What is skipped must still be JSON.
+  EXPECT_THROW(parse_json_exact(R"({"pieces": [1, }]})", "t.json", {}, {"pieces"}), InputError);
+}
+
 }  // namespace
 }  // namespace csgen

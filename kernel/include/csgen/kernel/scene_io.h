@@ -10,6 +10,7 @@
 #include <cstddef>
 #include <string>
 #include <string_view>
+#include <vector>
 
 #include "csgen/kernel/rational.h"
 #include "csgen/kernel/scene.h"
@@ -24,8 +25,14 @@ struct JsonLimits {
 
 // Parses JSON text; float literals are stored as JSON strings holding their
 // exact text. Errors (InputError) name `file` and the line and column.
-nlohmann::json parse_json_exact(std::string_view text, const std::string& file, const JsonLimits& limits = {});
-nlohmann::json read_json_file_exact(const std::string& path, const JsonLimits& limits = {});
+//
+// `count_only`: an array or object under one of these keys is parsed (and
+// must be valid JSON) but stored as the number of its elements, which lets a
+// reader that only draws skim a graph file's witness paths.
+nlohmann::json parse_json_exact(std::string_view text, const std::string& file, const JsonLimits& limits = {},
+                                const std::vector<std::string>& count_only = {});
+nlohmann::json read_json_file_exact(const std::string& path, const JsonLimits& limits = {},
+                                    const std::vector<std::string>& count_only = {});
 
 // An exact number from a JSON value (number or numeric string).
 Rational json_exact_number(const nlohmann::json& v, const std::string& file, const std::string& place,

@@ -12,6 +12,7 @@
 
 #include "csgen/motion/krawczyk.h"
 #include "csgen/topology/classify.h"
+#include "csgen/topology/joint_state.h"
 
 namespace csgen {
 
@@ -27,6 +28,7 @@ struct PredicateTally {
 struct BoxClassification {
   Classification classification;
   PredicateTally tally;
+  std::vector<std::optional<JointState>> joint_states;  // certified over the box (nullopt: undecided)
 };
 
 // In double intervals (one rounding-mode switch) or MPFI at `bits`.

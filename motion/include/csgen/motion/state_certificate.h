@@ -33,6 +33,10 @@ struct StateCertificate {
   int precision_bits = 53;  // 53: double intervals; otherwise MPFI bits
   PredicateTally predicates;
   std::vector<std::array<double, 2>> vertices_float;  // the exact configuration or the box centre
+  // What the certified classification found besides the CF (for pictures and
+  // reports): each joint's state and each chain vertex's label.
+  std::vector<std::optional<JointState>> joint_states;
+  std::vector<VertexLabel> b_labels;
 
   double box_radius() const;  // 0 for Kind::Exact
 };
