@@ -27,6 +27,10 @@ demo: build
 	@echo
 	@echo "== csgen verify $(BUILD_DIR)/paper-graph.json --threads $(JOBS)"
 	@$(BUILD_DIR)/csgen verify $(BUILD_DIR)/paper-graph.json --threads $(JOBS)
+	@echo
+	@echo "== csgen report $(BUILD_DIR)/paper-graph.json -o $(BUILD_DIR)/report.html"
+	@$(BUILD_DIR)/csgen report $(BUILD_DIR)/paper-graph.json -o $(BUILD_DIR)/report.html -q
+	@echo "Open it in a browser (offline, self-contained): file://$(abspath $(BUILD_DIR))/report.html"
 
 # Benchmarks (medians of 5 repetitions); numbers go into docs/performance.md.
 bench: build

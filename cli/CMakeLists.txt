@@ -7,6 +7,8 @@ add_executable(csgen
   cmd_transition.cpp
   cmd_generate.cpp
   cmd_verify.cpp
+  cmd_render.cpp
+  cmd_report.cpp
 )
 target_link_libraries(csgen PRIVATE csgen_graph csgen_proofs CLI11::CLI11 nlohmann_json::nlohmann_json)
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -19,6 +19,8 @@ Runner add_certify(CLI::App& app);
 Runner add_transition(CLI::App& app);
 Runner add_generate(CLI::App& app);
 Runner add_verify(CLI::App& app);
+Runner add_render(CLI::App& app);
+Runner add_report(CLI::App& app);
 
 // Reads a scene file, or the built-in paper example for "" or "paper".
 Scene load_scene(const std::string& path);

@@ -26,6 +26,8 @@ int main(int argc, char** argv) {
   add(cli::add_hypothesize, "hypothesize", "hypothesised LN CFs of a CF after the ten pruning rules");
   add(cli::add_certify, "certify", "certify a contact state: an exact configuration or a Krawczyk box");
   add(cli::add_transition, "transition", "search and certify a neighbouring transition motion");
+  add(cli::add_render, "render", "SVG pictures: a configuration, a state, a witness path, the graph");
+  add(cli::add_report, "report", "one self-contained HTML page with every state and transition of a graph file");
 
   try {
     app.parse(argc, argv);

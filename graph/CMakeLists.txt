@@ -1,6 +1,9 @@
 add_library(csgen_graph
   src/contact_state_graph.cpp
   src/graph_io.cpp
+  src/graph_view.cpp
+  src/render_svg.cpp
+  src/report_html.cpp
 )
 target_include_directories(csgen_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 find_package(Threads REQUIRED)

@@ -33,7 +33,7 @@ csgen_test(motion_tests
   LIBS csgen_motion csgen_test_support)
 
 csgen_test(graph_tests
-  SOURCES graph/graph_test.cpp
+  SOURCES graph/graph_test.cpp graph/render_test.cpp
   LIBS csgen_graph)
 
 csgen_test(proofs_tests
@@ -45,3 +45,10 @@ csgen_test(cli_tests
   SOURCES cli/cli_test.cpp
   LIBS csgen_kernel nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests csgen)
+
+# The HTML report of the paper example in headless Chromium (issue 7): the
+# DOM holds every state and transition picture, the screenshot is painted.
+find_package(Python3 REQUIRED COMPONENTS Interpreter)
+add_test(NAME ReportInChromium.PaperExample
+         COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_in_browser.py $<TARGET_FILE:csgen>)
+set_tests_properties(ReportInChromium.PaperExample PROPERTIES TIMEOUT 1200)

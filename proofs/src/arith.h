@@ -1,6 +1,6 @@
 #pragma once
 // The checker's two number types: exact rationals (exact states) and
-// 128-bit MPFR intervals (boxes and path pieces, see ival.h). A sign is
+// 127-bit MPFR intervals (boxes and path pieces, see ival.h). A sign is
 // certain or Unknown; an interval never proves a zero (zeros come from the
 // equations, see Incidences).
 

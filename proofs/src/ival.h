@@ -1,5 +1,5 @@
 #pragma once
-// The checker's interval: two MPFR numbers of 128 bits, the lower rounded
+// The checker's interval: two MPFR numbers of 127 bits (two limbs: MPFR's fast paths), the lower rounded
 // down and the upper rounded up after every operation. The limbs live inside
 // the object (MPFR's custom interface), so arithmetic never allocates: the
 // checker does millions of products per graph, and MPFI's multiplication

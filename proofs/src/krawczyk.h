@@ -1,5 +1,5 @@
 #pragma once
-// The checker's Krawczyk tests, in 128-bit MPFR intervals (ival.h): the point
+// The checker's Krawczyk tests, in 127-bit MPFR intervals (ival.h): the point
 // test for a state box, the parametric test for a path piece, and the
 // enclosure of q'(s) next to a changing end. The preconditioner is the
 // checker's own float inverse of the Jacobian (any matrix makes the tests

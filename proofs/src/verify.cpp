@@ -353,7 +353,7 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
       if (piece.tube.s_lo != s_expected || !(piece.tube.s_hi > piece.tube.s_lo) || piece.tube.s_hi > 1) {
         fail(pw + ": the pieces do not cover [0, 1] in order");
       }
-      // (The checker works at 128 bits; a piece the generator proved at more
+      // (The checker works at 127 bits; a piece the generator proved at more
       // bits may fail here: a false alarm, never a false acceptance.)
       std::vector<Ival> K;
       if (!parametric_krawczyk(seg.rows, compiled, piece.tube, K)) fail(pw + ": the parametric Krawczyk test fails");
