@@ -1,4 +1,4 @@
-// csgen transition SCENE --from "{...}" --to "{...}" [--guess "x0,y0 ..."] [--json]
+// csgen transition SCENE --from "{...}" --to "{...}" [--guess "x0,y0 ..."] [--json] [--svg FILE [--filmstrip]]
 
 #include <nlohmann/json.hpp>
 
@@ -7,6 +7,8 @@
 #include <memory>
 
 #include "commands.h"
+#include "csgen/graph/graph_io.h"
+#include "csgen/graph/render.h"
 #include "csgen/kernel/configuration.h"
 #include "csgen/motion/transition.h"
 
@@ -14,10 +16,37 @@ namespace csgen::cli {
 namespace {
 
 struct TransitionCliOptions {
-  std::string scene, from, to, guess;
+  std::string scene, from, to, guess, svg;
   bool json = false;
   bool float_only = false;
+  bool filmstrip = false;
 };
+
+// The motion found (valid or not), drawn from its float samples.
+void write_path_svg(const TransitionCliOptions& o, const Scene& scene, const ContactFormation& from,
+                    const ContactFormation& to, const TransitionOutcome& t) {
+  if (t.samples.empty()) throw ArgumentError("--svg", "no motion was found, so there is no path to draw (" + t.reason + ")");
+  PathPicture p;
+  for (const auto& q : t.samples) {
+    FloatVertices v;
+    for (std::size_t j = 0; j + 1 < q.size(); j += 2) v.push_back({q[j], q[j + 1]});
+    p.frames.push_back(std::move(v));
+  }
+  for (const auto& pc : from.pcs()) p.from_cf.push_back(to_string(pc));
+  for (const auto& pc : to.pcs()) p.to_cf.push_back(to_string(pc));
+  std::string changes;
+  if (t.assignment) {
+    for (const auto& c : t.assignment->changes) {
+      changes += (changes.empty() ? "" : "; ") + describe(c);
+      if (c.action == PcChange::Action::Keep) continue;
+      p.changing_from.push_back(to_string(c.from));
+      if (c.action == PcChange::Action::Change) p.changing_to.push_back(to_string(c.to));
+    }
+  }
+  p.title = to_string(from) + " → " + to_string(to) + " · " + to_string(t.status);
+  p.caption = changes;
+  write_text_file(o.svg, o.filmstrip ? path_filmstrip_svg(scene, p) : path_animation_svg(scene, p));
+}
 
 int run_transition(const TransitionCliOptions& o) {
   Scene scene = load_scene(o.scene);
@@ -56,6 +85,7 @@ int run_transition(const TransitionCliOptions& o) {
   TransitionOptions topts;
   topts.certify = !o.float_only;
   TransitionOutcome t = find_transition(scene, StateAnchor{&*state.certificate, &sys}, to, topts);
+  if (!o.svg.empty()) write_path_svg(o, scene, from, to, t);
   std::string kind = t.assignment ? to_string(t.assignment->direction) : "-";
   std::string changes;
   if (t.assignment) {
@@ -107,6 +137,8 @@ Runner add_transition(CLI::App& app) {
   app.add_option("--guess", o->guess, "float guess of the start state's chain vertices (default: the scene's seed guess, else search)");
   app.add_flag("--float-only", o->float_only, "numeric search only, no certificate");
   app.add_flag("--json", o->json, "print one JSON object");
+  app.add_option("--svg", o->svg, "draw the motion found into this SVG file (animated)");
+  app.add_flag("--filmstrip", o->filmstrip, "with --svg: a row of still frames instead of an animation");
   return [o] { return run_transition(*o); };
 }
 

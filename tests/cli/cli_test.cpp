@@ -133,4 +133,73 @@ TEST(Cli, CertifyFailureIsExitZeroWithAReason) {
   EXPECT_EQ(bad.err, "csgen: error: --guess: expected 2 chain vertices, got 1\n");
 }
 
+std::string slurp(const std::string& path) {
+  std::string out;
+  if (FILE* f = std::fopen(path.c_str(), "r")) {
+    std::array<char, 4096> buf;
+    std::size_t n;
+    while ((n = std::fread(buf.data(), 1, buf.size(), f)) > 0) out.append(buf.data(), n);
+    std::fclose(f);
+  }
+  return out;
+}
+bool exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
+
+TEST(Cli, RenderAConfigurationLabelsItsExactCf) {
+  // The classify test's configuration: exactly {v3-e0, v5-e1}, joint v1 at "--".
+  const std::string out = ::testing::TempDir() + "/csgen_render_" + std::to_string(getpid()) + ".svg";
+  CommandResult r = run("render " + scene("notch_two_links.json") + " --vertices '24/5,76/15 3,8/3 9/5,64/15' -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  EXPECT_EQ(r.out, "wrote " + out + ": {v3-e0, v5-e1}\n");
+  const std::string svg = slurp(out);
+  EXPECT_NE(svg.find(">v3-e0</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">v5-e1</text>"), std::string::npos);
+  EXPECT_NE(svg.find(">v1 --</text>"), std::string::npos);
+  std::remove(out.c_str());
+}
+
+TEST(Cli, RenderAndReportRefuseBadInputWithoutWriting) {
+  const std::string out = ::testing::TempDir() + "/csgen_render_bad_" + std::to_string(getpid()) + ".svg";
+  CommandResult r = run("render " + scene("notch_two_links.json") + " --vertices '24/5,76/15 3,8/3' -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "csgen: error: --vertices: expected 3 chain vertices v0..v2, got 2\n");
+  EXPECT_FALSE(exists(out));
+  // A graph file made here, then asked for a state it does not have.
+  const std::string graph = ::testing::TempDir() + "/csgen_render_graph_" + std::to_string(getpid()) + ".json";
+  ASSERT_EQ(run("generate " + scene("segment_triangle.json") + " -q -o " + graph).code, 0);
+  r = run("render " + graph + " --state 18 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "csgen: error: --state: no state 18 (the file has 18)\n");
+  EXPECT_FALSE(exists(out));
+  r = run("render " + graph + " --state 1 --transition 2 -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_FALSE(exists(out));
+  // And the same file drawn: a state, a transition, and the report.
+  EXPECT_EQ(run("render " + graph + " --transition 2 --filmstrip -o " + out).code, 0);
+  EXPECT_NE(slurp(out).find(">start</text>"), std::string::npos);
+  const std::string html = out + ".html";
+  r = run("report " + graph + " -o " + html + " -q --no-graph");
+  ASSERT_EQ(r.code, 0) << r.err;
+  const std::string page = slurp(html);
+  std::size_t pictures = 0;
+  for (std::size_t i = page.find("class=\"state-picture\""); i != std::string::npos; i = page.find("class=\"state-picture\"", i + 1)) ++pictures;
+  EXPECT_EQ(pictures, 18u);  // the segment-triangle graph's 18 states
+  EXPECT_EQ(page.find("http"), page.find("http://www.w3.org/2000/svg"));  // no link out but the SVG namespace
+  // A truncated graph file: one line naming the file, exit 2, nothing written.
+  const std::string cut = graph + ".cut.json";
+  {
+    const std::string text = slurp(graph);
+    FILE* f = std::fopen(cut.c_str(), "w");
+    std::fwrite(text.data(), 1, text.size() / 2, f);
+    std::fclose(f);
+  }
+  std::remove(html.c_str());
+  r = run("report " + cut + " -o " + html + " -q");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find(cut), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(html));
+  for (const std::string& f : {out, graph, cut}) std::remove(f.c_str());
+}
+
 }  // namespace
