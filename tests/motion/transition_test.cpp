@@ -204,6 +204,142 @@ TEST(Transitions, LiftingOffIntoAIsRejectedByTheTracker) {
   EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
 }
 
+// The channel: a C-shaped A whose floor (y <= 0) and ceiling (2 <= y <= 3)
+// leave a slot 2 high and 10 deep, open to the left at x = 0, closed by the
+// back wall x = 10; one link of length 3, longer than the slot is high.
+//   v0 (0,0) mouth, floor   v1 (0,-1)   v2 (12,-1)   v3 (12,3)   v4 (0,3)
+//   v5 (0,2) mouth, ceiling v6 (10,2) and v7 (10,0): the slot's back corners (reflex)
+//   e4 = v4v5 the ceiling's front face, e5 = v5v6 the ceiling's underside,
+//   e6 = v6v7 the back wall, e7 = v7v0 the floor's top.
+// Inside the slot the link can never stand upright (3 > 2): a link with one
+// end on the floor or the ceiling keeps pointing the way it points, left or
+// right, on every motion that keeps that contact. So the same change is
+// possible from one side and blocked by an edge of A from the other: each
+// test below checks both, so it is the obstacle, not the search, that fails.
+Scene channel_scene() {
+  std::vector<ExactPoint> a;
+  for (auto [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {0, -1}, {12, -1}, {12, 3}, {0, 3}, {0, 2}, {10, 2}, {10, 0}}) {
+    a.push_back({Rational(x), Rational(y)});
+  }
+  return testing::make_scene(a, {Rational(3)});
+}
+State certified_near(const Scene& s, const std::string& c, std::vector<std::array<double, 2>> guess) {
+  CertifyOptions o;
+  o.guess = std::move(guess);
+  return certified(s, cf(s, c), o);
+}
+int category_of(const TransitionOutcome& t) {
+  if (!t.assignment) return 0;
+  for (const auto& c : t.assignment->changes)
+    if (c.action == PcChange::Action::Change) return c.category;
+  return 0;
+}
+
+TEST(ObstacleTransitions, SlidingAnEndIntoTheBackCornerIsBlockedByTheBackWall) {
+  // Category 6, {e7-v0} -> {v7-v0}: p0 slides along the floor into the back
+  // corner v7 = (10,0). Pointing left (p1 = p0 + 3(-cos t, sin t)) the link
+  // then lies in the slot: possible. Pointing right it would have to leave
+  // v7 to the right, into the block x > 10 behind the back wall e6; and it
+  // cannot turn round on the way (upright it would reach y = 3 > 2).
+  const Scene s = channel_scene();
+  const State left = certified_near(s, "{e7-v0}", {{8, 0}, {5.181, 1.026}});
+  TransitionOutcome ok = find_transition(s, left.anchor(), cf(s, "{v7-v0}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 6);
+  const State right = certified_near(s, "{e7-v0}", {{5, 0}, {7.819, 1.026}});
+  TransitionOutcome blocked = find_transition(s, right.anchor(), cf(s, "{v7-v0}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  EXPECT_EQ(category_of(blocked), 6);
+}
+
+TEST(ObstacleTransitions, SlidingAnEndUpTheCeilingsFrontIsBlockedByTheCeiling) {
+  // Category 5, {v5-v0} -> {e4-v0}: p0 at the ceiling's mouth corner v5 =
+  // (0,2) slides up its front face e4 (x = 0, 2 < y < 3). With the link out
+  // in the open (up and to the left) that is free. With the link in the slot
+  // (down and to the right) p0 above y = 2 puts the link through the
+  // ceiling (0 < x, 2 < y < 3 is inside A), and the link cannot swing out of
+  // the slot while p0 stays at v5 (straight down it would reach the floor,
+  // level it would lie along the ceiling's underside: another CF).
+  const Scene s = channel_scene();
+  const State out = certified_near(s, "{v5-v0}", {{0, 2}, {-2.598, 3.5}});
+  TransitionOutcome ok = find_transition(s, out.anchor(), cf(s, "{e4-v0}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 5);
+  const State in = certified_near(s, "{v5-v0}", {{0, 2}, {2.819, 0.974}});
+  TransitionOutcome blocked = find_transition(s, in.anchor(), cf(s, "{e4-v0}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  EXPECT_EQ(category_of(blocked), 5);
+}
+
+TEST(ObstacleTransitions, LyingDownOnTheBackWallIsBlockedByFloorAndCeiling) {
+  // Category 3, {e6-v1} -> {e6-e0}: p1 on the back wall, the link turning
+  // about it onto the wall's line. The wall is 2 long and the link 3, and
+  // beyond both ends of the wall the line x = 10 runs inside A (the floor
+  // below v7, the ceiling above v6): no configuration has the CF {e6-e0}, so
+  // no motion reaches it. The same change onto the floor, {e7-v0} ->
+  // {e7-e0}, has room (the floor is 10 long).
+  const Scene s = channel_scene();
+  const State wall = certified_near(s, "{e6-v1}", {{7.046, 0.479}, {10, 1}});
+  TransitionOutcome blocked = find_transition(s, wall.anchor(), cf(s, "{e6-e0}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  EXPECT_EQ(category_of(blocked), 3);
+  EXPECT_FALSE(certify_state(s, cf(s, "{e6-e0}"), {}).certified);
+  const State floor = certified_near(s, "{e7-v0}", {{5, 0}, {7.819, 1.026}});
+  TransitionOutcome ok = find_transition(s, floor.anchor(), cf(s, "{e7-e0}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 3);
+}
+
+TEST(ObstacleTransitions, SlidingTheLinkIntoAShortSlotIsBlockedByItsWalls) {
+  // Category 7, {v0-e0} -> {v0-v1}: the channel made short (back wall at
+  // x = 2, A = (0,0) (0,-1) (4,-1) (4,3) (0,3) (0,2) (2,2) (2,0)). The link
+  // rests on the mouth corner v0 = (0,0), p0 up in the slot, p1 out in the
+  // open. While v0 stays inside the link its direction stays strictly between
+  // level (it would lie on the floor e7) and upright (on the front face e0),
+  // so p0 stays the end in the slot. Sliding the link in until p1 reaches v0
+  // would put all 3 of it on a ray from v0 into the slot, which meets the
+  // ceiling or the back wall within 2 sqrt 2 < 3. Sliding it out until p0
+  // reaches v0 is free.
+  std::vector<ExactPoint> a;
+  for (auto [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {0, -1}, {4, -1}, {4, 3}, {0, 3}, {0, 2}, {2, 2}, {2, 0}}) {
+    a.push_back({Rational(x), Rational(y)});
+  }
+  const Scene s = testing::make_scene(a, {Rational(3)});
+  const State st = certified_near(s, "{v0-e0}", {{1.149, 0.964}, {-1.149, -0.964}});  // 40 degrees, 1.5 each side
+  TransitionOutcome blocked = find_transition(s, st.anchor(), cf(s, "{v0-v1}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  EXPECT_EQ(category_of(blocked), 7);
+  TransitionOutcome ok = find_transition(s, st.anchor(), cf(s, "{v0-v0}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 7);
+}
+
+TEST(ObstacleTransitions, TurningOntoTheFrontFaceIsBlockedByTheCeilingsFront) {
+  // Category 1, {v0-e0} -> {e0-e0}: the channel with a step in front,
+  // A = (0,0) (0,-0.5) (-2,-0.5) (-2,-1) (12,-1) (12,3) (0,3) (0,2) (10,2)
+  // (10,0); e0 = the floor's front face x = 0, -0.5 <= y <= 0, e6 = the
+  // ceiling's front face x = 0, 2 <= y <= 3, e9 = the floor's top. A link on
+  // the line x = 0 overlapping e0 cannot dip below y = -0.5 (the step is
+  // inside A there), so it reaches y >= 2.5 and lies on e6 as well: no
+  // configuration has the CF {e0-e0} alone (csgen classify finds
+  // {e0-e0, e6-e0, v1-v0} for the link from (0,-0.5) to (0,2.5)). Turning the
+  // same link about v0 onto the floor instead, {v0-e0} -> {e9-e0}, is free.
+  std::vector<ExactPoint> a;
+  for (auto [x, y] : std::vector<std::pair<double, double>>{
+           {0, 0}, {0, -0.5}, {-2, -0.5}, {-2, -1}, {12, -1}, {12, 3}, {0, 3}, {0, 2}, {10, 2}, {10, 0}}) {
+    a.push_back({Rational(x), Rational(y)});  // (halves are exact doubles)
+  }
+  const Scene s = testing::make_scene(a, {Rational(3)});
+  const State st = certified_near(s, "{v0-e0}", {{1.970, 0.347}, {-0.985, -0.174}});  // 10 degrees, 2 in the slot
+  TransitionOutcome blocked = find_transition(s, st.anchor(), cf(s, "{e0-e0}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  EXPECT_EQ(category_of(blocked), 1);
+  EXPECT_FALSE(certify_state(s, cf(s, "{e0-e0}"), {}).certified);
+  TransitionOutcome ok = find_transition(s, st.anchor(), cf(s, "{e9-e0}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 1);
+}
+
 TEST(WitnessSoundness, MutatedPathsAreRejected) {
   Scene s = scene("segment_triangle.json");
   State st = certified(s, cf(s, "{v2-e0}"));
