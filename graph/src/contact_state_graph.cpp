@@ -288,8 +288,9 @@ ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& opti
   };
   run_bfs();
   if (options.auto_seeds) {
-    // Every CF of the highest cardinality found that survives the rules.
-    std::size_t k = 0;
+    // Every CF of the highest cardinality found that survives the rules
+    // (single PCs when the scene has no seeds, or none was certified).
+    std::size_t k = 1;
     for (const auto& n : nodes) k = std::max(k, n.state.cf.cardinality());
     std::vector<PrincipalContact> all;
     for (std::size_t i = 0; i < scene.polygon.size(); ++i) {

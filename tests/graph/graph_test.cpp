@@ -144,6 +144,29 @@ TEST(Graph, SegmentAgainstTriangleFloatOnlyFindsTheSameGraph) {
   for (const auto& st : gf.states) EXPECT_FALSE(st.certificate.has_value());
 }
 
+TEST(Graph, AutoSeedsWithoutASeedFindTheSameStates) {
+  // The segment-triangle graph is connected (every one of its 18 single-PC
+  // states reaches every other), so seeding automatically from the first
+  // realizable single PC finds the same 18 states as the scene's seed, and
+  // every edge it finds is one of the 60 hand-derived ones. Not necessarily
+  // all 60: states reached another way get other representatives, and the
+  // search is representative-sensitive (measured: {v2-e0} -> {e1-e0} is
+  // missed from the representative where the link points steeply up
+  // through v2: the direct turn goes the short way round, into A).
+  Scene unseeded = scene("segment_triangle.json");
+  unseeded.seeds.clear();
+  GenerateOptions plain, automatic;
+  automatic.auto_seeds = true;
+  EXPECT_TRUE(generate_graph(unseeded, plain).states.empty());  // nothing to start from
+  const ContactStateGraph g = generate_graph(unseeded, automatic);
+  const ContactStateGraph seeded = generate_graph(scene("segment_triangle.json"), plain);
+  EXPECT_EQ(state_cfs(g), state_cfs(seeded));
+  for (const auto& e : edges(g)) EXPECT_TRUE(edges(seeded).count(e)) << "unexpected " << e.first << " -> " << e.second;
+  EXPECT_GE(edges(g).size(), 50u);
+  ASSERT_EQ(g.stats.seeds.size(), 1u);
+  EXPECT_TRUE(g.stats.seeds[0].automatic);
+}
+
 TEST(Graph, GenerationIsTheSameWithOneOrTwoThreads) {
   // Hypotheses are checked in parallel but merged in order: the graph (and
   // every count) must not depend on the thread count.

@@ -53,7 +53,7 @@ proofs::VerifyReport verify(const std::string& path, bool all = false) {
 }
 
 TEST(Verify, AcceptsTheGeneratedGraphs) {
-  for (const char* scene : {"segment_triangle.json", "notch_two_links.json"}) {
+  for (const char* scene : {"segment_triangle.json", "notch_two_links.json", "channel.json"}) {
     const proofs::VerifyReport r = verify(generated(scene), true);
     EXPECT_TRUE(r.ok) << scene << ": " << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
     EXPECT_GT(r.states, 0u);
