@@ -158,11 +158,6 @@ std::string dot_escape(const std::string& s) {
   return o;
 }
 
-std::string cf_brace(const std::vector<std::string>& cf) {
-  std::string s = "{";
-  for (std::size_t i = 0; i < cf.size(); ++i) s += (i ? ", " : "") + cf[i];
-  return s + "}";
-}
 
 }  // namespace
 
@@ -283,7 +278,7 @@ PathPicture path_picture(const GraphView& g, const TransitionView& t) {
   for (int c : t.categories) cats += (cats.empty() ? "" : ", ") + std::to_string(c);
   p.title = "transition " + std::to_string(t.id) + ": state " + std::to_string(t.from) + " → " + std::to_string(t.to) +
             " · " + t.kind + (cats.empty() ? "" : " · category " + cats);
-  p.caption = t.motion.empty() ? cf_brace(from.cf) + " → " + cf_brace(to.cf) : t.motion;
+  p.caption = t.motion.empty() ? cf_text(from.cf) + " → " + cf_text(to.cf) : t.motion;
   return p;
 }
 
@@ -318,8 +313,8 @@ std::string graph_view_dot(const GraphView& g, const std::string& engine) {
     }
     for (int id : ids) {
       const StateView& s = g.states[std::size_t(id)];
-      o << "    s" << id << " [label=\"" << (small ? cf_brace(s.cf) : std::to_string(id)) << "\", tooltip=\"state " << id
-        << " " << cf_brace(s.cf) << ", dimension " << s.dimension << "\", URL=\"#state-" << id << "\", fillcolor=\""
+      o << "    s" << id << " [label=\"" << (small ? cf_text(s.cf) : std::to_string(id)) << "\", tooltip=\"state " << id
+        << " " << cf_text(s.cf) << ", dimension " << s.dimension << "\", URL=\"#state-" << id << "\", fillcolor=\""
         << fills[std::min<std::size_t>(card, 5) - 1] << "\"";
       if (s.seed) o << ", peripheries=2, penwidth=1.6, color=\"#b9770e\"";
       o << "];\n";

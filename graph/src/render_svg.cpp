@@ -46,17 +46,7 @@ P unit(P d, P fallback = {0, 1}) {
   return n > 0 ? P{d[0] / n, d[1] / n} : fallback;
 }
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
+std::string esc(const std::string& s) { return xml_escape(s); }
 
 std::string num(double v) {
   char b[32];
@@ -304,12 +294,6 @@ std::string header(double w, double h, const SvgOptions& opt) {
          "\" font-family=\"Helvetica, Arial, sans-serif\"><rect width=\"100%\" height=\"100%\" fill=\"white\"/>";
 }
 
-std::string cf_text(const std::vector<std::string>& cf) {
-  std::string s = "{";
-  for (std::size_t i = 0; i < cf.size(); ++i) s += (i ? ", " : "") + cf[i];
-  return s + "}";
-}
-
 std::vector<P> all_points(const Scene& scene, const std::vector<FloatVertices>& configs) {
   std::vector<P> pts = polygon_points(scene);
   for (const auto& v : configs) pts.insert(pts.end(), v.begin(), v.end());
@@ -326,6 +310,24 @@ void check_vertices(const Scene& scene, const FloatVertices& v) {
 }
 
 }  // namespace
+
+std::string xml_escape(const std::string& text) {
+  std::string o;
+  for (char c : text) {
+    if (c == '<') o += "&lt;";
+    else if (c == '>') o += "&gt;";
+    else if (c == '&') o += "&amp;";
+    else if (c == '"') o += "&quot;";
+    else o += c;
+  }
+  return o;
+}
+
+std::string cf_text(const std::vector<std::string>& pcs) {
+  std::string s = "{";
+  for (std::size_t i = 0; i < pcs.size(); ++i) s += (i ? ", " : "") + pcs[i];
+  return s + "}";
+}
 
 ContactMark contact_mark(const Scene& scene, const FloatVertices& v, const std::string& name) {
   const PrincipalContact pc = parse_principal_contact(name, scene, "", "pc");

@@ -9,23 +9,7 @@
 namespace csgen {
 namespace {
 
-std::string esc(const std::string& s) {
-  std::string o;
-  for (char c : s) {
-    if (c == '<') o += "&lt;";
-    else if (c == '>') o += "&gt;";
-    else if (c == '&') o += "&amp;";
-    else if (c == '"') o += "&quot;";
-    else o += c;
-  }
-  return o;
-}
-
-std::string cf_brace(const std::vector<std::string>& cf) {
-  std::string s = "{";
-  for (std::size_t i = 0; i < cf.size(); ++i) s += (i ? ", " : "") + cf[i];
-  return s + "}";
-}
+std::string esc(const std::string& s) { return xml_escape(s); }
 
 constexpr const char* kStyle = R"(
 body { font-family: Helvetica, Arial, sans-serif; margin: 0; color: #1b2631; background: #f7f9fb; }
@@ -73,7 +57,7 @@ std::string state_card(const GraphView& g, const StateView& s, const std::vector
   opt.width = 300;
   opt.css_class = "state-picture";
   o << "<figure id=\"state-" << s.id << "\">" << state_svg(g.scene, state_picture(s), opt) << "<figcaption>";
-  o << "<span class=\"cf\">" << esc(cf_brace(s.cf)) << "</span><br>state " << s.id << (s.seed ? " · <b>seed</b>" : "")
+  o << "<span class=\"cf\">" << esc(cf_text(s.cf)) << "</span><br>state " << s.id << (s.seed ? " · <b>seed</b>" : "")
     << " · dimension " << s.dimension << " · " << s.cf.size() << " PC" << (s.cf.size() == 1 ? "" : "s") << "<br>";
   if (!s.joint_states.empty()) {
     o << "joints:";
@@ -192,7 +176,7 @@ ReportResult report_html(const GraphView& g, const ReportOptions& options) {
     const auto& ts = out[std::size_t(s.id)];
     if (ts.empty()) continue;
     o << "<details id=\"from-" << s.id << "\"><summary>from state " << s.id << " <span class=\"cf\">"
-      << esc(cf_brace(s.cf)) << "</span>: " << ts.size() << " transition" << (ts.size() == 1 ? "" : "s")
+      << esc(cf_text(s.cf)) << "</span>: " << ts.size() << " transition" << (ts.size() == 1 ? "" : "s")
       << "</summary><div class=\"gallery\">\n";
     for (const TransitionView* t : ts) o << transition_card(g, *t);
     o << "</div></details>\n";

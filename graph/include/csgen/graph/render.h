@@ -48,6 +48,11 @@ std::string path_filmstrip_svg(const Scene& scene, const PathPicture& path, cons
 // SVG. Throws std::runtime_error naming the tool when it is missing or fails.
 std::string graphviz_svg(const std::string& dot, const std::string& engine = "dot");
 
+// Text helpers shared by the pictures and the report: XML/HTML escaping,
+// and a CF's PC names as "{v0-e0, v1-e1}".
+std::string xml_escape(const std::string& text);
+std::string cf_text(const std::vector<std::string>& pcs);
+
 // Where a PC sits in a configuration, for drawing: a point, or (e-e) the
 // overlap of the link with the edge. Exposed for tests.
 struct ContactMark {
