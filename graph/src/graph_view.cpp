@@ -139,10 +139,6 @@ std::vector<std::pair<std::string, std::string>> stats_rows(const json& st) {
   add("mixed", "rejected as mixing up/down changes");
   add("uncertified", "uncertified (numeric motion only)");
   add("found_by_reverse_end", "found from where the opposite motion ended");
-  if (auto w = st.find("witness"); w != st.end() && w->is_object()) {
-    if (auto s = w->find("segments"); s != w->end()) rows.push_back({"witness segments", value_text(*s)});
-    if (auto p = w->find("pieces"); p != w->end()) rows.push_back({"witness pieces (parametric Krawczyk)", value_text(*p)});
-  }
   if (auto s = st.find("seconds"); s != st.end() && s->is_object()) {
     if (auto t = s->find("total"); t != s->end()) rows.push_back({"generation time (s)", value_text(*t)});
   }
@@ -250,6 +246,15 @@ GraphView read_graph_view(const std::string& path) {
     g.transitions.push_back(std::move(t));
   }
   if (auto st = root.find("stats"); st != root.end()) g.stats = stats_rows(*st);
+  // The witness data actually in the file (stats.witness also counts the
+  // pieces of attempts whose certification failed).
+  long segments = 0, pieces = 0;
+  for (const auto& t : g.transitions) {
+    segments += t.segments;
+    pieces += t.pieces;
+  }
+  g.stats.push_back({"witness segments in the file", std::to_string(segments)});
+  g.stats.push_back({"witness pieces in the file (each a parametric Krawczyk proof)", std::to_string(pieces)});
   return g;
 }
 

@@ -177,6 +177,12 @@ TEST_F(GraphViewTest, ReadsWhatWasWritten) {
     EXPECT_EQ(v.transitions[i].segments, int(t.witness->segments.size()));
     EXPECT_EQ(v.transitions[i].samples.size(), t.samples.size());
   }
+  // The summary's piece count is what the file holds (what csgen verify checks).
+  std::size_t pieces = 0;
+  for (const auto& t : graph_->transitions)
+    for (const auto& seg : t.witness->segments) pieces += seg.pieces.size();
+  ASSERT_FALSE(v.stats.empty());
+  EXPECT_EQ(v.stats.back().second, std::to_string(pieces));
 }
 
 TEST_F(GraphViewTest, TheGraphPictureDrawsEachPairOfOppositeTransitionsOnce) {
