@@ -1019,20 +1019,48 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
 }
 
 // ---- departure: every change loses a constraint (or a PC is removed), at s = 0.
+
+// The rank of the gradients of `rows` at q (numeric: it guides the search;
+// the certificate is checked exactly).
+int gradient_rank(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
+  if (rows.empty()) return 0;
+  Eigen::MatrixXd J(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(q.size()));
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::vector<double> g(q.size(), 0.0);
+    rows[i].add_gradient(q.data(), g.data());
+    for (std::size_t j = 0; j < q.size(); ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
+  }
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+  lu.setThreshold(1e-9);
+  return int(lu.rank());
+}
+
 std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
                                                  const std::vector<int>& signs, std::string& reason) {
   const ConstraintSystem& sys_i = *ctx.from.system;
   const ConstraintSystem sys_j(ctx.scene, ctx.cf_j);
-  std::vector<DepartureProgress> dep;
-  std::size_t progress_rows = 0;
-  for (const auto& c : ctx.assignment.changes) {
-    if (!c.down()) continue;
-    dep.push_back(departure_progress(ctx.scene, c));
-    progress_rows += dep.back().phi.size();
+  struct ProgressRow {
+    QuadraticPolynomial phi;
+    Rational start;
+    int direction;
+    std::string label;
+  };
+  std::vector<ProgressRow> progress;
+  // Changes before removals: when rows must be dropped as redundant (below),
+  // a change's row says what the end CF is in the form the checker's closure
+  // reads directly (a link parallel to an edge through a common point lies
+  // on it), where a removal's coordinates would need two points known apart.
+  for (bool removals : {false, true}) {
+    for (const auto& c : ctx.assignment.changes) {
+      if (!c.down() || (c.action == PcChange::Action::Remove) != removals) continue;
+      const DepartureProgress d = departure_progress(ctx.scene, c);
+      for (std::size_t k = 0; k < d.phi.size(); ++k) progress.push_back({d.phi[k], d.start[k], d.direction[k], d.label});
+    }
   }
-  if (sys_j.equations().size() + progress_rows != sys_i.equations().size()) {
+  const std::size_t lost = sys_i.equations().size() - std::min(sys_i.equations().size(), sys_j.equations().size());
+  if (sys_j.equations().size() > sys_i.equations().size() || progress.size() < lost) {
     reason = "the departure changes the number of independent constraints (" + std::to_string(sys_i.equations().size()) +
-             " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress_rows) + ")";
+             " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress.size()) + ")";
     return std::nullopt;
   }
   PathCandidate cand;
@@ -1046,6 +1074,45 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
     return std::nullopt;
   }
   const std::vector<double>& junction = waypoints.back();
+  const bool only_removals = std::all_of(ctx.assignment.changes.begin(), ctx.assignment.changes.end(),
+                                         [](const PcChange& c) { return c.action != PcChange::Action::Change; });
+  if (progress.size() != lost && !only_removals) {
+    // (With changes among them the redundant rows are the changes' own, and
+    // dropping one leaves an end CF the independent checker cannot derive
+    // without knowing two points apart: measured on the paper scene seeded
+    // at {e1-e0, e1-e1, v1-v2}. Not attempted.)
+    reason = "the departure changes the number of independent constraints (" + std::to_string(sys_i.equations().size()) +
+             " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress.size()) + ")";
+    return std::nullopt;
+  }
+  if (progress.size() != lost) {
+    // A change may lose fewer constraints than its rows say, when the kept
+    // PCs already force part of it: two links lying on one edge line (DESIGN
+    // §4's {e1-e0, e1-e1, v1-v2}) make one end of each e-e and one
+    // coordinate of the joint at the corner redundant. Keep the rows that
+    // are independent of CF_j's equations (and of each other) there.
+    std::vector<QuadraticPolynomial> basis;
+    for (const auto& e : sys_j.equations()) basis.push_back(e.poly);
+    int rank = gradient_rank(basis, junction);
+    std::vector<ProgressRow> kept;
+    for (const auto& p : progress) {
+      basis.push_back(p.phi);
+      const int r = gradient_rank(basis, junction);
+      if (r > rank) {
+        kept.push_back(p);
+        rank = r;
+      } else {
+        basis.pop_back();
+      }
+    }
+    if (kept.size() != lost) {
+      reason = "the departure changes the number of independent constraints (" + std::to_string(sys_i.equations().size()) +
+               " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(kept.size()) + " independent of " +
+               std::to_string(progress.size()) + ")";
+      return std::nullopt;
+    }
+    progress = std::move(kept);
+  }
   PathSegment seg;
   seg.kind = PathSegment::Kind::Departure;
   seg.holds = ctx.cf_j;
@@ -1053,23 +1120,21 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
   seg.end_side = -1;
   seg.rows = constant_rows(sys_j);
   std::size_t sign_index = 0;
-  for (const auto& d : dep) {
-    for (std::size_t k = 0; k < d.phi.size(); ++k) {
-      // Move the progress by about departure_step * size in configuration space.
-      std::vector<double> g(junction.size(), 0.0);
-      d.phi[k].add_gradient(junction.data(), g.data());
-      double grad = 0;
-      for (double x : g) grad += x * x;
-      grad = std::sqrt(grad);
-      int dir = d.direction[k];
-      if (dir == 0) dir = signs[sign_index++ % std::max<std::size_t>(1, signs.size())];
-      if (grad == 0) {
-        reason = "a departure progress row has no gradient";
-        return std::nullopt;
-      }
-      Rational delta = approximate_rational(dir * ctx.options.departure_step * ctx.size * grad, 1e-3 * ctx.options.departure_step * ctx.size * grad);
-      seg.rows.push_back(moving_row(d.phi[k], d.start[k], d.phi[k], d.start[k] + delta, d.label));
+  for (const auto& p : progress) {
+    // Move the progress by about departure_step * size in configuration space.
+    std::vector<double> g(junction.size(), 0.0);
+    p.phi.add_gradient(junction.data(), g.data());
+    double grad = 0;
+    for (double x : g) grad += x * x;
+    grad = std::sqrt(grad);
+    int dir = p.direction;
+    if (dir == 0) dir = signs[sign_index++ % std::max<std::size_t>(1, signs.size())];
+    if (grad == 0) {
+      reason = "a departure progress row has no gradient";
+      return std::nullopt;
     }
+    Rational delta = approximate_rational(dir * ctx.options.departure_step * ctx.size * grad, 1e-3 * ctx.options.departure_step * ctx.size * grad);
+    seg.rows.push_back(moving_row(p.phi, p.start, p.phi, p.start + delta, p.label));
   }
   for (std::size_t m = 0; m < current.size(); ++m) {
     seg.rows.push_back(moving_row(current.f[m], current.value[m], current.f[m], current.value[m], current.label[m]));

@@ -124,6 +124,19 @@ TEST(Transitions, KeepMotions) {
   State ee = certified(s, cf(s, "{e1-e0, e1-e1, v1-v2}"), e);
   TransitionOutcome u = find_transition(s, ee.anchor(), cf(s, "{e1-e0, e1-e1, e1-v2}"));
   EXPECT_NE(u.status, TransitionOutcome::Status::Valid) << u.reason;
+  // Removing the corner contact instead: the joint slides along e1 off the
+  // corner, links 0 and 1 staying on e1; inside the edge, with link 2
+  // turning away from A, the joint is convex and e1-e1 covers it, so the CF
+  // becomes {e1-e0, e1-e1}. The removal loses one constraint, not the two of
+  // a v-v: the joint's other coordinate stays fixed by the line both links
+  // lie on (7 independent constraints become 6).
+  const ContactFormation covered = cf(s, "{e1-e0, e1-e1}");
+  TransitionOutcome w = find_transition(s, ee.anchor(), covered);
+  ASSERT_EQ(w.status, TransitionOutcome::Status::Valid) << w.reason;
+  EXPECT_EQ(w.path->segments.back().segment.kind, PathSegment::Kind::Departure);
+  EXPECT_TRUE(recheck_witness(s, ee.anchor(), covered, *w.path).ok);
+  EXPECT_EQ(ConstraintSystem(s, cf(s, "{e1-e0, e1-e1, v1-v2}")).equations().size(), 7u);
+  EXPECT_EQ(ConstraintSystem(s, covered).equations().size(), 6u);
 }
 
 TEST(Transitions, MixedChangesPassThroughAnotherCf) {

@@ -61,6 +61,35 @@ TEST(Verify, AcceptsTheGeneratedGraphs) {
   }
 }
 
+TEST(Verify, AcceptsJointsSlidingOffACorner) {
+  // The paper's scene seeded at DESIGN §4's {e1-e0, e1-e1, v1-v2}: the
+  // removals from there lose fewer constraints than their rows (the joint at
+  // the corner keeps one coordinate on the line both links lie on); the
+  // generator keeps the independent rows, and the checker must prove the
+  // paths with its own closure.
+  Scene s = builtin_paper_scene();
+  SeedSpec corner;
+  corner.pcs = {"e1-e0", "e1-e1", "v1-v2"};
+  corner.place = "seeds[0]";
+  corner.guess = std::vector<std::array<double, 2>>{{9.04, 0}, {4.24, 0}, {0, 0}, {-3.354, 4.472}};
+  s.seeds = {corner};
+  GenerateOptions o;
+  o.threads = 2;
+  const ContactStateGraph g = generate_graph(s, o);
+  ASSERT_GT(g.transitions.size(), 0u);  // none before: every move from there was refused
+  bool slide_off = false;  // keep e1-e0, keep e1-e1, remove v1-v2: into {e1-e0, e1-e1}
+  for (const auto& t : g.transitions) {
+    if (t.from == 0 && to_string(g.states[std::size_t(t.to)].cf) == "{e1-e0, e1-e1}") slide_off = true;
+  }
+  EXPECT_TRUE(slide_off);
+  const std::string path = temp_path("corner");
+  write(path, graph_file_text(g));
+  const proofs::VerifyReport r = verify(path, true);
+  EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+  EXPECT_EQ(r.transitions, g.transitions.size());
+  std::remove(path.c_str());
+}
+
 TEST(Verify, AcceptsThePapersExample) {
   const proofs::VerifyReport r = verify(generated("paper"), true);
   EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
