@@ -879,7 +879,7 @@ SliceSet initial_slices(const SearchContext& ctx) {
 // row at a time) into the progress rows and the chosen coordinates.
 std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& path,
                                                std::size_t segments, const std::vector<ArrivalProgress>& progress,
-                                               std::string& reason) {
+                                               std::string& reason, bool starts_at_fold = false) {
   const ConstraintSystem& sys = *ctx.from.system;
   const std::size_t r = progress.size();
   const int d = sys.dimension();
@@ -932,7 +932,10 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
     for (std::size_t k = 1; k < hs.size(); ++k)
       if (hs[k] > hs[k - 1]) peak = k;
     monotone_from = peak;
-    if (peak > 0) {
+    // A long-way path that starts at the residual's maximum shows no rise
+    // (its first step already passes the maximum), but the start is a fold
+    // all the same: a progress row there is satisfied on both sides.
+    if (peak > 0 || starts_at_fold) {
       while (monotone_from + 2 < hs.size() && hs[monotone_from] > 0.9 * hs[peak]) ++monotone_from;
     }
   }
@@ -1324,7 +1327,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
                               for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
                               if (pts.size() < 2) pts.push_back(pts.back());
                               for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16), std::size_t(64)}) {
-                                std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
+                                std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why, w.long_way);
                                 if (!c) return std::nullopt;
                                 c->variant = name;
                                 if (track_all(ctx, *c, why)) return c;

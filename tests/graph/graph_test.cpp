@@ -144,15 +144,14 @@ TEST(Graph, SegmentAgainstTriangleFloatOnlyFindsTheSameGraph) {
   for (const auto& st : gf.states) EXPECT_FALSE(st.certificate.has_value());
 }
 
-TEST(Graph, AutoSeedsWithoutASeedFindTheSameStates) {
+TEST(Graph, AutoSeedsWithoutASeedFindTheSameGraph) {
   // The segment-triangle graph is connected (every one of its 18 single-PC
   // states reaches every other), so seeding automatically from the first
-  // realizable single PC finds the same 18 states as the scene's seed, and
-  // every edge it finds is one of the 60 hand-derived ones. Not necessarily
-  // all 60: states reached another way get other representatives, and the
-  // search is representative-sensitive (measured: {v2-e0} -> {e1-e0} is
-  // missed from the representative where the link points steeply up
-  // through v2: the direct turn goes the short way round, into A).
+  // realizable single PC finds the same 18 states and the same 60 edges as
+  // the scene's seed, although most states get other representatives. (One
+  // of them, {v2-e0} with the link steep through v2, needs its turn onto e1
+  // to go the long way round from the fold of the turn's progress function:
+  // this test is where that was found and fixed.)
   Scene unseeded = scene("segment_triangle.json");
   unseeded.seeds.clear();
   GenerateOptions plain, automatic;
@@ -161,8 +160,8 @@ TEST(Graph, AutoSeedsWithoutASeedFindTheSameStates) {
   const ContactStateGraph g = generate_graph(unseeded, automatic);
   const ContactStateGraph seeded = generate_graph(scene("segment_triangle.json"), plain);
   EXPECT_EQ(state_cfs(g), state_cfs(seeded));
+  for (const auto& e : edges(seeded)) EXPECT_TRUE(edges(g).count(e)) << "missing " << e.first << " -> " << e.second;
   for (const auto& e : edges(g)) EXPECT_TRUE(edges(seeded).count(e)) << "unexpected " << e.first << " -> " << e.second;
-  EXPECT_GE(edges(g).size(), 50u);
   ASSERT_EQ(g.stats.seeds.size(), 1u);
   EXPECT_TRUE(g.stats.seeds[0].automatic);
 }
