@@ -229,13 +229,13 @@ TEST(Transitions, LiftingOffIntoAIsRejectedByTheTracker) {
 // right, on every motion that keeps that contact. So the same change is
 // possible from one side and blocked by an edge of A from the other: each
 // test below checks both, so it is the obstacle, not the search, that fails.
-Scene channel_scene() {
+// A one-link scene (link 3) from A's vertices (halves are exact doubles).
+Scene slot_scene(std::initializer_list<std::pair<double, double>> vertices) {
   std::vector<ExactPoint> a;
-  for (auto [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {0, -1}, {12, -1}, {12, 3}, {0, 3}, {0, 2}, {10, 2}, {10, 0}}) {
-    a.push_back({Rational(x), Rational(y)});
-  }
+  for (auto [x, y] : vertices) a.push_back({Rational(x), Rational(y)});
   return testing::make_scene(a, {Rational(3)});
 }
+Scene channel_scene() { return slot_scene({{0, 0}, {0, -1}, {12, -1}, {12, 3}, {0, 3}, {0, 2}, {10, 2}, {10, 0}}); }
 State certified_near(const Scene& s, const std::string& c, std::vector<std::array<double, 2>> guess) {
   CertifyOptions o;
   o.guess = std::move(guess);
@@ -313,11 +313,7 @@ TEST(ObstacleTransitions, SlidingTheLinkIntoAShortSlotIsBlockedByItsWalls) {
   // would put all 3 of it on a ray from v0 into the slot, which meets the
   // ceiling or the back wall within 2 sqrt 2 < 3. Sliding it out until p0
   // reaches v0 is free.
-  std::vector<ExactPoint> a;
-  for (auto [x, y] : std::vector<std::pair<int, int>>{{0, 0}, {0, -1}, {4, -1}, {4, 3}, {0, 3}, {0, 2}, {2, 2}, {2, 0}}) {
-    a.push_back({Rational(x), Rational(y)});
-  }
-  const Scene s = testing::make_scene(a, {Rational(3)});
+  const Scene s = slot_scene({{0, 0}, {0, -1}, {4, -1}, {4, 3}, {0, 3}, {0, 2}, {2, 2}, {2, 0}});
   const State st = certified_near(s, "{v0-e0}", {{1.149, 0.964}, {-1.149, -0.964}});  // 40 degrees, 1.5 each side
   TransitionOutcome blocked = find_transition(s, st.anchor(), cf(s, "{v0-v1}"));
   EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
@@ -337,12 +333,7 @@ TEST(ObstacleTransitions, TurningOntoTheFrontFaceIsBlockedByTheCeilingsFront) {
   // configuration has the CF {e0-e0} alone (csgen classify finds
   // {e0-e0, e6-e0, v1-v0} for the link from (0,-0.5) to (0,2.5)). Turning the
   // same link about v0 onto the floor instead, {v0-e0} -> {e9-e0}, is free.
-  std::vector<ExactPoint> a;
-  for (auto [x, y] : std::vector<std::pair<double, double>>{
-           {0, 0}, {0, -0.5}, {-2, -0.5}, {-2, -1}, {12, -1}, {12, 3}, {0, 3}, {0, 2}, {10, 2}, {10, 0}}) {
-    a.push_back({Rational(x), Rational(y)});  // (halves are exact doubles)
-  }
-  const Scene s = testing::make_scene(a, {Rational(3)});
+  const Scene s = slot_scene({{0, 0}, {0, -0.5}, {-2, -0.5}, {-2, -1}, {12, -1}, {12, 3}, {0, 3}, {0, 2}, {10, 2}, {10, 0}});
   const State st = certified_near(s, "{v0-e0}", {{1.970, 0.347}, {-0.985, -0.174}});  // 10 degrees, 2 in the slot
   TransitionOutcome blocked = find_transition(s, st.anchor(), cf(s, "{e0-e0}"));
   EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
