@@ -3,6 +3,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <set>
 
 #include "construct.h"
@@ -301,6 +302,29 @@ TEST(ObstacleTransitions, LyingDownOnTheBackWallIsBlockedByFloorAndCeiling) {
   TransitionOutcome ok = find_transition(s, floor.anchor(), cf(s, "{e7-e0}"));
   EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
   EXPECT_EQ(category_of(ok), 3);
+}
+
+TEST(ObstacleTransitions, KeepingAContactWhileTheOtherSlidesIsBlockedByTheBackWall) {
+  // A keep-motion: {e7-v0, e5-v1} -> {e7-v0, v6-v1}. The link spans the slot
+  // from the floor (p0) to the ceiling (p1), 2 up and sqrt(9 - 4) = 2.236
+  // across; keeping p0 on the floor, p1 slides along the ceiling into the
+  // back corner v6 = (10,2). It cannot turn the other way across on the way
+  // (upright it would need 3 of the slot's 2). Leaning right (p1 ahead of
+  // p0) the whole link translates right until p1 is at v6, p0 at (7.764,0):
+  // free. Leaning left, p1 at v6 would put p0 at x = 12.236, behind the back
+  // wall e6 (and on the way p0 reaches v7 first).
+  const Scene s = channel_scene();
+  const State right = certified_near(s, "{e7-v0, e5-v1}", {{5, 0}, {7.236, 2}});
+  TransitionOutcome ok = find_transition(s, right.anchor(), cf(s, "{e7-v0, v6-v1}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 6);
+  const State left = certified_near(s, "{e7-v0, e5-v1}", {{7.236, 0}, {5, 2}});
+  TransitionOutcome blocked = find_transition(s, left.anchor(), cf(s, "{e7-v0, v6-v1}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  ASSERT_TRUE(blocked.assignment.has_value());
+  EXPECT_EQ(blocked.assignment->changes.size(), 2u);
+  EXPECT_TRUE(std::any_of(blocked.assignment->changes.begin(), blocked.assignment->changes.end(),
+                          [](const PcChange& c) { return c.action == PcChange::Action::Keep; }));
 }
 
 TEST(ObstacleTransitions, SlidingTheLinkIntoAShortSlotIsBlockedByItsWalls) {
