@@ -61,17 +61,23 @@ double max_abs(const std::vector<double>& v) {
   return m;
 }
 
+// The float Jacobian of `rows` at q (one row per polynomial).
+Eigen::MatrixXd jacobian_at(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
+  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(q.size()));
+  std::vector<double> g(q.size());
+  for (std::size_t i = 0; i < rows.size(); ++i) {
+    std::fill(g.begin(), g.end(), 0.0);
+    rows[i].add_gradient(q.data(), g.data());
+    for (std::size_t j = 0; j < q.size(); ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
+  }
+  return J;
+}
+
 // Smallest singular value of the square Jacobian of `rows` at q (conditioning guide).
 double smallest_singular(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
   const std::size_t n = q.size();
   if (rows.size() != n) return 0;
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  std::vector<double> g(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::fill(g.begin(), g.end(), 0.0);
-    rows[i].add_gradient(q.data(), g.data());
-    for (std::size_t j = 0; j < n; ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
-  }
+  const Eigen::MatrixXd J = jacobian_at(rows, q);
   // A cheap estimate of the smallest singular value: the last pivot of a
   // column-pivoted QR (exact up to a modest factor; a guide only).
   Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
@@ -656,15 +662,8 @@ struct SliceSet {
 };
 
 double determinant(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
-  const std::size_t n = q.size();
-  Eigen::MatrixXd J = Eigen::MatrixXd::Zero(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(n));
-  std::vector<double> g(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    std::fill(g.begin(), g.end(), 0.0);
-    rows[i].add_gradient(q.data(), g.data());
-    for (std::size_t j = 0; j < n; ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
-  }
-  return J.determinant();
+  if (rows.size() != q.size()) return 0;  // (callers pass square systems)
+  return jacobian_at(rows, q).determinant();
 }
 
 std::vector<QuadraticPolynomial> equation_rows(const ConstraintSystem& sys) {
@@ -1027,13 +1026,7 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
 // the certificate is checked exactly).
 int gradient_rank(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
   if (rows.empty()) return 0;
-  Eigen::MatrixXd J(static_cast<Eigen::Index>(rows.size()), static_cast<Eigen::Index>(q.size()));
-  for (std::size_t i = 0; i < rows.size(); ++i) {
-    std::vector<double> g(q.size(), 0.0);
-    rows[i].add_gradient(q.data(), g.data());
-    for (std::size_t j = 0; j < q.size(); ++j) J(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(j)) = g[j];
-  }
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(J);
+  Eigen::FullPivLU<Eigen::MatrixXd> lu(jacobian_at(rows, q));
   lu.setThreshold(1e-9);
   return int(lu.rank());
 }
