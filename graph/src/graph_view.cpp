@@ -155,6 +155,74 @@ std::string dot_escape(const std::string& s) {
 }
 
 
+// One state and one transition of the file, read with the place named in every error.
+StateView read_state_view(const ViewReader& r, const json& sj, std::size_t i, std::size_t n_vertices) {
+  const std::string place = "states[" + std::to_string(i) + "]";
+  StateView s;
+  s.id = r.integer(r.member(sj, "id", place), place + ".id");
+  if (s.id != int(i)) r.fail(place + ".id", "ids must be the states' positions");
+  s.cf = r.strings(r.member(sj, "cf", place), place + ".cf");
+  s.dimension = r.integer(r.member(sj, "dimension", place), place + ".dimension");
+  s.seed = sj.value("seed", false);
+  s.vertices = r.points(r.member(sj, "vertices", place), place + ".vertices");
+  if (s.vertices.size() != n_vertices) r.fail(place + ".vertices", "expected " + std::to_string(n_vertices) + " chain vertices");
+  if (auto js = sj.find("joint_states"); js != sj.end()) s.joint_states = r.strings(*js, place + ".joint_states");
+  if (auto bl = sj.find("b_vertex_labels"); bl != sj.end()) s.b_labels = r.strings(*bl, place + ".b_vertex_labels");
+  if (auto c = sj.find("certificate"); c != sj.end()) s.certificate = certificate_summary(r, *c, place + ".certificate");
+  else s.certificate = "none (float-only)";
+  return s;
+}
+
+TransitionView read_transition_view(const ViewReader& r, const json& tj, std::size_t i, std::size_t n_vertices,
+                                    std::size_t state_count) {
+  const std::string place = "transitions[" + std::to_string(i) + "]";
+  TransitionView t;
+  t.id = r.integer(r.member(tj, "id", place), place + ".id");
+  t.from = r.integer(r.member(tj, "from", place), place + ".from");
+  t.to = r.integer(r.member(tj, "to", place), place + ".to");
+  for (int end : {t.from, t.to}) {
+    if (end < 0 || end >= int(state_count)) r.fail(place, "names state " + std::to_string(end) + ", which does not exist");
+  }
+  t.kind = r.string(r.member(tj, "kind", place), place + ".kind");
+  t.motion = tj.contains("motion") ? r.string(tj["motion"], place + ".motion") : "";
+  t.variant = tj.contains("variant") ? r.string(tj["variant"], place + ".variant") : "";
+  t.certified = tj.value("certified", false);
+  if (auto c = tj.find("categories"); c != tj.end() && c->is_array()) {
+    for (const auto& x : *c) t.categories.push_back(r.integer(x, place + ".categories"));
+  }
+  if (auto ch = tj.find("changes"); ch != tj.end() && ch->is_array()) {
+    for (std::size_t k = 0; k < ch->size(); ++k) {
+      const std::string cp = place + ".changes[" + std::to_string(k) + "]";
+      const json& cj = (*ch)[k];
+      ChangeView c;
+      c.action = r.string(r.member(cj, "action", cp), cp + ".action");
+      c.from = r.string(r.member(cj, "from", cp), cp + ".from");
+      if (c.action == "change") {
+        c.to = r.string(r.member(cj, "to", cp), cp + ".to");
+        c.category = r.integer(r.member(cj, "category", cp), cp + ".category");
+      }
+      t.changes.push_back(std::move(c));
+    }
+  }
+  const json& samples = r.array(r.member(tj, "samples", place), place + ".samples");
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    const std::string sp = place + ".samples[" + std::to_string(k) + "]";
+    const json& q = r.array(samples[k], sp);
+    if (q.size() != 2 * n_vertices) r.fail(sp, "expected " + std::to_string(2 * n_vertices) + " coordinates");
+    FloatVertices v;
+    for (std::size_t j = 0; j < n_vertices; ++j) v.push_back({r.real(q[2 * j], sp), r.real(q[2 * j + 1], sp)});
+    t.samples.push_back(std::move(v));
+  }
+  if (auto c = tj.find("certificate"); c != tj.end() && c->is_object()) {
+    if (auto segs = c->find("segments"); segs != c->end() && segs->is_array()) {
+      t.segments = int(segs->size());
+      for (const auto& seg : *segs)
+        if (seg.is_object() && seg.contains("pieces") && seg["pieces"].is_number_integer()) t.pieces += seg["pieces"].get<int>();
+    }
+  }
+  return t;
+}
+
 }  // namespace
 
 bool looks_like_graph_file(const std::string& path) {
@@ -178,72 +246,10 @@ GraphView read_graph_view(const std::string& path) {
   }
   const std::size_t n_vertices = g.scene.chain.links() + 1;
   const json& states = r.array(r.member(root, "states", ""), "states");
-  for (std::size_t i = 0; i < states.size(); ++i) {
-    const std::string place = "states[" + std::to_string(i) + "]";
-    const json& sj = states[i];
-    StateView s;
-    s.id = r.integer(r.member(sj, "id", place), place + ".id");
-    if (s.id != int(i)) r.fail(place + ".id", "ids must be the states' positions");
-    s.cf = r.strings(r.member(sj, "cf", place), place + ".cf");
-    s.dimension = r.integer(r.member(sj, "dimension", place), place + ".dimension");
-    s.seed = sj.value("seed", false);
-    s.vertices = r.points(r.member(sj, "vertices", place), place + ".vertices");
-    if (s.vertices.size() != n_vertices) r.fail(place + ".vertices", "expected " + std::to_string(n_vertices) + " chain vertices");
-    if (auto js = sj.find("joint_states"); js != sj.end()) s.joint_states = r.strings(*js, place + ".joint_states");
-    if (auto bl = sj.find("b_vertex_labels"); bl != sj.end()) s.b_labels = r.strings(*bl, place + ".b_vertex_labels");
-    if (auto c = sj.find("certificate"); c != sj.end()) s.certificate = certificate_summary(r, *c, place + ".certificate");
-    else s.certificate = "none (float-only)";
-    g.states.push_back(std::move(s));
-  }
+  for (std::size_t i = 0; i < states.size(); ++i) g.states.push_back(read_state_view(r, states[i], i, n_vertices));
   const json& transitions = r.array(r.member(root, "transitions", ""), "transitions");
   for (std::size_t i = 0; i < transitions.size(); ++i) {
-    const std::string place = "transitions[" + std::to_string(i) + "]";
-    const json& tj = transitions[i];
-    TransitionView t;
-    t.id = r.integer(r.member(tj, "id", place), place + ".id");
-    t.from = r.integer(r.member(tj, "from", place), place + ".from");
-    t.to = r.integer(r.member(tj, "to", place), place + ".to");
-    for (int end : {t.from, t.to}) {
-      if (end < 0 || end >= int(g.states.size())) r.fail(place, "names state " + std::to_string(end) + ", which does not exist");
-    }
-    t.kind = r.string(r.member(tj, "kind", place), place + ".kind");
-    t.motion = tj.contains("motion") ? r.string(tj["motion"], place + ".motion") : "";
-    t.variant = tj.contains("variant") ? r.string(tj["variant"], place + ".variant") : "";
-    t.certified = tj.value("certified", false);
-    if (auto c = tj.find("categories"); c != tj.end() && c->is_array()) {
-      for (const auto& x : *c) t.categories.push_back(r.integer(x, place + ".categories"));
-    }
-    if (auto ch = tj.find("changes"); ch != tj.end() && ch->is_array()) {
-      for (std::size_t k = 0; k < ch->size(); ++k) {
-        const std::string cp = place + ".changes[" + std::to_string(k) + "]";
-        const json& cj = (*ch)[k];
-        ChangeView c;
-        c.action = r.string(r.member(cj, "action", cp), cp + ".action");
-        c.from = r.string(r.member(cj, "from", cp), cp + ".from");
-        if (c.action == "change") {
-          c.to = r.string(r.member(cj, "to", cp), cp + ".to");
-          c.category = r.integer(r.member(cj, "category", cp), cp + ".category");
-        }
-        t.changes.push_back(std::move(c));
-      }
-    }
-    const json& samples = r.array(r.member(tj, "samples", place), place + ".samples");
-    for (std::size_t k = 0; k < samples.size(); ++k) {
-      const std::string sp = place + ".samples[" + std::to_string(k) + "]";
-      const json& q = r.array(samples[k], sp);
-      if (q.size() != 2 * n_vertices) r.fail(sp, "expected " + std::to_string(2 * n_vertices) + " coordinates");
-      FloatVertices v;
-      for (std::size_t j = 0; j < n_vertices; ++j) v.push_back({r.real(q[2 * j], sp), r.real(q[2 * j + 1], sp)});
-      t.samples.push_back(std::move(v));
-    }
-    if (auto c = tj.find("certificate"); c != tj.end() && c->is_object()) {
-      if (auto segs = c->find("segments"); segs != c->end() && segs->is_array()) {
-        t.segments = int(segs->size());
-        for (const auto& seg : *segs)
-          if (seg.is_object() && seg.contains("pieces") && seg["pieces"].is_number_integer()) t.pieces += seg["pieces"].get<int>();
-      }
-    }
-    g.transitions.push_back(std::move(t));
+    g.transitions.push_back(read_transition_view(r, transitions[i], i, n_vertices, g.states.size()));
   }
   if (auto st = root.find("stats"); st != root.end()) g.stats = stats_rows(*st);
   // The witness data actually in the file (stats.witness also counts the
