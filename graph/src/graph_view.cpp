@@ -154,7 +154,6 @@ std::string dot_escape(const std::string& s) {
   return o;
 }
 
-
 // One state and one transition of the file, read with the place named in every error.
 StateView read_state_view(const ViewReader& r, const json& sj, std::size_t i, std::size_t n_vertices) {
   const std::string place = "states[" + std::to_string(i) + "]";
