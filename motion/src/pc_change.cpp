@@ -162,6 +162,21 @@ ArrivalProgress arrival_progress(const Scene& scene, const PcChange& c) {
   return p;
 }
 
+std::optional<TurnPivot> turn_pivot(const Scene& scene, const PcChange& c) {
+  if (c.action != PcChange::Action::Change) return std::nullopt;
+  if (c.category == 1) {
+    const std::size_t a = idx(c.from.a), k = idx(c.from.b);
+    return TurnPivot{dot_poly(b_point(k), a_point(scene, a), b_point(k), b_point(k + 1)),
+                     scene.chain.length_squared(k) * ratio(1, 2)};
+  }
+  if (c.category == 3) {
+    const std::size_t e = idx(c.from.a), j = idx(c.from.b);
+    return TurnPivot{dot_poly(a_point(scene, e), b_point(j), a_point(scene, e), a_point(scene, scene.polygon.next(e))),
+                     scene.polygon.edge_length_squared(e) * ratio(1, 2)};
+  }
+  return std::nullopt;
+}
+
 DepartureProgress departure_progress(const Scene& scene, const PcChange& c) {
   const Polygon& poly = scene.polygon;
   const Sign inward = poly.orientation() > 0 ? Sign::Positive : Sign::Negative;

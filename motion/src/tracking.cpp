@@ -157,10 +157,15 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
 
 NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const std::vector<QuadraticPolynomial>& progress,
                          const std::vector<Rational>& targets, const std::vector<double>& q0, double size,
-                         const WiggleSpec& wiggle, bool check_on_the_way) {
+                         const SeekStyle& style, bool check_on_the_way) {
   NumericPath out;
   std::vector<QuadraticPolynomial> eqs;
   for (const auto& e : sys.equations()) eqs.push_back(e.poly);
+  for (const auto& f : style.held) {
+    QuadraticPolynomial row = f;
+    row.add_constant(-rational_from_double(f.evaluate(q0.data())));
+    eqs.push_back(std::move(row));
+  }
   const std::size_t n = q0.size(), r = progress.size();
   std::vector<double> q = q0, tg;
   for (const auto& t : targets) tg.push_back(to_double(t));
@@ -174,8 +179,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   const double h0_norm = std::max(max_abs(h0), 1e-300);
   const double cap = 0.01 * size;
   // Long way: momentum phase state.
-  bool momentum = wiggle.long_way;
-  bool grown = false;
+  bool momentum = style.long_way;
   Vector last_step;
   for (int step = 0; step < 250; ++step) {
     std::vector<double> h = residual(q);
@@ -206,7 +210,6 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
     if (momentum && last_step.size() > 0 && delta.dot(last_step) > 0) {
       momentum = false;  // descending now continues the motion: descend
     }
-    (void)grown;
     if (momentum) {
       // Against the descent at first, then along the tangent nearest the last step.
       Vector dir = last_step.size() == 0 ? Vector(-delta) : Vector(Tm * (Tm.transpose() * last_step));
@@ -223,16 +226,16 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
       return out;
     }
     if (norm > cap) delta *= cap / norm;
-    if (wiggle.amplitude > 0 && d > r) {
+    if (style.amplitude > 0 && d > r) {
       // A tangent direction that leaves the progress unchanged: a null vector of A.
       Eigen::JacobiSVD<Matrix> svd(A, Eigen::ComputeFullV);
       const Matrix& V = svd.matrixV();
       const Eigen::Index free_dirs = static_cast<Eigen::Index>(d) - svd.rank();
       if (free_dirs > 0) {
-        Eigen::Index c = svd.rank() + (wiggle.direction % free_dirs);
+        Eigen::Index c = svd.rank() + (style.direction % free_dirs);
         Vector w = Tm * V.col(c);
         const double progress_done = 1.0 - hn / h0_norm;
-        delta += wiggle.amplitude * cap * std::sin(2 * M_PI * wiggle.frequency * progress_done) * w / w.norm();
+        delta += style.amplitude * cap * std::sin(2 * M_PI * style.frequency * progress_done) * w / w.norm();
       }
     }
     // Take the step; when the result leaves CF_i (often an overshoot past the

@@ -878,7 +878,8 @@ SliceSet initial_slices(const SearchContext& ctx) {
 // row at a time) into the progress rows and the chosen coordinates.
 std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& path,
                                                std::size_t segments, const std::vector<ArrivalProgress>& progress,
-                                               std::string& reason, bool starts_at_fold = false) {
+                                               std::string& reason, bool starts_at_fold = false,
+                                               std::size_t approach_until = 0) {
   const ConstraintSystem& sys = *ctx.from.system;
   const std::size_t r = progress.size();
   const int d = sys.dimension();
@@ -927,14 +928,16 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
       for (std::size_t c = 0; c < r; ++c) h += std::fabs(target.f[c].evaluate(path[k].data()) - to_double(targets[c]));
       hs.push_back(h);
     }
-    std::size_t peak = 0;
-    for (std::size_t k = 1; k < hs.size(); ++k)
+    // (A staged path's preparation, up to `approach_until`, is approach
+    // whatever the residual does there.)
+    std::size_t peak = std::min(approach_until, hs.size() - 1);
+    for (std::size_t k = peak + 1; k < hs.size(); ++k)
       if (hs[k] > hs[k - 1]) peak = k;
     monotone_from = peak;
     // A long-way path that starts at the residual's maximum shows no rise
     // (its first step already passes the maximum), but the start is a fold
     // all the same: a progress row there is satisfied on both sides.
-    if (peak > 0 || starts_at_fold) {
+    if (peak > approach_until || starts_at_fold) {
       while (monotone_from + 2 < hs.size() && hs[monotone_from] > 0.9 * hs[peak]) ++monotone_from;
     }
   }
@@ -1148,6 +1151,320 @@ int free_sign_rows(const ChangeAssignment& a, const Scene& scene) {
   return free_rows;
 }
 
+
+// ---- the search variants, in the order they are tried
+
+// A candidate path, built on demand.
+struct Attempt {
+  std::string variant;
+  std::function<std::optional<PathCandidate>(std::string&)> build;
+};
+
+// One stage of a numeric search inside CF_i: drive phi to its targets.
+struct SeekStage {
+  std::vector<QuadraticPolynomial> phi;
+  std::vector<Rational> target;
+  SeekStyle style;
+};
+
+// Every link's direction held, cross(u_k, p(k+1) - pk) with u_k the link's
+// direction at q (rounded: a guide for the search, never certified).
+std::vector<QuadraticPolynomial> link_directions(const std::vector<double>& q) {
+  std::vector<QuadraticPolynomial> rows;
+  for (std::size_t k = 0; 2 * k + 3 < q.size(); ++k) {
+    const AffinePoint pk = AffinePoint::chain_vertex(k);
+    const AffinePoint tip{pk.x + AffineForm::constant(exact(q[2 * k + 2] - q[2 * k])),
+                          pk.y + AffineForm::constant(exact(q[2 * k + 3] - q[2 * k + 1]))};
+    rows.push_back(orientation_polynomial(pk, tip, AffinePoint::chain_vertex(k + 1)));
+  }
+  return rows;
+}
+
+// The stages one after another from q0, as one list of points starting at
+// q_start (with q0 after it when a walk moved there first); `last_from` is
+// the index where the last stage (the change itself) begins.
+std::optional<std::vector<std::vector<double>>> run_stages(const SearchContext& ctx, const std::vector<SeekStage>& stages,
+                                                            const std::vector<double>& q0, std::size_t& last_from,
+                                                            std::string& why) {
+  std::vector<std::vector<double>> pts{ctx.q_start};
+  if (q0 != ctx.q_start) pts.push_back(q0);
+  for (std::size_t k = 0; k < stages.size(); ++k) {
+    last_from = pts.size() - 1;
+    NumericPath np = seek_targets(ctx.scene, *ctx.from.system, stages[k].phi, stages[k].target, pts.back(), ctx.size,
+                                  stages[k].style);
+    if (!np.ok) {
+      why = (k + 1 < stages.size() ? "preparation: " : "") + np.reason;
+      return std::nullopt;
+    }
+    for (std::size_t i = 1; i < np.points.size(); ++i) pts.push_back(np.points[i]);
+  }
+  if (pts.size() < 2) pts.push_back(pts.back());
+  return pts;
+}
+
+// Arrival: every change gains a constraint. Each variant is a numeric path to
+// the targets (after a walk, a preparation, with wiggles or held pivots),
+// handed to arrival_candidate with more and more segments until one tracks.
+std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
+  std::vector<ArrivalProgress> progress;
+  SeekStage change;
+  std::vector<TurnPivot> pivots;
+  for (const auto& c : ctx.assignment.changes) {
+    if (!c.up()) continue;
+    progress.push_back(arrival_progress(ctx.scene, c));
+    change.phi.push_back(progress.back().phi);
+    change.target.push_back(progress.back().target);
+    if (std::optional<TurnPivot> p = turn_pivot(ctx.scene, c)) pivots.push_back(*p);
+  }
+  std::vector<Attempt> attempts;
+  auto staged = [&](std::string name, std::vector<SeekStage> stages, int walk_seed) {
+    attempts.push_back({name, [&ctx, progress, stages, walk_seed, name](std::string& why) -> std::optional<PathCandidate> {
+                          std::vector<double> q0 = ctx.q_start;
+                          if (walk_seed > 0)
+                            q0 = random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
+                                             ctx.options.seed * 7919u + unsigned(walk_seed));
+                          std::size_t last_from = 0;
+                          std::optional<std::vector<std::vector<double>>> pts = run_stages(ctx, stages, q0, last_from, why);
+                          if (!pts) return std::nullopt;
+                          const bool long_way = stages.back().style.long_way;
+                          for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16), std::size_t(64)}) {
+                            std::optional<PathCandidate> c =
+                                arrival_candidate(ctx, *pts, segs, progress, why, long_way, last_from);
+                            if (!c) return std::nullopt;
+                            c->variant = name;
+                            if (track_all(ctx, *c, why)) return c;
+                            if (pts->size() <= segs + 1) break;
+                          }
+                          return std::nullopt;
+                        }});
+  };
+  auto with_style = [&](SeekStyle style) {
+    SeekStage s = change;
+    s.style = std::move(style);
+    return s;
+  };
+  for (std::size_t hk = 0; hk < ctx.options.hints.size(); ++hk) {
+    const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string());
+    attempts.push_back({name, [&ctx, progress, change, hk, name](std::string& why) -> std::optional<PathCandidate> {
+                          std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, ctx.options.hints[hk]);
+                          if (!route) {
+                            why = "no CF-compliant route to the reverse end";
+                            return std::nullopt;
+                          }
+                          NumericPath np = seek_targets(ctx.scene, *ctx.from.system, change.phi, change.target,
+                                                        route->back(), ctx.size);
+                          if (!np.ok) {
+                            why = np.reason;
+                            return std::nullopt;
+                          }
+                          std::vector<std::vector<double>> pts{ctx.q_start};
+                          for (const auto& p : *route) pts.push_back(p);
+                          for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
+                          for (std::size_t segs : {std::size_t(16), std::size_t(64)}) {
+                            std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
+                            if (!c) return std::nullopt;
+                            c->variant = name;
+                            if (track_all(ctx, *c, why)) return c;
+                            if (pts.size() <= segs + 1) break;
+                          }
+                          return std::nullopt;
+                        }});
+  }
+  if (!ctx.options.hints.empty()) return attempts;
+  staged("direct", {change}, 0);
+  if (!ctx.options.try_variants) return attempts;
+  auto wiggle = [](double amplitude, double frequency, int direction) {
+    SeekStyle w;
+    w.amplitude = amplitude;
+    w.frequency = frequency;
+    w.direction = direction;
+    return w;
+  };
+  staged("wiggle", {with_style(wiggle(0.5, 1.0, 0))}, 0);
+  staged("wiggle-other-side", {with_style(wiggle(0.5, 1.0, 1))}, 0);
+  staged("approach-walk", {change}, 1);
+  staged("strong-wiggle", {with_style(wiggle(1.0, 2.0, 0))}, 0);
+  staged("approach-walk-2", {change}, 2);
+  staged("approach-walk-3", {change}, 3);
+  SeekStyle long_way;
+  long_way.long_way = true;
+  staged("long-way", {with_style(long_way)}, 0);
+  if (!pivots.empty()) {
+    // A turn about a fixed pivot (either way round), and the same after
+    // sliding the pivot to the middle of its link or edge with every link's
+    // direction held (the part that swings must fit, DESIGN §5's
+    // CF-compliant preparation).
+    SeekStyle about_pivot;
+    SeekStage centre;
+    for (const auto& p : pivots) {
+      about_pivot.held.push_back(p.where);
+      centre.phi.push_back(p.where);
+      centre.target.push_back(p.middle);
+    }
+    centre.style.held = link_directions(ctx.q_start);
+    SeekStyle about_pivot_long_way = about_pivot;
+    about_pivot_long_way.long_way = true;
+    staged("turn-about-pivot", {with_style(about_pivot)}, 0);
+    staged("turn-about-pivot-long-way", {with_style(about_pivot_long_way)}, 0);
+    staged("centred-pivot", {centre, with_style(about_pivot)}, 0);
+    staged("centred-pivot-long-way", {centre, with_style(about_pivot_long_way)}, 0);
+  } else {
+    // Slides (categories 6, 7) as translations: the minimum-norm step turns
+    // the links as it slides, and a free end swings into A on the way.
+    SeekStyle translation;
+    translation.held = link_directions(ctx.q_start);
+    staged("translate", {with_style(translation)}, 0);
+  }
+  return attempts;
+}
+
+// Where a departure's approach goes first: the pivot some changes need (the
+// link's vertex inside the link, the chain vertex inside the edge), or for
+// v-v departures a turn of the links at the pinned vertex that frees the motion.
+std::optional<SeekStage> departure_approach(const Scene& scene, const PcChange& c) {
+  if (c.action != PcChange::Action::Change) return std::nullopt;
+  const Polygon& poly = scene.polygon;
+  auto fixed = [&](std::size_t i) { return AffinePoint::fixed(poly.vertex(i).x, poly.vertex(i).y); };
+  SeekStage s;
+  if (c.category == 2) {
+    const std::size_t v = std::size_t(c.to.a.index), k = std::size_t(c.from.b.index);
+    s.phi.push_back(dot_polynomial(AffinePoint::chain_vertex(k), fixed(v), AffinePoint::chain_vertex(k + 1)));
+    s.target.push_back(scene.chain.length_squared(k) * ratio(7, 16));
+  } else if (c.category == 4) {
+    const std::size_t e = std::size_t(c.from.a.index), j = std::size_t(c.to.b.index);
+    s.phi.push_back(dot_polynomial(fixed(e), AffinePoint::chain_vertex(j), fixed(poly.next(e))));
+    s.target.push_back(poly.edge_length_squared(e) * ratio(7, 16));
+  } else if (c.category == 5 || c.category == 8) {
+    // For 5 (slide into edge e) the link's other end goes well to e's
+    // exterior side; for 8 (slide along the link) the link becomes tangent
+    // at A's vertex (perpendicular to the bisector).
+    const std::size_t a = std::size_t(c.from.a.index), j = std::size_t(c.from.b.index);
+    const std::size_t k = c.category == 8 ? std::size_t(c.to.b.index) : (j < scene.chain.links() ? j : j - 1);
+    const AffinePoint po = AffinePoint::chain_vertex(j == k ? k + 1 : k);
+    auto pt = [&](std::size_t i) { return std::array<double, 2>{to_double(poly.vertex(i).x), to_double(poly.vertex(i).y)}; };
+    const double l = to_double(scene.chain.length(k));
+    if (c.category == 5) {
+      const std::size_t e = std::size_t(c.to.a.index);
+      const auto E0 = pt(e), E1 = pt(poly.next(e));
+      const double elen = std::hypot(E1[0] - E0[0], E1[1] - E0[1]);
+      const int outward = poly.orientation() > 0 ? -1 : 1;
+      s.phi.push_back(orientation_polynomial(fixed(e), fixed(poly.next(e)), po));
+      s.target.push_back(approximate_rational(outward * 0.7 * elen * l, 1e-6 * elen * l));
+    } else {
+      auto unit = [](std::array<double, 2> v) {
+        const double h = std::hypot(v[0], v[1]);
+        return std::array<double, 2>{v[0] / h, v[1] / h};
+      };
+      const auto A = pt(a);
+      const auto u1 = unit({pt(poly.next(a))[0] - A[0], pt(poly.next(a))[1] - A[1]});
+      const auto u0 = unit({pt(poly.prev(a))[0] - A[0], pt(poly.prev(a))[1] - A[1]});
+      const AffinePoint bis = AffinePoint::fixed(poly.vertex(a).x + approximate_rational(u1[0] + u0[0], 1e-9),
+                                                 poly.vertex(a).y + approximate_rational(u1[1] + u0[1], 1e-9));
+      s.phi.push_back(dot_polynomial(fixed(a), po, bis));
+      s.target.push_back(Rational(0));
+    }
+  } else {
+    return std::nullopt;
+  }
+  return s;
+}
+
+// Departure: every change loses a constraint (or a PC is removed). Each
+// variant approaches within CF_i (not at all, to a pivot, by a walk) and then
+// leaves; rows that may move either way are tried with every sign.
+std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
+  SeekStage approach;
+  for (const auto& c : ctx.assignment.changes) {
+    if (std::optional<SeekStage> s = departure_approach(ctx.scene, c)) {
+      approach.phi.insert(approach.phi.end(), s->phi.begin(), s->phi.end());
+      approach.target.insert(approach.target.end(), s->target.begin(), s->target.end());
+    }
+  }
+  const int free_rows = free_sign_rows(ctx.assignment, ctx.scene);
+  const int combos = 1 << std::min(free_rows, 3);
+  auto signs_of = [free_rows](int combo) {
+    std::vector<int> signs;
+    for (int b = 0; b < std::max(free_rows, 1); ++b) signs.push_back((combo >> (b % 3)) & 1 ? -1 : 1);
+    return signs;
+  };
+  const std::string sign_suffix = combos > 1 ? " signs " : "";
+  std::vector<Attempt> attempts;
+  auto variant = [&](std::string name, int approach_kind) {
+    for (int combo = 0; combo < combos; ++combo) {
+      const std::vector<int> signs = signs_of(combo);
+      attempts.push_back({name + (combos > 1 ? sign_suffix + std::to_string(combo) : ""),
+                          [&ctx, signs, approach_kind, name, approach](std::string& why) -> std::optional<PathCandidate> {
+                            std::vector<std::vector<double>> waypoints;
+                            if (approach_kind == 1 || approach_kind == 5) {
+                              if (approach.phi.empty()) {
+                                why = "no pivot to approach";
+                                return std::nullopt;
+                              }
+                              SeekStyle style;
+                              style.long_way = approach_kind == 5;
+                              NumericPath np = seek_targets(ctx.scene, *ctx.from.system, approach.phi, approach.target,
+                                                            ctx.q_start, ctx.size, style);
+                              if (!np.ok) {
+                                why = "approach: " + np.reason;
+                                return std::nullopt;
+                              }
+                              // Follow the numeric approach closely enough: more waypoints
+                              // when sparse ones cut a corner through A.
+                              for (std::size_t count : {std::size_t(4), std::size_t(16), std::size_t(64)}) {
+                                waypoints.clear();
+                                for (std::size_t k : subsample(np.points.size(), count)) {
+                                  if (k > 0) waypoints.push_back(np.points[k]);
+                                }
+                                std::optional<PathCandidate> c = departure_candidate(ctx, waypoints, signs, why);
+                                if (!c) return std::nullopt;
+                                c->variant = name;
+                                if (track_all(ctx, *c, why)) return c;
+                                if (np.points.size() <= count + 1) break;
+                              }
+                              return std::nullopt;
+                            }
+                            if (approach_kind >= 2) {
+                              waypoints.push_back(random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
+                                                              ctx.options.seed * 7919u + unsigned(approach_kind)));
+                            }
+                            std::optional<PathCandidate> c = departure_candidate(ctx, waypoints, signs, why);
+                            if (!c) return std::nullopt;
+                            c->variant = name;
+                            if (track_all(ctx, *c, why)) return c;
+                            return std::nullopt;
+                          }});
+    }
+  };
+  for (std::size_t hk = 0; hk < ctx.options.hints.size(); ++hk) {
+    for (int combo = 0; combo < combos; ++combo) {
+      const std::vector<int> signs = signs_of(combo);
+      const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()) +
+                               (combos > 1 ? sign_suffix + std::to_string(combo) : "");
+      attempts.push_back({name, [&ctx, signs, hk, name](std::string& why) -> std::optional<PathCandidate> {
+                            std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, ctx.options.hints[hk]);
+                            if (!route) {
+                              why = "no CF-compliant route to the reverse end";
+                              return std::nullopt;
+                            }
+                            std::optional<PathCandidate> c = departure_candidate(ctx, *route, signs, why);
+                            if (!c) return std::nullopt;
+                            c->variant = name;
+                            if (track_all(ctx, *c, why)) return c;
+                            return std::nullopt;
+                          }});
+    }
+  }
+  if (!ctx.options.hints.empty()) return attempts;
+  variant("direct", 0);
+  if (!ctx.options.try_variants) return attempts;
+  variant("approach-pivot", 1);
+  variant("approach-walk", 2);
+  variant("approach-walk-2", 3);
+  variant("approach-walk-3", 4);
+  variant("approach-pivot-long-way", 5);
+  return attempts;
+}
+
 }  // namespace
 
 WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
@@ -1286,219 +1603,8 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     SearchContext ctx{scene, from, cf_i, to_cf, a, options, scene_size(scene), start_configuration(from)};
     // Candidate paths in the search order; each is tracked numerically, and
     // the first that tracks is certified.
-    struct Attempt {
-      std::string variant;
-      std::function<std::optional<PathCandidate>(std::string&)> build;
-    };
-    std::vector<Attempt> attempts;
-    if (a.direction == ChangeAssignment::Direction::Arrival) {
-      std::vector<ArrivalProgress> progress;
-      std::vector<QuadraticPolynomial> phis;
-      std::vector<Rational> targets;
-      for (const auto& c : a.changes) {
-        if (!c.up()) continue;
-        progress.push_back(arrival_progress(scene, c));
-        phis.push_back(progress.back().phi);
-        targets.push_back(progress.back().target);
-      }
-      auto arrival_variant = [&, progress, phis, targets](std::string name, WiggleSpec w, int walk_seed) {
-        attempts.push_back({name, [&, progress, phis, targets, w, walk_seed, name](std::string& why) -> std::optional<PathCandidate> {
-                              std::vector<double> q0 = ctx.q_start;
-                              std::vector<std::vector<double>> prefix;
-                              if (walk_seed > 0) {
-                                q0 = random_walk(scene, *from.system, ctx.q_start, ctx.size, 10, 0.04,
-                                                 options.seed * 7919u + unsigned(walk_seed));
-                                prefix.push_back(q0);
-                              }
-                              NumericPath np = seek_targets(scene, *from.system, phis, targets, q0, ctx.size, w);
-                              if (!np.ok) {
-                                why = np.reason;
-                                return std::nullopt;
-                              }
-                              std::vector<std::vector<double>> pts{ctx.q_start};
-                              for (const auto& p : prefix) pts.push_back(p);
-                              for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
-                              if (pts.size() < 2) pts.push_back(pts.back());
-                              for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16), std::size_t(64)}) {
-                                std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why, w.long_way);
-                                if (!c) return std::nullopt;
-                                c->variant = name;
-                                if (track_all(ctx, *c, why)) return c;
-                                if (pts.size() <= segs + 1) break;
-                              }
-                              return std::nullopt;
-                            }});
-      };
-      for (std::size_t hk = 0; hk < options.hints.size(); ++hk) {
-        const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string());
-        attempts.push_back({name, [&, progress, phis, targets, hk, name](std::string& why) -> std::optional<PathCandidate> {
-                              std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, options.hints[hk]);
-                              if (!route) {
-                                why = "no CF-compliant route to the reverse end";
-                                return std::nullopt;
-                              }
-                              NumericPath np = seek_targets(scene, *from.system, phis, targets, route->back(), ctx.size);
-                              if (!np.ok) {
-                                why = np.reason;
-                                return std::nullopt;
-                              }
-                              std::vector<std::vector<double>> pts{ctx.q_start};
-                              for (const auto& p : *route) pts.push_back(p);
-                              for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
-                              for (std::size_t segs : {std::size_t(16), std::size_t(64)}) {
-                                std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
-                                if (!c) return std::nullopt;
-                                c->variant = name;
-                                if (track_all(ctx, *c, why)) return c;
-                                if (pts.size() <= segs + 1) break;
-                              }
-                              return std::nullopt;
-                            }});
-      }
-      if (options.hints.empty()) arrival_variant("direct", {}, 0);
-      if (options.try_variants && options.hints.empty()) {
-        arrival_variant("wiggle", {0.5, 1.0, 0}, 0);
-        arrival_variant("wiggle-other-side", {0.5, 1.0, 1}, 0);
-        arrival_variant("approach-walk", {}, 1);
-        arrival_variant("strong-wiggle", {1.0, 2.0, 0}, 0);
-        arrival_variant("approach-walk-2", {}, 2);
-        arrival_variant("approach-walk-3", {}, 3);
-        WiggleSpec long_way;
-        long_way.long_way = true;
-        arrival_variant("long-way", long_way, 0);
-      }
-    } else {
-      // Departure: the pivots some changes need (the link's vertex inside the
-      // link, the chain vertex inside the edge) give approach targets.
-      std::vector<QuadraticPolynomial> pivot_phi;
-      std::vector<Rational> pivot_target;
-      for (const auto& c : a.changes) {
-        if (c.action != PcChange::Action::Change) continue;
-        const Polygon& poly = scene.polygon;
-        if (c.category == 2) {
-          const std::size_t v = std::size_t(c.to.a.index), k = std::size_t(c.from.b.index);
-          pivot_phi.push_back(dot_polynomial(AffinePoint::chain_vertex(k),
-                                             AffinePoint::fixed(poly.vertex(v).x, poly.vertex(v).y),
-                                             AffinePoint::chain_vertex(k + 1)));
-          pivot_target.push_back(scene.chain.length_squared(k) * ratio(7, 16));
-        } else if (c.category == 5 || c.category == 8) {
-          // v-v departures: first turn the links at the pinned vertex so the
-          // motion is free. For 5 (slide into edge e) the link's other end
-          // goes well to e's exterior side; for 8 (slide along the link) the
-          // link becomes tangent at A's vertex (perpendicular to the bisector).
-          const std::size_t a = std::size_t(c.from.a.index), j = std::size_t(c.from.b.index);
-          const std::size_t k = c.category == 8 ? std::size_t(c.to.b.index) : (j < scene.chain.links() ? j : j - 1);
-          const std::size_t o = (j == k) ? k + 1 : k;
-          auto pt = [&](std::size_t i) { return std::array<double, 2>{to_double(poly.vertex(i).x), to_double(poly.vertex(i).y)}; };
-          const auto A = pt(a), An = pt(poly.next(a)), Ap = pt(poly.prev(a));
-          const AffinePoint fa = AffinePoint::fixed(poly.vertex(a).x, poly.vertex(a).y);
-          const AffinePoint po = AffinePoint::chain_vertex(o);
-          const double l = to_double(scene.chain.length(k));
-          if (c.category == 5) {
-            const std::size_t e = std::size_t(c.to.a.index);
-            const auto E0 = pt(e), E1 = pt(poly.next(e));
-            const double elen = std::hypot(E1[0] - E0[0], E1[1] - E0[1]);
-            const int outward = poly.orientation() > 0 ? -1 : 1;
-            pivot_phi.push_back(orientation_polynomial(AffinePoint::fixed(poly.vertex(e).x, poly.vertex(e).y),
-                                                       AffinePoint::fixed(poly.vertex(poly.next(e)).x, poly.vertex(poly.next(e)).y), po));
-            pivot_target.push_back(approximate_rational(outward * 0.7 * elen * l, 1e-6 * elen * l));
-          } else {
-            auto unit = [](std::array<double, 2> v) {
-              const double h = std::hypot(v[0], v[1]);
-              return std::array<double, 2>{v[0] / h, v[1] / h};
-            };
-            auto u1 = unit({An[0] - A[0], An[1] - A[1]}), u0 = unit({Ap[0] - A[0], Ap[1] - A[1]});
-            const AffinePoint bis = AffinePoint::fixed(poly.vertex(a).x + approximate_rational(u1[0] + u0[0], 1e-9),
-                                                       poly.vertex(a).y + approximate_rational(u1[1] + u0[1], 1e-9));
-            pivot_phi.push_back(dot_polynomial(fa, po, bis));
-            pivot_target.push_back(Rational(0));
-          }
-        } else if (c.category == 4) {
-          const std::size_t e = std::size_t(c.from.a.index), j = std::size_t(c.to.b.index);
-          pivot_phi.push_back(dot_polynomial(AffinePoint::fixed(poly.vertex(e).x, poly.vertex(e).y),
-                                             AffinePoint::chain_vertex(j),
-                                             AffinePoint::fixed(poly.vertex(e + 1).x, poly.vertex(e + 1).y)));
-          pivot_target.push_back(poly.edge_length_squared(e) * ratio(7, 16));
-        }
-      }
-      const int free_rows = free_sign_rows(a, scene);
-      const int combos = 1 << std::min(free_rows, 3);
-      auto departure_variant = [&](std::string name, int approach_kind) {
-        for (int combo = 0; combo < combos; ++combo) {
-          std::vector<int> signs;
-          for (int b = 0; b < std::max(free_rows, 1); ++b) signs.push_back((combo >> (b % 3)) & 1 ? -1 : 1);
-          attempts.push_back({name + (combos > 1 ? " signs " + std::to_string(combo) : ""),
-                              [&, signs, approach_kind, name, pivot_phi, pivot_target](std::string& why) -> std::optional<PathCandidate> {
-                                std::vector<std::vector<double>> approach;
-                                if (approach_kind == 1 || approach_kind == 5) {
-                                  if (pivot_phi.empty()) {
-                                    why = "no pivot to approach";
-                                    return std::nullopt;
-                                  }
-                                  WiggleSpec w;
-                                  w.long_way = approach_kind == 5;
-                                  NumericPath np = seek_targets(scene, *from.system, pivot_phi, pivot_target,
-                                                                ctx.q_start, ctx.size, w);
-                                  if (!np.ok) {
-                                    why = "approach: " + np.reason;
-                                    return std::nullopt;
-                                  }
-                                  // Follow the numeric approach closely enough: more waypoints
-                                  // when sparse ones cut a corner through A.
-                                  for (std::size_t count : {std::size_t(4), std::size_t(16), std::size_t(64)}) {
-                                    approach.clear();
-                                    for (std::size_t k : subsample(np.points.size(), count)) {
-                                      if (k > 0) approach.push_back(np.points[k]);
-                                    }
-                                    std::optional<PathCandidate> c = departure_candidate(ctx, approach, signs, why);
-                                    if (!c) return std::nullopt;
-                                    c->variant = name;
-                                    if (track_all(ctx, *c, why)) return c;
-                                    if (np.points.size() <= count + 1) break;
-                                  }
-                                  return std::nullopt;
-                                }
-                                if (approach_kind >= 2) {
-                                  approach.push_back(random_walk(scene, *from.system, ctx.q_start, ctx.size, 10, 0.04,
-                                                                 options.seed * 7919u + unsigned(approach_kind)));
-                                }
-                                std::optional<PathCandidate> c = departure_candidate(ctx, approach, signs, why);
-                                if (!c) return std::nullopt;
-                                c->variant = name;
-                                if (track_all(ctx, *c, why)) return c;
-                                return std::nullopt;
-                              }});
-        }
-      };
-      for (std::size_t hk = 0; hk < options.hints.size(); ++hk) {
-        for (int combo = 0; combo < combos; ++combo) {
-          std::vector<int> signs;
-          for (int b = 0; b < std::max(free_rows, 1); ++b) signs.push_back((combo >> (b % 3)) & 1 ? -1 : 1);
-          const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()) +
-                                   (combos > 1 ? " signs " + std::to_string(combo) : "");
-          attempts.push_back({name, [&, signs, hk, name](std::string& why) -> std::optional<PathCandidate> {
-                                std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, options.hints[hk]);
-                                if (!route) {
-                                  why = "no CF-compliant route to the reverse end";
-                                  return std::nullopt;
-                                }
-                                std::optional<PathCandidate> c = departure_candidate(ctx, *route, signs, why);
-                                if (!c) return std::nullopt;
-                                c->variant = name;
-                                if (track_all(ctx, *c, why)) return c;
-                                return std::nullopt;
-                              }});
-        }
-      }
-      if (options.hints.empty()) departure_variant("direct", 0);
-      if (options.try_variants && options.hints.empty()) {
-        departure_variant("approach-pivot", 1);
-        departure_variant("approach-walk", 2);
-        departure_variant("approach-walk-2", 3);
-        departure_variant("approach-walk-3", 4);
-        departure_variant("approach-pivot-long-way", 5);
-      }
-    }
+    std::vector<Attempt> attempts =
+        a.direction == ChangeAssignment::Direction::Arrival ? arrival_attempts(ctx) : departure_attempts(ctx);
     std::string first_reason;
     static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
     for (auto& attempt : attempts) {

@@ -9,6 +9,7 @@
 //   5 v-v -> e-v (slide along A's edge)      6 e-v -> v-v (slide along A's edge)
 //   7 v-e -> v-v (slide along the link)      8 v-v -> v-e (slide along the link)
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -56,6 +57,19 @@ struct ArrivalProgress {
   std::string label;
 };
 ArrivalProgress arrival_progress(const Scene& scene, const PcChange& change);
+
+// Where a turn (categories 1 and 3) pivots, as a function of the
+// configuration: 1, A's vertex a along link k, (a - pk).(p(k+1) - pk); 3, the
+// chain vertex j along A's edge e, (pj - ea).(eb - ea); `middle` is its value
+// with the pivot half-way (l^2 / 2, |e|^2 / 2). Holding it makes a turn a
+// rotation about a fixed point; moving it first is the CF-compliant
+// preparation a turn may need (slide the link along the vertex so that the
+// part that swings fits). nullopt for other changes.
+struct TurnPivot {
+  QuadraticPolynomial where;
+  Rational middle;
+};
+std::optional<TurnPivot> turn_pivot(const Scene& scene, const PcChange& change);
 
 // The rows replacing a down change's from-PC in a departure: the to-PC's
 // equation stays in CF_j's system; each progress row phi starts at `start`

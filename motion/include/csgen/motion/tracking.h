@@ -38,20 +38,26 @@ TrackResult track_segment(const Scene& scene, const PathSegment& segment, const 
 
 // A numeric arrival path inside CF_i's manifold (DESIGN §7): Gauss-Newton
 // steps in the tangent space that reduce the progress residuals phi - target,
-// capped at `step_fraction` of the scene's size and projected back onto CF_i;
+// capped at 1 % of the scene's size and projected back onto CF_i;
 // a wiggle adds amplitude * sin(2 pi * frequency * progress) along a tangent
 // direction orthogonal to the descent. Stops at the first configuration whose
 // CF is not CF_i or that is not free.
-struct WiggleSpec {
-  double amplitude = 0;  // sideways step, as a fraction of the step cap
-  double frequency = 0;  // oscillations over the path
-  int direction = 0;     // which orthogonal tangent direction
+struct SeekStyle {
+  double amplitude = 0;  // wiggle: sideways step, as a fraction of the step cap
+  double frequency = 0;  // wiggle: oscillations over the path
+  int direction = 0;     // wiggle: which orthogonal tangent direction
   // Go the long way: first keep moving against the descent direction (with
   // momentum, the tangent direction nearest the last step) until descending
   // would continue the motion instead of reversing it, then descend. A
   // rotation blocked on the short way by A itself reaches its target the
   // other way round.
   bool long_way = false;
+  // Functions held at their values at q0 all the way (added to CF_i's
+  // equations for the steps and the projection): the motion's other
+  // freedoms frozen, e.g. a turn about a fixed pivot, or a translation with
+  // every link's direction held. The minimum-norm step alone mixes them in
+  // and can drive a free end into A on the way.
+  std::vector<QuadraticPolynomial> held;
 };
 struct NumericPath {
   bool ok = false;
@@ -60,7 +66,7 @@ struct NumericPath {
 };
 NumericPath seek_targets(const Scene& scene, const ConstraintSystem& system,
                          const std::vector<QuadraticPolynomial>& progress, const std::vector<Rational>& targets,
-                         const std::vector<double>& q0, double scene_size, const WiggleSpec& wiggle = {},
+                         const std::vector<double>& q0, double scene_size, const SeekStyle& style = {},
                          bool check_on_the_way = true);
 
 // A CF-compliant random walk: tangent steps of `step` (fraction of the scene's
