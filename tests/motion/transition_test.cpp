@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <set>
 
 #include "construct.h"
@@ -366,6 +367,84 @@ TEST(ObstacleTransitions, TurningOntoTheFrontFaceIsBlockedByTheCeilingsFront) {
   TransitionOutcome ok = find_transition(s, st.anchor(), cf(s, "{e9-e0}"));
   EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
   EXPECT_EQ(category_of(ok), 1);
+}
+
+// Motions the minimum-norm search step used to miss (motion/README, "Known
+// misses"): it mixes a slide into every turn and a turn into every slide.
+// Each start is the representative the channel's BFS had.
+
+TEST(SearchPreparations, SlideTheLinkAlongTheCornerBeforeTurningUpright) {
+  // Category 1, {v0-e0} -> {e0-e0}: the link rests on the mouth corner v0 =
+  // (0,0), nearly level, 2.27 of it in the slot. Turning it upright about v0
+  // directly swings that end to height 2.27 sin(a) at x = 2.27 cos(a) > 0,
+  // through the ceiling (y = 2) at a = 62 degrees. Slid first (v0 staying
+  // inside the link) to 1.5 on each side, the slot end sweeps a quarter disc
+  // of radius 1.5 < 2 inside the slot and the other end the open quadrant
+  // x, y < 0; upright, the link runs from (0,1.5) to (0,-1.5) and lies on
+  // the front face e0 (x = 0, -1 <= y <= 0) over its whole length, its ends
+  // in the open: exactly {e0-e0} (v0 and v1 lie inside the link, covered by
+  // e0-e0: both are convex corners of A).
+  const Scene s = channel_scene();
+  const State st = certified_near(s, "{v0-e0}", {{-0.734694, -0.0151499}, {2.26467, 0.0466992}});
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{e0-e0}"));
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  EXPECT_EQ(category_of(t), 1);
+}
+
+TEST(SearchPreparations, TurnTheLongWayRoundAboutAFixedEnd) {
+  // Category 3, {e0-v1} -> {e0-e0}: p1 = (0,-0.615) on the front face e0
+  // (x = 0, -1 < y < 0), the link up and to the left. Lying down upwards puts
+  // its top at y = p1.y + 3 in (2,3), on the ceiling's front face e4 as well:
+  // {e0-e0, e4-e0}, for every position of p1 on e0. Downwards (the long way,
+  // through the empty half-plane x < 0) it lies on e0 from p1 to (0,-1) and
+  // reaches (0,-3.615) in the open: {e0-e0}. Sliding p1 on the way takes it
+  // off e0 (0.385 from its end), so the turn must keep p1 where it is.
+  const Scene s = channel_scene();
+  const State st = certified_near(s, "{e0-v1}", {{-1.17448, 2.14545}, {0, -0.615088}});
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{e0-e0}"));
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  EXPECT_EQ(category_of(t), 3);
+}
+
+TEST(SearchPreparations, SlideAnEndToTheMouthWithoutTurning) {
+  // Category 6, {e5-v1} -> {v5-v1}: p1 = (9.585,2) on the ceiling, p0 =
+  // (7.2,0.18) below and behind it. Translated 9.585 to the left the link
+  // keeps its ends at heights 2 and 0.18, above the floor, and ends with p1
+  // at the mouth corner v5 = (0,2), p0 at (-2.385,0.18) in the open: free.
+  // Turning while sliding (the minimum-norm step moves p0 along the link)
+  // drives p0 into the floor on the way.
+  const Scene s = channel_scene();
+  const State st = certified_near(s, "{e5-v1}", {{7.2, 0.179811}, {9.58472, 2}});
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{v5-v1}"));
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  EXPECT_EQ(category_of(t), 6);
+}
+
+TEST(SearchPreparations, HeldFunctionsStayAtTheirStartingValues) {
+  // seek_targets with every link's direction held: the slide of p1 along the
+  // ceiling to x = 0 is then a translation (the direction (2.385, 1.820) / 3
+  // at every point, up to the float tolerance of the projection).
+  const Scene s = channel_scene();
+  const ContactFormation c = cf(s, "{e5-v1}");
+  const ConstraintSystem sys(s, c);
+  const std::vector<double> q0{7.2, 2 - std::sqrt(9 - 2.38472 * 2.38472), 9.58472, 2};
+  SeekStyle style;
+  QuadraticPolynomial direction;  // cross(p1 - p0 at q0, p1 - p0), zero at q0 up to rounding
+  const double uy = 2 - q0[1];
+  direction.add_linear(x_var(0), rational_from_double(uy));
+  direction.add_linear(x_var(1), Rational(0) - rational_from_double(uy));
+  direction.add_linear(y_var(0), Rational(0) - rational_from_double(2.38472));
+  direction.add_linear(y_var(1), rational_from_double(2.38472));
+  style.held.push_back(direction);
+  QuadraticPolynomial x1;
+  x1.add_linear(x_var(1), Rational(1));
+  NumericPath np = seek_targets(s, sys, {x1}, {Rational(0)}, q0, scene_size(s), style);
+  ASSERT_TRUE(np.ok) << np.reason;
+  EXPECT_NEAR(np.points.back()[2], 0.0, 1e-9);
+  for (const auto& q : np.points) {
+    EXPECT_NEAR(q[2] - q[0], 2.38472, 1e-9);
+    EXPECT_NEAR(q[3] - q[1], uy, 1e-9);
+  }
 }
 
 TEST(WitnessSoundness, MutatedPathsAreRejected) {
