@@ -369,6 +369,36 @@ TEST(ObstacleTransitions, TurningOntoTheFrontFaceIsBlockedByTheCeilingsFront) {
   EXPECT_EQ(category_of(ok), 1);
 }
 
+TEST(ObstacleTransitions, TiltingOffAboutTheOverhangingEndIsBlockedByTheBackWall) {
+  // Category 4, {e7-e0} -> {e7-v1}: the link lies on the floor e7 of a short
+  // slot (back wall e6 at x = 2.5, A = (0,0) (0,-1) (4.5,-1) (4.5,3) (0,3)
+  // (0,2) (2.5,2) (2.5,0)), p0 = (2.4,0) at the back and p1 = (-0.6,0)
+  // overhanging the mouth. Tilting it off about p1 needs p1 inside the
+  // floor first (DESIGN §5: an overhanging e-e slides back before it tilts),
+  // which puts p0 = p1 + (3,0) at x > 3, behind the back wall; and the link
+  // cannot reverse its direction while it lies on the floor. {e7-v1} itself
+  // is realizable (p1 = (0.1,0), the link at 40 degrees: p0 = (2.40,1.93)
+  // inside the slot). In the 10-deep channel the same start slides back and
+  // tilts off; and in the short slot it tilts off about p0, which is on the
+  // floor already ({e7-v0}).
+  const Scene s = slot_scene({{0, 0}, {0, -1}, {4.5, -1}, {4.5, 3}, {0, 3}, {0, 2}, {2.5, 2}, {2.5, 0}});
+  const State st = certified_near(s, "{e7-e0}", {{2.4, 0}, {-0.6, 0}});
+  TransitionOutcome blocked = find_transition(s, st.anchor(), cf(s, "{e7-v1}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  EXPECT_EQ(category_of(blocked), 4);
+  CertifyOptions tilted;
+  tilted.guess = {{2.398, 1.928}, {0.1, 0}};
+  EXPECT_TRUE(certify_state(s, cf(s, "{e7-v1}"), tilted).certified);
+  TransitionOutcome about_p0 = find_transition(s, st.anchor(), cf(s, "{e7-v0}"));
+  EXPECT_EQ(about_p0.status, TransitionOutcome::Status::Valid) << about_p0.reason;
+  EXPECT_EQ(category_of(about_p0), 4);
+  const Scene deep = channel_scene();
+  const State deep_st = certified_near(deep, "{e7-e0}", {{2.4, 0}, {-0.6, 0}});
+  TransitionOutcome ok = find_transition(deep, deep_st.anchor(), cf(deep, "{e7-v1}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+  EXPECT_EQ(category_of(ok), 4);
+}
+
 // Motions the minimum-norm search step used to miss (motion/README, "Known
 // misses"): it mixes a slide into every turn and a turn into every slide.
 // Each start is the representative the channel's BFS had.
