@@ -214,6 +214,13 @@ BoxAttempt try_box(const Scene& scene, const ConstraintSystem& sys, const std::v
                                     : classify_box_mpfi(scene, sys.incidences(), box, bits);
   const Classification& c = bc.classification;
   if (!c.decided) return {BoxAttempt::Outcome::Undecided, "undecided predicate: " + c.undecided_at, std::nullopt};
+  // A state's certificate states every label (a path's pieces need only the CF).
+  for (std::size_t j = 0; j < c.b_labels.size(); ++j) {
+    if (c.b_labels[j] == VertexLabel::Undecided) {
+      return {BoxAttempt::Outcome::Undecided, "undecided predicate: concavity of chain vertex v" + std::to_string(j),
+              std::nullopt};
+    }
+  }
   if (c.cf != sys.cf()) {
     return {BoxAttempt::Outcome::Refuted, "the certified configuration has CF " + to_string(c.cf) + ", not " + to_string(sys.cf()),
             std::nullopt};

@@ -9,6 +9,7 @@ std::string_view to_string(VertexLabel l) {
     case VertexLabel::NotInContact: return "no contact";
     case VertexLabel::Convex: return "convex";
     case VertexLabel::Concave: return "concave";
+    case VertexLabel::Undecided: return "undecided";
   }
   return "?";
 }

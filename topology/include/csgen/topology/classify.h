@@ -23,7 +23,10 @@ namespace csgen {
 // contact, inside the wedge its links form (< 180 degrees). That happens only
 // at a convex vertex of A whose two edges both lie in the closed wedge; at an
 // edge of A or a reflex vertex a bent joint of a free configuration is convex.
-enum class VertexLabel { NotInContact, Convex, Concave };
+// Undecided only on a box, and only where it cannot change the CF: no line
+// contact could cover the vertex's pair (a joint turning through straight at
+// a vertex of A, on a path that keeps that v-v contact).
+enum class VertexLabel { NotInContact, Convex, Concave, Undecided };
 std::string_view to_string(VertexLabel l);
 
 struct FreenessViolation {
@@ -132,9 +135,7 @@ Classification classify(const S& s, ClassifyScope scope = ClassifyScope::Full) {
   for (const auto& pc : out.touching) {
     if (!pc.b.is_vertex()) continue;
     const std::size_t j = static_cast<std::size_t>(pc.b.index);
-    std::optional<VertexLabel> label = label_for(pc, j);
-    if (!label) return undecided("concavity of chain vertex v" + std::to_string(j));
-    out.b_labels[j] = *label;
+    out.b_labels[j] = label_for(pc, j).value_or(VertexLabel::Undecided);
   }
 
   // 3. Covering: an e-e pair covers every other touching pair whose elements
@@ -144,37 +145,39 @@ Classification classify(const S& s, ClassifyScope scope = ClassifyScope::Full) {
     std::size_t v = static_cast<std::size_t>(x.index);
     return (v == edge || v == poly.next(edge)) && poly.vertex_convex(v);
   };
-  auto b_covered_by = [&](const Element& y, std::size_t link, VertexLabel label) {
-    if (y.is_edge()) return static_cast<std::size_t>(y.index) == link;
+  auto b_covered_by = [&](const Element& y, std::size_t link, VertexLabel label) -> Tri {
+    if (y.is_edge()) return static_cast<std::size_t>(y.index) == link ? Tri::True : Tri::False;
     std::size_t v = static_cast<std::size_t>(y.index);
-    return (v == link || v == link + 1) && label == VertexLabel::Convex;
+    if (v != link && v != link + 1) return Tri::False;
+    if (label == VertexLabel::Undecided) return Tri::Unknown;
+    return label == VertexLabel::Convex ? Tri::True : Tri::False;
   };
-  auto covered = [&](const PrincipalContact& pc, VertexLabel b_label) {
+  // Whether a line contact covers pc; Unknown only when the label of pc's
+  // chain vertex is undecided and would decide it.
+  auto covered = [&](const PrincipalContact& pc, VertexLabel b_label) -> Tri {
+    Tri any = Tri::False;
     for (const auto& cover : out.touching) {
       if (cover.type() != PrincipalContact::Type::EE || cover == pc) continue;
-      if (a_covered_by(pc.a, static_cast<std::size_t>(cover.a.index)) &&
-          b_covered_by(pc.b, static_cast<std::size_t>(cover.b.index), b_label)) {
-        return true;
-      }
+      if (!a_covered_by(pc.a, static_cast<std::size_t>(cover.a.index))) continue;
+      any = tri_or(any, b_covered_by(pc.b, static_cast<std::size_t>(cover.b.index), b_label));
     }
-    return false;
+    return any;
   };
   for (const auto& pc : maybe) {
-    // Would be covered if it touched: the label it would give its chain vertex must be certain.
-    VertexLabel label = VertexLabel::Convex;
-    if (pc.b.is_vertex()) {
-      std::optional<VertexLabel> l = label_for(pc, static_cast<std::size_t>(pc.b.index));
-      if (!l) return undecided("touching " + detail::pair_name(pc));
-      label = *l;
-    }
-    if (!covered(pc, label)) return undecided("touching " + detail::pair_name(pc));
+    // Would be covered if it touched, whatever its chain vertex's label.
+    const VertexLabel label =
+        pc.b.is_vertex() ? label_for(pc, static_cast<std::size_t>(pc.b.index)).value_or(VertexLabel::Undecided)
+                         : VertexLabel::Convex;
+    if (covered(pc, label) != Tri::True) return undecided("touching " + detail::pair_name(pc));
   }
   out.covered.assign(out.touching.size(), false);
   std::vector<PrincipalContact> principal;
   for (std::size_t t = 0; t < out.touching.size(); ++t) {
     const PrincipalContact& pc = out.touching[t];
     const VertexLabel label = pc.b.is_vertex() ? out.b_labels[static_cast<std::size_t>(pc.b.index)] : VertexLabel::Convex;
-    out.covered[t] = covered(pc, label);
+    const Tri c = covered(pc, label);
+    if (c == Tri::Unknown) return undecided("concavity of chain vertex v" + std::to_string(pc.b.index));
+    out.covered[t] = c == Tri::True;
     if (!out.covered[t]) principal.push_back(pc);
   }
   out.cf = ContactFormation(std::move(principal));
