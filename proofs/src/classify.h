@@ -276,7 +276,9 @@ class Classifier {
 
   // Principal = touching and not covered by a line contact. A pair whose
   // touching is undecided is tolerated when a line contact would cover it
-  // (it does not change the CF either way).
+  // (it does not change the CF either way). A chain vertex's concavity is
+  // asked for only when a pair at it could be covered (a joint turning
+  // through straight elsewhere changes nothing).
   void principal() {
     std::set<Pc> covered;
     for (const Pc& ee : touch_) {
@@ -285,7 +287,13 @@ class Classifier {
       std::vector<std::pair<char, int>> a_side{{'e', e}}, b_side{{'e', k}};
       for (int v : {e, next(e)})
         if (A_.vertex_convex(std::size_t(v))) a_side.push_back({'v', v});
+      auto pair_at = [&](int j) {
+        for (const auto& [ka, ia] : a_side)
+          if (touch_.count(Pc{ka, 'v', ia, j}) || unsure_.count(Pc{ka, 'v', ia, j})) return true;
+        return false;
+      };
       for (int j : {k, k + 1}) {
+        if (!pair_at(j)) continue;
         std::optional<bool> convex = chain_vertex_convex(j, k, e);
         if (!convex) return undecided("concavity of chain vertex v" + std::to_string(j));
         if (*convex) b_side.push_back({'v', j});
