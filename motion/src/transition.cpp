@@ -1073,23 +1073,14 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
     return std::nullopt;
   }
   const std::vector<double>& junction = waypoints.back();
-  const bool only_removals = std::all_of(ctx.assignment.changes.begin(), ctx.assignment.changes.end(),
-                                         [](const PcChange& c) { return c.action != PcChange::Action::Change; });
-  if (progress.size() != lost && !only_removals) {
-    // (With changes among them the redundant rows are the changes' own, and
-    // dropping one leaves an end CF the independent checker cannot derive
-    // without knowing two points apart: measured on the paper scene seeded
-    // at {e1-e0, e1-e1, v1-v2}. Not attempted.)
-    reason = "the departure changes the number of independent constraints (" + std::to_string(sys_i.equations().size()) +
-             " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress.size()) + ")";
-    return std::nullopt;
-  }
   if (progress.size() != lost) {
     // A change may lose fewer constraints than its rows say, when the kept
     // PCs already force part of it: two links lying on one edge line (DESIGN
     // §4's {e1-e0, e1-e1, v1-v2}) make one end of each e-e and one
     // coordinate of the joint at the corner redundant. Keep the rows that
-    // are independent of CF_j's equations (and of each other) there.
+    // are independent of CF_j's equations (and of each other) there. (The
+    // end CF then follows from the rows with facts of the junction's box,
+    // points apart or off a line: proofs/ derives it that way too.)
     std::vector<QuadraticPolynomial> basis;
     for (const auto& e : sys_j.equations()) basis.push_back(e.poly);
     int rank = gradient_rank(basis, junction);

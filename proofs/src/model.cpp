@@ -186,6 +186,16 @@ bool Incidences::union_lines(int l, int k) {
   return true;
 }
 
+void Incidences::add_apart(int p, int q) {
+  tabulated_ = false;
+  apart_.push_back({p, q});
+}
+
+void Incidences::add_off_line(int p, int l) {
+  tabulated_ = false;
+  off_.push_back({p, l});
+}
+
 void Incidences::add(const Fact& f) {
   tabulated_ = false;  // close() again before asking
   switch (f.kind) {
@@ -297,15 +307,19 @@ void Incidences::close_rules() {
       }
     }
     // Two lines through two distinct common points are one line (distinct:
-    // different exact positions, or the two ends of one link).
+    // different exact positions, the two ends of one link, or known apart).
     auto distinct = [&](int p, int q) {
       if (find_point(p) == find_point(q)) return false;
       auto a = position(p), b = position(q);
       if (a && b) return !(a->x == b->x && a->y == b->y);
-      for (int k = 0; k < n_; ++k) {
-        const int s = find_point(chain_point(k)), t = find_point(chain_point(k + 1));
-        if ((s == find_point(p) && t == find_point(q)) || (s == find_point(q) && t == find_point(p))) return true;
-      }
+      auto is_pair = [&](int u, int v) {
+        return (find_point(u) == find_point(p) && find_point(v) == find_point(q)) ||
+               (find_point(u) == find_point(q) && find_point(v) == find_point(p));
+      };
+      for (int k = 0; k < n_; ++k)
+        if (is_pair(chain_point(k), chain_point(k + 1))) return true;
+      for (const auto& [u, v] : apart_)
+        if (is_pair(u, v)) return true;
       return false;
     };
     for (int l = 0; l < lines && !changed; ++l) {
@@ -317,6 +331,20 @@ void Incidences::close_rules() {
         for (std::size_t i = 0; i < common.size() && !changed; ++i)
           for (std::size_t j = i + 1; j < common.size() && !changed; ++j)
             if (distinct(common[i], common[j]) && union_lines(l, k)) changed = true;
+      }
+    }
+    // Two lines known distinct (a point of one is off the other) share at
+    // most one point: their common points are one point.
+    for (const auto& [p, l] : off_) {
+      if (changed) break;
+      const int P = find_point(p), L = find_line(l);
+      for (const auto& [q, k] : on_) {
+        if (q != P || k == L) continue;
+        std::vector<int> common;
+        for (const auto& [r, line] : on_)
+          if (line == L && on_line(r, k)) common.push_back(r);
+        for (std::size_t i = 1; i < common.size(); ++i) changed = union_points(common[0], common[i]) || changed;
+        if (changed) break;
       }
     }
     // A link parallel to an edge's line through a common point lies on it.

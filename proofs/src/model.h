@@ -68,6 +68,13 @@ class Incidences {
  public:
   explicit Incidences(const Scene& scene);
   void add(const Fact& f);
+  // Points p and q (point indices below) are distinct: a strict inequality
+  // certified over a box known to hold the configuration, not an equation.
+  // It lets two lines through p and q be one line.
+  void add_apart(int p, int q);
+  // Point p is not on line l (same kind of fact): two lines, one with a
+  // point off the other, are distinct and share at most one point.
+  void add_off_line(int p, int l);
   void close();  // apply the implications until nothing changes; then tabulates the queries
 
   int a_point(int v) const { return v; }
@@ -105,6 +112,8 @@ class Incidences {
   std::vector<bool> length_known_;              // per link: its length equation holds
   std::set<std::pair<int, int>> parallel_;      // (link line, edge line) indices, as added
   std::vector<Fact> at_end_;                    // AVertexAtLinkEnd / ChainAtEdgeEnd facts
+  std::vector<std::pair<int, int>> apart_;      // point pairs known distinct (add_apart)
+  std::vector<std::pair<int, int>> off_;        // (point, line) known apart (add_off_line)
   // The queries, tabulated by close() (the classification asks them for
   // every predicate of every piece).
   bool tabulated_ = false, caches_ready_ = false;

@@ -24,12 +24,61 @@ struct Failed {
 
 // ------------------------------------------------------- equations and facts
 
+// Exact rational intervals, for the few strict inequalities read off a box.
+struct RationalInterval {
+  Rational lo, hi;
+  RationalInterval operator-(const RationalInterval& o) const { return {lo - o.hi, hi - o.lo}; }
+  RationalInterval operator*(const RationalInterval& o) const {
+    const Rational a = lo * o.lo, b = lo * o.hi, c = hi * o.lo, d = hi * o.hi;
+    return {std::min({a, b, c, d}), std::max({a, b, c, d})};
+  }
+  bool excludes_zero() const { return lo > 0 || hi < 0; }
+};
+
+// The strict facts of every configuration in `box` that the closure can use
+// (Incidences::add_apart, add_off_line): points (A's vertices, chain
+// vertices) whose boxes are disjoint, and points strictly off a line (A's
+// edge lines, link lines).
+void add_strict_facts(const Scene& scene, Incidences& inc, const RBox& box) {
+  const int m = int(scene.polygon.size()), n = int(scene.chain.links());
+  struct Bounds {
+    RationalInterval x, y;
+  };
+  std::vector<Bounds> b;  // by point index: A's vertices, then chain vertices
+  for (int v = 0; v < m; ++v) {
+    const ExactPoint& p = scene.polygon.vertex(std::size_t(v));
+    b.push_back({{p.x, p.x}, {p.y, p.y}});
+  }
+  for (int j = 0; j <= n; ++j) {
+    const std::size_t x = std::size_t(2 * j), y = x + 1;
+    b.push_back({{box.lo[x], box.hi[x]}, {box.lo[y], box.hi[y]}});
+  }
+  auto disjoint = [](const RationalInterval& u, const RationalInterval& v) { return u.hi < v.lo || v.hi < u.lo; };
+  for (int p = 0; p < int(b.size()); ++p)
+    for (int q = std::max(p + 1, m); q < int(b.size()); ++q)  // (A's vertices are apart by their positions)
+      if (disjoint(b[std::size_t(p)].x, b[std::size_t(q)].x) || disjoint(b[std::size_t(p)].y, b[std::size_t(q)].y))
+        inc.add_apart(p, q);
+  // Line l through points u, v (an edge: its vertices; a link: its ends).
+  for (int l = 0; l < m + n; ++l) {
+    const int u = l < m ? l : m + (l - m), v = l < m ? int(scene.polygon.next(std::size_t(l))) : m + (l - m) + 1;
+    const Bounds &U = b[std::size_t(u)], &V = b[std::size_t(v)];
+    for (int p = 0; p < int(b.size()); ++p) {
+      if (p == u || p == v) continue;
+      const Bounds& P = b[std::size_t(p)];
+      const RationalInterval cross = (V.x - U.x) * (P.y - U.y) - (V.y - U.y) * (P.x - U.x);
+      if (cross.excludes_zero()) inc.add_off_line(p, l);
+    }
+  }
+}
+
 // The facts of a set of rows: each recognised row's meaning (unrecognised
 // rows, e.g. slices and progress rows, state nothing the checker uses).
-Incidences closure_of(const Scene& scene, const Catalogue& cat, const std::vector<Poly>& rows) {
+Incidences closure_of(const Scene& scene, const Catalogue& cat, const std::vector<Poly>& rows,
+                      const RBox* holding = nullptr) {
   Incidences inc(scene);
   for (const Poly& p : rows)
     for (const Fact& f : cat.recognise(p)) inc.add(f);
+  if (holding) add_strict_facts(scene, inc, *holding);
   inc.close();
   return inc;
 }
@@ -336,13 +385,19 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
       if (r.p0 == r.p1) constant.push_back(r.p0);
     const Incidences holds = closure_of(scene, cat, constant);
     require_cf_equations(scene, cat, seg.holds, constant, holds, where + " (rows constant in s)");
+    if (seg.pieces.empty()) fail(where + ": no pieces");
     std::optional<Incidences> end;
     if (seg.end_cf) {
+      // At the changing end the configuration is in the end piece's tube
+      // (its unique zero there, once that piece's Krawczyk test passes
+      // below): points apart over that box are apart there.
       const std::vector<Poly>& end_rows = seg.end_side > 0 ? at1 : at0;
-      end.emplace(closure_of(scene, cat, end_rows));
+      const RBox at_end = seg.end_side > 0 ? tube_at(seg.pieces.back().tube, Rational(1))
+                                           : tube_at(seg.pieces.front().tube, Rational(0));
+      if (at_end.size() != vars) fail(where + ": a tube of the wrong size");
+      end.emplace(closure_of(scene, cat, end_rows, &at_end));
       require_cf_equations(scene, cat, *seg.end_cf, end_rows, *end, where + " at its changing end");
     }
-    if (seg.pieces.empty()) fail(where + ": no pieces");
     const std::vector<CompiledRow> compiled = compile(seg.rows);
     Rational s_expected(0);
     RBox previous_enclosure;

@@ -62,11 +62,17 @@ TEST(Verify, AcceptsTheGeneratedGraphs) {
 }
 
 TEST(Verify, AcceptsJointsSlidingOffACorner) {
-  // The paper's scene seeded at DESIGN §4's {e1-e0, e1-e1, v1-v2}: the
-  // removals from there lose fewer constraints than their rows (the joint at
-  // the corner keeps one coordinate on the line both links lie on); the
-  // generator keeps the independent rows, and the checker must prove the
-  // paths with its own closure.
+  // The paper's scene seeded at DESIGN §4's {e1-e0, e1-e1, v1-v2}: links 0
+  // and 1 lie on e1, the joint v2 at A's corner v1. Departures from there
+  // lose fewer constraints than their rows (the joint at the corner keeps
+  // one coordinate on the line both links lie on); the generator keeps the
+  // independent rows, and the checker must derive the end CF with its own
+  // closure. For a removal the rows say it directly; for changes it needs
+  // facts of the junction's box: in {e1-e0, e1-e1, v1-v2} -> {v1-e1, v2-e0}
+  // (link 0 tilts about A's v2, the joint slides off the corner along link
+  // 1) the rows at the junction put p0, p1 and p2 on e1's line and A's v1 on
+  // link 1's line; only with p1 known apart from v1 (their boxes are
+  // disjoint) are link 1's line and e1's line one line, so that e1-e1 holds.
   Scene s = builtin_paper_scene();
   SeedSpec corner;
   corner.pcs = {"e1-e0", "e1-e1", "v1-v2"};
@@ -75,13 +81,19 @@ TEST(Verify, AcceptsJointsSlidingOffACorner) {
   s.seeds = {corner};
   GenerateOptions o;
   o.threads = 2;
+  o.max_states = 12;  // the seed's own transitions are what is tested
   const ContactStateGraph g = generate_graph(s, o);
   ASSERT_GT(g.transitions.size(), 0u);  // none before: every move from there was refused
   bool slide_off = false;  // keep e1-e0, keep e1-e1, remove v1-v2: into {e1-e0, e1-e1}
+  bool tilt_and_slide = false;  // two changes, as above
   for (const auto& t : g.transitions) {
-    if (t.from == 0 && to_string(g.states[std::size_t(t.to)].cf) == "{e1-e0, e1-e1}") slide_off = true;
+    if (t.from != 0) continue;
+    const std::string to = to_string(g.states[std::size_t(t.to)].cf);
+    slide_off = slide_off || to == "{e1-e0, e1-e1}";
+    tilt_and_slide = tilt_and_slide || to == "{v1-e1, v2-e0}";
   }
   EXPECT_TRUE(slide_off);
+  EXPECT_TRUE(tilt_and_slide);
   const std::string path = temp_path("corner");
   write(path, graph_file_text(g));
   const proofs::VerifyReport r = verify(path, true);
