@@ -178,6 +178,9 @@ json stats_to_json(const GraphStats& st) {
   }
   json variants = json::object();
   for (const auto& [k, v] : st.found_by_variant) variants[k] = v;
+  json families = json::object();
+  for (const auto& [k, v] : st.search.variants)
+    families[k] = {{"tried", v.tried}, {"tracked", v.tracked}, {"valid", v.valid}, {"seconds", v.seconds}};
   return {{"raw_combinations", st.raw_combinations},
           {"candidates", st.candidates},
           {"hypothesized", st.hypothesized},
@@ -193,6 +196,7 @@ json stats_to_json(const GraphStats& st) {
           {"transitions", st.transitions},
           {"states_by_cardinality", by_card},
           {"found_by_variant", variants},
+          {"search_variants", families},
           {"seeds", seeds},
           {"krawczyk", {{"double_tests", st.krawczyk.double_tests}, {"double_passes", st.krawczyk.double_passes},
                         {"mpfi_tests", st.krawczyk.mpfi_tests}, {"mpfi_passes", st.krawczyk.mpfi_passes},

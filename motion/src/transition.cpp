@@ -24,8 +24,21 @@ std::string to_string(TransitionOutcome::Status s) {
   return "?";
 }
 
+std::string variant_family(const std::string& variant) {
+  std::string f = variant.substr(0, variant.find(" signs "));
+  if (f.rfind("reverse-end", 0) == 0) f = "reverse-end";
+  return f;
+}
+
 void TransitionStats::merge(const TransitionStats& o) {
   for (const auto& [k, v] : o.found_by_variant) found_by_variant[k] += v;
+  for (const auto& [k, v] : o.variants) {
+    VariantTally& t = variants[k];
+    t.tried += v.tried;
+    t.tracked += v.tracked;
+    t.valid += v.valid;
+    t.seconds += v.seconds;
+  }
   mixed += o.mixed;
   rejected += o.rejected;
   seconds_search += o.seconds_search;
@@ -1264,6 +1277,10 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
   if (!ctx.options.hints.empty()) return attempts;
   staged("direct", {change}, 0);
   if (!ctx.options.try_variants) return attempts;
+  // The order: by motions certified per second of search in the paper
+  // example's BFS (stats.search_variants, docs/performance.md), held-pivot
+  // turns and translations first (cheap, and what the minimum-norm step
+  // most often gets wrong), the sideways wiggles last.
   auto wiggle = [](double amplitude, double frequency, int direction) {
     SeekStyle w;
     w.amplitude = amplitude;
@@ -1271,15 +1288,8 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
     w.direction = direction;
     return w;
   };
-  staged("wiggle", {with_style(wiggle(0.5, 1.0, 0))}, 0);
-  staged("wiggle-other-side", {with_style(wiggle(0.5, 1.0, 1))}, 0);
-  staged("approach-walk", {change}, 1);
-  staged("strong-wiggle", {with_style(wiggle(1.0, 2.0, 0))}, 0);
-  staged("approach-walk-2", {change}, 2);
-  staged("approach-walk-3", {change}, 3);
   SeekStyle long_way;
   long_way.long_way = true;
-  staged("long-way", {with_style(long_way)}, 0);
   if (!pivots.empty()) {
     // A turn about a fixed pivot (either way round), and the same after
     // sliding the pivot to the middle of its link or edge with every link's
@@ -1295,17 +1305,27 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
     centre.style.held = link_directions(ctx.q_start);
     SeekStyle about_pivot_long_way = about_pivot;
     about_pivot_long_way.long_way = true;
-    staged("turn-about-pivot", {with_style(about_pivot)}, 0);
     staged("turn-about-pivot-long-way", {with_style(about_pivot_long_way)}, 0);
-    staged("centred-pivot", {centre, with_style(about_pivot)}, 0);
+    staged("turn-about-pivot", {with_style(about_pivot)}, 0);
+    staged("approach-walk", {change}, 1);
+    staged("long-way", {with_style(long_way)}, 0);
     staged("centred-pivot-long-way", {centre, with_style(about_pivot_long_way)}, 0);
+    staged("centred-pivot", {centre, with_style(about_pivot)}, 0);
   } else {
     // Slides (categories 6, 7) as translations: the minimum-norm step turns
     // the links as it slides, and a free end swings into A on the way.
     SeekStyle translation;
     translation.held = link_directions(ctx.q_start);
     staged("translate", {with_style(translation)}, 0);
+    staged("approach-walk", {change}, 1);
+    staged("long-way", {with_style(long_way)}, 0);
   }
+  // (A wiggle along the other free direction, and one twice as strong and
+  // fast, certified nothing after these on any of the four scenes while
+  // costing 7 % of the paper example's time: dropped.)
+  staged("wiggle", {with_style(wiggle(0.5, 1.0, 0))}, 0);
+  staged("approach-walk-2", {change}, 2);
+  staged("approach-walk-3", {change}, 3);
   return attempts;
 }
 
@@ -1560,6 +1580,60 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
   return out;
 }
 
+namespace {
+
+// One search variant: build and track its candidate path; certify it
+// (certified mode). nullopt when nothing tracked (`why` says what stopped
+// it); else a valid or uncertified outcome. Tallied per variant family.
+std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why) {
+  static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
+  TransitionStats& stats = transition_stats();
+  VariantTally& tally = stats.variants[variant_family(attempt.variant)];
+  ++tally.tried;
+  const auto t_search = std::chrono::steady_clock::now();
+  std::optional<PathCandidate> cand = attempt.build(why);
+  const double searched = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
+  stats.seconds_search += searched;
+  tally.seconds += searched;
+  if (debug_variants) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), cand ? "tracked" : why.c_str());
+  if (!cand) return std::nullopt;
+  ++tally.tracked;
+  TransitionOutcome o;
+  o.assignment = ctx.assignment;
+  o.variant = cand->variant;
+  o.endpoint_float = cand->tracks.back().q.back();
+  for (const auto& tr : cand->tracks)
+    for (const auto& q : tr.q) o.samples.push_back(q);
+  if (!ctx.options.certify) {
+    ++tally.valid;
+    o.status = TransitionOutcome::Status::Valid;
+    o.reason = "numeric motion found (float-only, not certified)";
+    return o;
+  }
+  const auto t_cert = std::chrono::steady_clock::now();
+  CertifyPathResult cp = certify_path(ctx.scene, ctx.from, *cand);
+  const double certified = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
+  stats.seconds_certify += certified;
+  tally.seconds += certified;
+  stats.pieces += cp.pieces;
+  stats.segments += long(cand->segments.size());
+  o.pieces = cp.pieces;
+  o.mpfi_pieces = cp.mpfi_pieces;
+  if (cp.ok) {
+    ++tally.valid;
+    o.status = TransitionOutcome::Status::Valid;
+    o.reason = "certified witness path (" + attempt.variant + ")";
+    cp.path.samples = o.samples;
+    o.path = std::move(cp.path);
+    return o;
+  }
+  o.status = TransitionOutcome::Status::Uncertified;
+  o.reason = "numeric motion found (" + attempt.variant + "), certification failed: " + cp.reason;
+  return o;
+}
+
+}  // namespace
+
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                                   const TransitionOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
@@ -1597,45 +1671,15 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     std::vector<Attempt> attempts =
         a.direction == ChangeAssignment::Direction::Arrival ? arrival_attempts(ctx) : departure_attempts(ctx);
     std::string first_reason;
-    static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
     for (auto& attempt : attempts) {
       std::string why;
-      const auto t_search = std::chrono::steady_clock::now();
-      std::optional<PathCandidate> cand = attempt.build(why);
-      transition_stats().seconds_search += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
-      if (debug_variants) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), cand ? "tracked" : why.c_str());
-      if (!cand) {
+      std::optional<TransitionOutcome> o = run_attempt(ctx, attempt, why);
+      if (!o) {
         if (first_reason.empty()) first_reason = attempt.variant + ": " + why;
         continue;
       }
-      TransitionOutcome o;
-      o.assignment = a;
-      o.variant = cand->variant;
-      o.endpoint_float = cand->tracks.back().q.back();
-      for (const auto& tr : cand->tracks)
-        for (const auto& q : tr.q) o.samples.push_back(q);
-      if (!options.certify) {
-        o.status = TransitionOutcome::Status::Valid;
-        o.reason = "numeric motion found (float-only, not certified)";
-        return finish(o);
-      }
-      const auto t_cert = std::chrono::steady_clock::now();
-      CertifyPathResult cp = certify_path(scene, from, *cand);
-      transition_stats().seconds_certify += std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
-      transition_stats().pieces += cp.pieces;
-      transition_stats().segments += long(cand->segments.size());
-      o.pieces = cp.pieces;
-      o.mpfi_pieces = cp.mpfi_pieces;
-      if (cp.ok) {
-        o.status = TransitionOutcome::Status::Valid;
-        o.reason = "certified witness path (" + attempt.variant + ")";
-        cp.path.samples = o.samples;
-        o.path = std::move(cp.path);
-        return finish(o);
-      }
-      o.status = TransitionOutcome::Status::Uncertified;
-      o.reason = "numeric motion found (" + attempt.variant + "), certification failed: " + cp.reason;
-      if (!uncertified) uncertified = o;
+      if (o->status == TransitionOutcome::Status::Valid) return finish(*o);
+      if (!uncertified) uncertified = std::move(*o);
     }
     if (rejection.empty()) rejection = "no motion found; " + first_reason;
   }

@@ -103,9 +103,19 @@ struct WitnessCheck {
 WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                              const WitnessPath& path);
 
-// Statistics of the search variants (which variant found each motion).
+// Statistics of the search variants (which variant found each motion, and
+// what each family of variants costs: DESIGN's "keep the order that finds
+// motions fastest" is decided from these, docs/performance.md).
+struct VariantTally {
+  long tried = 0;    // candidate paths built (in hypotheses no earlier variant solved)
+  long tracked = 0;  // of them, tracked numerically to the end
+  long valid = 0;    // of them, certified (or, float-only, accepted)
+  double seconds = 0;  // building, tracking and certifying them
+};
+std::string variant_family(const std::string& variant);  // "approach-walk signs 1" -> "approach-walk"
 struct TransitionStats {
   std::map<std::string, int> found_by_variant;
+  std::map<std::string, VariantTally> variants;  // by family
   int mixed = 0, rejected = 0, uncertified = 0, valid = 0;
   double seconds_search = 0, seconds_certify = 0;
   long pieces = 0, segments = 0;
