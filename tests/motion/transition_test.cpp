@@ -399,6 +399,31 @@ TEST(ObstacleTransitions, TiltingOffAboutTheOverhangingEndIsBlockedByTheBackWall
   EXPECT_EQ(category_of(ok), 4);
 }
 
+TEST(ObstacleTransitions, KeepingALinkOnTheFloorOfAPocketItFillsBlocksItsRemovals) {
+  // A keep-e-e motion with removals: a pocket 2 deep in a block, A = (0,2)
+  // (0,0) (w,0) (w,2) (w+1,2) (w+1,-1) (-1,-1) (-1,2); e1 = its floor, v1 =
+  // (0,0) and v2 = (w,0) its bottom corners (reflex: a v-v there is
+  // principal even under the link lying on e1). With w = 3 the link of 3
+  // fills the floor, {e1-e0, v1-v0, v2-v1}. Keeping it on the floor line
+  // (e1-e0 kept) it can only slide along it, and either way one end goes
+  // into a wall (e0 at x = 0 or e2 at x = 3): removing both corner contacts
+  // is blocked by the pocket's walls. With w = 4 the same removal of the
+  // corner contact, {e1-e0, v1-v0} -> {e1-e0}, slides the link right: free.
+  auto pocket = [](double w) { return slot_scene({{0, 2}, {0, 0}, {w, 0}, {w, 2}, {w + 1, 2}, {w + 1, -1}, {-1, -1}, {-1, 2}}); };
+  const Scene tight = pocket(3);
+  const State full = certified_near(tight, "{e1-e0, v1-v0, v2-v1}", {{0, 0}, {3, 0}});
+  TransitionOutcome blocked = find_transition(tight, full.anchor(), cf(tight, "{e1-e0}"));
+  EXPECT_NE(blocked.status, TransitionOutcome::Status::Valid) << blocked.reason;
+  ASSERT_TRUE(blocked.assignment.has_value());
+  EXPECT_EQ(std::count_if(blocked.assignment->changes.begin(), blocked.assignment->changes.end(),
+                          [](const PcChange& c) { return c.action == PcChange::Action::Remove; }),
+            2);
+  const Scene wide = pocket(4);
+  const State corner = certified_near(wide, "{e1-e0, v1-v0}", {{0, 0}, {3, 0}});
+  TransitionOutcome ok = find_transition(wide, corner.anchor(), cf(wide, "{e1-e0}"));
+  EXPECT_EQ(ok.status, TransitionOutcome::Status::Valid) << ok.reason;
+}
+
 // Motions the minimum-norm search step used to miss (motion/README, "Known
 // misses"): it mixes a slide into every turn and a turn into every slide.
 // Each start is the representative the channel's BFS had.
