@@ -1184,6 +1184,19 @@ std::vector<QuadraticPolynomial> link_directions(const std::vector<double>& q) {
   return rows;
 }
 
+// Every joint's turn held, cross(p(k+1) - pk, p(k+2) - p(k+1)) (with the
+// lengths fixed, the joint angle): the chain moves as one rigid body.
+std::vector<QuadraticPolynomial> joint_turns(std::size_t links) {
+  std::vector<QuadraticPolynomial> rows;
+  for (std::size_t k = 0; k + 1 < links; ++k) {
+    rows.push_back(orientation_polynomial(AffinePoint::chain_vertex(k + 1),
+                                          AffinePoint{AffineForm::variable(x_var(k + 1)) * Rational(2) - AffineForm::variable(x_var(k)),
+                                                      AffineForm::variable(y_var(k + 1)) * Rational(2) - AffineForm::variable(y_var(k))},
+                                          AffinePoint::chain_vertex(k + 2)));
+  }
+  return rows;
+}
+
 // The stages one after another from q0, as one list of points starting at
 // q_start (with q0 after it when a walk moved there first); `last_from` is
 // the index where the last stage (the change itself) begins.
@@ -1326,6 +1339,11 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
   staged("wiggle", {with_style(wiggle(0.5, 1.0, 0))}, 0);
   staged("approach-walk-2", {change}, 2);
   staged("approach-walk-3", {change}, 3);
+  if (ctx.scene.chain.links() > 1) {
+    SeekStyle rigid;
+    rigid.held = joint_turns(ctx.scene.chain.links());
+    staged("rigid", {with_style(rigid)}, 0);
+  }
   return attempts;
 }
 
