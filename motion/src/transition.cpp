@@ -1401,14 +1401,32 @@ std::optional<SeekStage> departure_approach(const Scene& scene, const PcChange& 
 // Departure: every change loses a constraint (or a PC is removed). Each
 // variant approaches within CF_i (not at all, to a pivot, by a walk) and then
 // leaves; rows that may move either way are tried with every sign.
+// A departure candidate leaving CF_i after the approach waypoints, tracked.
+std::optional<PathCandidate> leave_after(const SearchContext& ctx, const std::vector<std::vector<double>>& waypoints,
+                                         const std::vector<int>& signs, const std::string& name, std::string& why) {
+  std::optional<PathCandidate> c = departure_candidate(ctx, waypoints, signs, why);
+  if (!c) return std::nullopt;
+  c->variant = name;
+  if (track_all(ctx, *c, why)) return c;
+  return std::nullopt;
+}
+
+// How a departure variant first moves within CF_i.
+struct DepartureApproach {
+  bool to_pivot = false;  // seek the changes' pivots (departure_approach) first
+  bool long_way = false;  // ... the long way round
+  int walk_seed = 0;      // > 0: a CF-compliant random walk first
+};
+
 std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
-  SeekStage approach;
+  SeekStage pivots;
   for (const auto& c : ctx.assignment.changes) {
     if (std::optional<SeekStage> s = departure_approach(ctx.scene, c)) {
-      approach.phi.insert(approach.phi.end(), s->phi.begin(), s->phi.end());
-      approach.target.insert(approach.target.end(), s->target.begin(), s->target.end());
+      pivots.phi.insert(pivots.phi.end(), s->phi.begin(), s->phi.end());
+      pivots.target.insert(pivots.target.end(), s->target.begin(), s->target.end());
     }
   }
+  // Rows that may move either way: every combination of signs (up to 8).
   const int free_rows = free_sign_rows(ctx.assignment, ctx.scene);
   const int combos = 1 << std::min(free_rows, 3);
   auto signs_of = [free_rows](int combo) {
@@ -1416,81 +1434,67 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
     for (int b = 0; b < std::max(free_rows, 1); ++b) signs.push_back((combo >> (b % 3)) & 1 ? -1 : 1);
     return signs;
   };
-  const std::string sign_suffix = combos > 1 ? " signs " : "";
+  auto named = [combos](const std::string& name, int combo) {
+    return combos > 1 ? name + " signs " + std::to_string(combo) : name;
+  };
   std::vector<Attempt> attempts;
-  auto variant = [&](std::string name, int approach_kind) {
+  auto variant = [&](const std::string& family, DepartureApproach how) {
     for (int combo = 0; combo < combos; ++combo) {
-      const std::vector<int> signs = signs_of(combo);
-      attempts.push_back({name + (combos > 1 ? sign_suffix + std::to_string(combo) : ""),
-                          [&ctx, signs, approach_kind, name, approach](std::string& why) -> std::optional<PathCandidate> {
-                            std::vector<std::vector<double>> waypoints;
-                            if (approach_kind == 1 || approach_kind == 5) {
-                              if (approach.phi.empty()) {
-                                why = "no pivot to approach";
-                                return std::nullopt;
-                              }
-                              SeekStyle style;
-                              style.long_way = approach_kind == 5;
-                              NumericPath np = seek_targets(ctx.scene, *ctx.from.system, approach.phi, approach.target,
-                                                            ctx.q_start, ctx.size, style);
-                              if (!np.ok) {
-                                why = "approach: " + np.reason;
-                                return std::nullopt;
-                              }
-                              // Follow the numeric approach closely enough: more waypoints
-                              // when sparse ones cut a corner through A.
-                              for (std::size_t count : {std::size_t(4), std::size_t(16), std::size_t(64)}) {
-                                waypoints.clear();
-                                for (std::size_t k : subsample(np.points.size(), count)) {
-                                  if (k > 0) waypoints.push_back(np.points[k]);
-                                }
-                                std::optional<PathCandidate> c = departure_candidate(ctx, waypoints, signs, why);
-                                if (!c) return std::nullopt;
-                                c->variant = name;
-                                if (track_all(ctx, *c, why)) return c;
-                                if (np.points.size() <= count + 1) break;
-                              }
+      const std::string name = named(family, combo);
+      attempts.push_back({name, [&ctx, signs = signs_of(combo), how, name, pivots](std::string& why) -> std::optional<PathCandidate> {
+                            if (!how.to_pivot) {
+                              std::vector<std::vector<double>> waypoints;
+                              if (how.walk_seed > 0)
+                                waypoints.push_back(random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
+                                                                ctx.options.seed * 7919u + unsigned(how.walk_seed)));
+                              return leave_after(ctx, waypoints, signs, name, why);
+                            }
+                            if (pivots.phi.empty()) {
+                              why = "no pivot to approach";
                               return std::nullopt;
                             }
-                            if (approach_kind >= 2) {
-                              waypoints.push_back(random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
-                                                              ctx.options.seed * 7919u + unsigned(approach_kind)));
+                            SeekStyle style;
+                            style.long_way = how.long_way;
+                            NumericPath np = seek_targets(ctx.scene, *ctx.from.system, pivots.phi, pivots.target,
+                                                          ctx.q_start, ctx.size, style);
+                            if (!np.ok) {
+                              why = "approach: " + np.reason;
+                              return std::nullopt;
                             }
-                            std::optional<PathCandidate> c = departure_candidate(ctx, waypoints, signs, why);
-                            if (!c) return std::nullopt;
-                            c->variant = name;
-                            if (track_all(ctx, *c, why)) return c;
+                            // Follow the numeric approach closely enough: more waypoints
+                            // when sparse ones cut a corner through A.
+                            for (std::size_t count : {std::size_t(4), std::size_t(16), std::size_t(64)}) {
+                              std::vector<std::vector<double>> waypoints;
+                              for (std::size_t k : subsample(np.points.size(), count))
+                                if (k > 0) waypoints.push_back(np.points[k]);
+                              if (std::optional<PathCandidate> c = leave_after(ctx, waypoints, signs, name, why)) return c;
+                              if (np.points.size() <= count + 1) break;
+                            }
                             return std::nullopt;
                           }});
     }
   };
   for (std::size_t hk = 0; hk < ctx.options.hints.size(); ++hk) {
     for (int combo = 0; combo < combos; ++combo) {
-      const std::vector<int> signs = signs_of(combo);
-      const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()) +
-                               (combos > 1 ? sign_suffix + std::to_string(combo) : "");
-      attempts.push_back({name, [&ctx, signs, hk, name](std::string& why) -> std::optional<PathCandidate> {
+      const std::string name = named("reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()), combo);
+      attempts.push_back({name, [&ctx, signs = signs_of(combo), hk, name](std::string& why) -> std::optional<PathCandidate> {
                             std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, ctx.options.hints[hk]);
                             if (!route) {
                               why = "no CF-compliant route to the reverse end";
                               return std::nullopt;
                             }
-                            std::optional<PathCandidate> c = departure_candidate(ctx, *route, signs, why);
-                            if (!c) return std::nullopt;
-                            c->variant = name;
-                            if (track_all(ctx, *c, why)) return c;
-                            return std::nullopt;
+                            return leave_after(ctx, *route, signs, name, why);
                           }});
     }
   }
   if (!ctx.options.hints.empty()) return attempts;
-  variant("direct", 0);
+  variant("direct", {});
   if (!ctx.options.try_variants) return attempts;
-  variant("approach-pivot", 1);
-  variant("approach-walk", 2);
-  variant("approach-walk-2", 3);
-  variant("approach-walk-3", 4);
-  variant("approach-pivot-long-way", 5);
+  variant("approach-pivot", {true, false, 0});
+  variant("approach-walk", {false, false, 2});
+  variant("approach-walk-2", {false, false, 3});
+  variant("approach-walk-3", {false, false, 4});
+  variant("approach-pivot-long-way", {true, true, 0});
   return attempts;
 }
 
