@@ -1688,8 +1688,9 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
       continue;
     }
     SearchContext ctx{scene, from, cf_i, to_cf, a, options, scene_size(scene), start_configuration(from)};
-    // Candidate paths in the search order; each is tracked numerically, and
-    // the first that tracks is certified.
+    // Candidate paths in the search order; each that tracks numerically is
+    // certified, and the first certified one is the witness (one that fails
+    // certification is kept as the uncertified outcome, and the search goes on).
     std::vector<Attempt> attempts =
         a.direction == ChangeAssignment::Direction::Arrival ? arrival_attempts(ctx) : departure_attempts(ctx);
     std::string first_reason;
