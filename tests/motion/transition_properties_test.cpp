@@ -1,0 +1,55 @@
+// Property tests of transitions: what a certified motion means does not
+// depend on where the scene stands.
+
+#include <gtest/gtest.h>
+#include <rapidcheck.h>
+#include <rapidcheck/gtest.h>
+
+#include "construct.h"
+#include "csgen/motion/transition.h"
+#include "csgen/topology/hypotheses.h"
+
+namespace csgen {
+namespace {
+
+// The segment-against-triangle scene (A = (0,0) (6,0) (2,3), one link of 2.5)
+// moved by an exact rigid motion, optionally mirrored (A's orientation then
+// reverses, which scenes allow).
+Scene moved_segment_triangle(const Rational& half_tangent, const ExactPoint& shift, bool mirrored) {
+  std::vector<ExactPoint> a{{Rational(0), Rational(0)}, {Rational(6), Rational(0)}, {Rational(2), Rational(3)}};
+  if (mirrored)
+    for (auto& p : a) p.y = -p.y;
+  return testing::make_scene(testing::apply(testing::RigidMotion{half_tangent, shift}, a), {ratio(5, 2)});
+}
+
+RC_GTEST_PROP(TransitionProperties, EveryNeighbourStaysReachableUnderRigidMotions, ()) {
+  // tests/motion/transition_test.cpp derives that in this scene every single
+  // PC's neighbouring PCs are all reachable (60 directed transitions); a
+  // rotation by an angle with rational half-tangent, a rational shift and a
+  // mirror keep every distance and incidence, so from any of the 18 states
+  // every hypothesis must still have a certified witness path, and the path
+  // must re-check from its data.
+  const int num = *rc::gen::inRange(-6, 7), den = *rc::gen::inRange(1, 5);
+  const Rational shift_x(*rc::gen::inRange(-20, 21), 4), shift_y(*rc::gen::inRange(-20, 21), 4);
+  const bool mirrored = *rc::gen::arbitrary<bool>();
+  const Scene s = moved_segment_triangle(Rational(num, den), {shift_x, shift_y}, mirrored);
+  const int pick = *rc::gen::inRange(0, 18);
+  const char* kinds[] = {"v%d-e0", "v%d-v0", "v%d-v1", "e%d-v0", "e%d-v1", "e%d-e0"};
+  char text[16];
+  std::snprintf(text, sizeof text, kinds[pick % 6], pick / 6);
+  const ContactFormation from = parse_contact_formation(text, s, "", "");
+  const CertifyResult cert = certify_state(s, from, {});
+  RC_ASSERT(cert.certified);
+  const ConstraintSystem sys(s, from);
+  const StateAnchor anchor{&*cert.certificate, &sys};
+  const HypothesisReport h = hypothesize(s, from);
+  RC_ASSERT(!h.hypotheses.empty());
+  for (const auto& to : h.hypotheses) {
+    const TransitionOutcome t = find_transition(s, anchor, to);
+    RC_ASSERT(t.status == TransitionOutcome::Status::Valid);
+    RC_ASSERT(recheck_witness(s, anchor, to, *t.path).ok);
+  }
+}
+
+}  // namespace
+}  // namespace csgen
