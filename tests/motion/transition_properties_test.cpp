@@ -51,5 +51,33 @@ RC_GTEST_PROP(TransitionProperties, EveryNeighbourStaysReachableUnderRigidMotion
   }
 }
 
+RC_GTEST_PROP(TransitionProperties, AWitnessWithAPieceMovedOffThePathIsRejected, ()) {
+  // Certificate soundness under mutation: take a certified witness of the
+  // segment-against-triangle scene and move one piece's centre line in one
+  // coordinate by k = 3..20 tube radii. That piece's tube is then disjoint
+  // from the original one there, which holds the path; the previous
+  // piece's enclosure (or the start) cannot chain into it, so the re-check
+  // must fail, whichever transition, piece and coordinate was hit.
+  const Scene s = moved_segment_triangle(Rational(0), {Rational(0), Rational(0)}, false);
+  const char* pcs[] = {"v0-e0", "v1-v0", "e2-v1", "e1-e0", "v2-v1", "e0-v0"};
+  const ContactFormation from = parse_contact_formation(pcs[*rc::gen::inRange(0, 6)], s, "", "");
+  const CertifyResult cert = certify_state(s, from, {});
+  RC_ASSERT(cert.certified);
+  const ConstraintSystem sys(s, from);
+  const StateAnchor anchor{&*cert.certificate, &sys};
+  const HypothesisReport h = hypothesize(s, from);
+  const ContactFormation& to = h.hypotheses[std::size_t(*rc::gen::inRange<int>(0, int(h.hypotheses.size())))];
+  const TransitionOutcome t = find_transition(s, anchor, to);
+  RC_ASSERT(t.status == TransitionOutcome::Status::Valid);
+  WitnessPath w = *t.path;
+  auto& segment = w.segments[std::size_t(*rc::gen::inRange<int>(0, int(w.segments.size())))];
+  auto& tube = segment.pieces[std::size_t(*rc::gen::inRange<int>(0, int(segment.pieces.size())))].tube;
+  const std::size_t i = std::size_t(*rc::gen::inRange<int>(0, int(tube.centre.size())));
+  RC_PRE(tube.radius[i] > 0);  // (a coordinate the equations fix exactly has no width to leave)
+  const double k = *rc::gen::inRange(3, 21) * (*rc::gen::arbitrary<bool>() ? 1.0 : -1.0);
+  tube.centre[i] += k * tube.radius[i];
+  RC_ASSERT(!recheck_witness(s, anchor, to, w).ok);
+}
+
 }  // namespace
 }  // namespace csgen
