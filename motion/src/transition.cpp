@@ -1159,10 +1159,38 @@ int free_sign_rows(const ChangeAssignment& a, const Scene& scene) {
 // ---- the search variants, in the order they are tried
 
 // A candidate path, built on demand.
+// `build(why, level)` builds the path at subdivision `level` or finer (more
+// segments follow the numeric path more closely and re-choose slices more
+// often) and sets `level` to the one whose candidate tracked; a candidate
+// that then fails certification is rebuilt one level finer, up to `levels`.
 struct Attempt {
   std::string variant;
-  std::function<std::optional<PathCandidate>(std::string&)> build;
+  std::function<std::optional<PathCandidate>(std::string&, std::size_t&)> build;
+  std::size_t levels = 1;
 };
+
+// The first candidate that tracks among the subdivisions counts[level..];
+// `level` is set to the one used. A numeric path of `points` points is
+// sampled the same by every count from points - 1 on: no finer level then.
+std::optional<PathCandidate> first_that_tracks(const SearchContext& ctx, const std::vector<std::size_t>& counts,
+                                               std::size_t points, std::size_t& level, const std::string& name,
+                                               std::string& why,
+                                               const std::function<std::optional<PathCandidate>(std::size_t)>& make) {
+  for (std::size_t l = level; l < counts.size(); ++l) {
+    if (l > 0 && points <= counts[l - 1] + 1) {
+      if (l == level) why = "no finer subdivision of the numeric path";
+      return std::nullopt;
+    }
+    std::optional<PathCandidate> c = make(counts[l]);
+    if (!c) return std::nullopt;
+    c->variant = name;
+    if (track_all(ctx, *c, why)) {
+      level = l;
+      return c;
+    }
+  }
+  return std::nullopt;
+}
 
 // One stage of a numeric search inside CF_i: drive phi to its targets.
 struct SeekStage {
@@ -1235,7 +1263,8 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
   }
   std::vector<Attempt> attempts;
   auto staged = [&](std::string name, std::vector<SeekStage> stages, int walk_seed) {
-    attempts.push_back({name, [&ctx, progress, stages, walk_seed, name](std::string& why) -> std::optional<PathCandidate> {
+    attempts.push_back({name,
+                        [&ctx, progress, stages, walk_seed, name](std::string& why, std::size_t& level) -> std::optional<PathCandidate> {
                           std::vector<double> q0 = ctx.q_start;
                           if (walk_seed > 0)
                             q0 = random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
@@ -1244,16 +1273,11 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
                           std::optional<std::vector<std::vector<double>>> pts = run_stages(ctx, stages, q0, last_from, why);
                           if (!pts) return std::nullopt;
                           const bool long_way = stages.back().style.long_way;
-                          for (std::size_t segs : {std::size_t(1), std::size_t(4), std::size_t(16), std::size_t(64)}) {
-                            std::optional<PathCandidate> c =
-                                arrival_candidate(ctx, *pts, segs, progress, why, long_way, last_from);
-                            if (!c) return std::nullopt;
-                            c->variant = name;
-                            if (track_all(ctx, *c, why)) return c;
-                            if (pts->size() <= segs + 1) break;
-                          }
-                          return std::nullopt;
-                        }});
+                          return first_that_tracks(ctx, {1, 4, 16, 64}, pts->size(), level, name, why, [&](std::size_t segs) {
+                            return arrival_candidate(ctx, *pts, segs, progress, why, long_way, last_from);
+                          });
+                        },
+                        4});
   };
   auto with_style = [&](SeekStyle style) {
     SeekStage s = change;
@@ -1262,7 +1286,7 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
   };
   for (std::size_t hk = 0; hk < ctx.options.hints.size(); ++hk) {
     const std::string name = "reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string());
-    attempts.push_back({name, [&ctx, progress, change, hk, name](std::string& why) -> std::optional<PathCandidate> {
+    attempts.push_back({name, [&ctx, progress, change, hk, name](std::string& why, std::size_t& level) -> std::optional<PathCandidate> {
                           std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, ctx.options.hints[hk]);
                           if (!route) {
                             why = "no CF-compliant route to the reverse end";
@@ -1277,15 +1301,11 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
                           std::vector<std::vector<double>> pts{ctx.q_start};
                           for (const auto& p : *route) pts.push_back(p);
                           for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
-                          for (std::size_t segs : {std::size_t(16), std::size_t(64)}) {
-                            std::optional<PathCandidate> c = arrival_candidate(ctx, pts, segs, progress, why);
-                            if (!c) return std::nullopt;
-                            c->variant = name;
-                            if (track_all(ctx, *c, why)) return c;
-                            if (pts.size() <= segs + 1) break;
-                          }
-                          return std::nullopt;
-                        }});
+                          return first_that_tracks(ctx, {16, 64}, pts.size(), level, name, why, [&](std::size_t segs) {
+                            return arrival_candidate(ctx, pts, segs, progress, why);
+                          });
+                        },
+                        2});
   }
   if (!ctx.options.hints.empty()) return attempts;
   staged("direct", {change}, 0);
@@ -1441,7 +1461,8 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
   auto variant = [&](const std::string& family, DepartureApproach how) {
     for (int combo = 0; combo < combos; ++combo) {
       const std::string name = named(family, combo);
-      attempts.push_back({name, [&ctx, signs = signs_of(combo), how, name, pivots](std::string& why) -> std::optional<PathCandidate> {
+      attempts.push_back({name,
+                          [&ctx, signs = signs_of(combo), how, name, pivots](std::string& why, std::size_t& level) -> std::optional<PathCandidate> {
                             if (!how.to_pivot) {
                               std::vector<std::vector<double>> waypoints;
                               if (how.walk_seed > 0)
@@ -1463,21 +1484,20 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
                             }
                             // Follow the numeric approach closely enough: more waypoints
                             // when sparse ones cut a corner through A.
-                            for (std::size_t count : {std::size_t(4), std::size_t(16), std::size_t(64)}) {
+                            return first_that_tracks(ctx, {4, 16, 64}, np.points.size(), level, name, why, [&](std::size_t count) {
                               std::vector<std::vector<double>> waypoints;
                               for (std::size_t k : subsample(np.points.size(), count))
                                 if (k > 0) waypoints.push_back(np.points[k]);
-                              if (std::optional<PathCandidate> c = leave_after(ctx, waypoints, signs, name, why)) return c;
-                              if (np.points.size() <= count + 1) break;
-                            }
-                            return std::nullopt;
-                          }});
+                              return departure_candidate(ctx, waypoints, signs, why);
+                            });
+                          },
+                          std::size_t(how.to_pivot ? 3 : 1)});
     }
   };
   for (std::size_t hk = 0; hk < ctx.options.hints.size(); ++hk) {
     for (int combo = 0; combo < combos; ++combo) {
       const std::string name = named("reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()), combo);
-      attempts.push_back({name, [&ctx, signs = signs_of(combo), hk, name](std::string& why) -> std::optional<PathCandidate> {
+      attempts.push_back({name, [&ctx, signs = signs_of(combo), hk, name](std::string& why, std::size_t&) -> std::optional<PathCandidate> {
                             std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, ctx.options.hints[hk]);
                             if (!route) {
                               why = "no CF-compliant route to the reverse end";
@@ -1604,20 +1624,44 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
 
 namespace {
 
+std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attempt& attempt, std::size_t& level,
+                                                 VariantTally& tally, std::string& why);
+
 // One search variant: build and track its candidate path; certify it
-// (certified mode). nullopt when nothing tracked (`why` says what stopped
-// it); else a valid or uncertified outcome. Tallied per variant family.
+// (certified mode), rebuilding it finer when that fails. nullopt when nothing
+// tracked (`why` says what stopped it); else a valid or uncertified outcome
+// (the first failure's). Tallied per variant family.
 std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why) {
   static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
-  TransitionStats& stats = transition_stats();
-  VariantTally& tally = stats.variants[variant_family(attempt.variant)];
+  VariantTally& tally = transition_stats().variants[variant_family(attempt.variant)];
   ++tally.tried;
+  std::optional<TransitionOutcome> failed;  // the first candidate that tracked but did not certify
+  for (std::size_t level = 0; level < attempt.levels; ++level) {
+    std::optional<TransitionOutcome> o = certify_attempt(ctx, attempt, level, tally, why);
+    if (!o) break;
+    if (o->status == TransitionOutcome::Status::Valid) return o;
+    // Only a failed Krawczyk test (a singular point of the slices, which a
+    // finer subdivision re-chooses) is worth a rebuild: a grazing contact
+    // stays grazing (measured: retrying those cost 30 % of the paper run).
+    const bool singular = o->reason.find("parametric Krawczyk failed") != std::string::npos;
+    if (!failed) failed = std::move(o);
+    if (!singular) break;
+  }
+  if (debug_variants && failed) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), failed->reason.c_str());
+  return failed;
+}
+
+// One build (from subdivision `level` on), track and certification.
+std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attempt& attempt, std::size_t& level,
+                                                 VariantTally& tally, std::string& why) {
+  static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
+  TransitionStats& stats = transition_stats();
   const auto t_search = std::chrono::steady_clock::now();
-  std::optional<PathCandidate> cand = attempt.build(why);
+  std::optional<PathCandidate> cand = attempt.build(why, level);
   const double searched = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
   stats.seconds_search += searched;
   tally.seconds += searched;
-  if (debug_variants) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), cand ? "tracked" : why.c_str());
+  if (debug_variants) std::fprintf(stderr, "  variant %s (level %zu): %s\n", attempt.variant.c_str(), level, cand ? "tracked" : why.c_str());
   if (!cand) return std::nullopt;
   ++tally.tracked;
   TransitionOutcome o;
