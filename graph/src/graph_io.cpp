@@ -2,8 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <thread>
 #include <sstream>
 #include <stdexcept>
 
@@ -208,10 +210,40 @@ json stats_to_json(const GraphStats& st) {
                        {"total", st.seconds_total}}}};
 }
 
-std::string graph_file_text(const ContactStateGraph& graph) {
+namespace {
+
+// Each transition's line: its JSON with the witness spliced in as text.
+// Independent of each other, so built on several threads (the witnesses are
+// most of the file: 100 MB for the paper example).
+std::vector<std::string> transition_lines(const ContactStateGraph& graph, const json& items, int threads) {
+  std::vector<std::string> lines(items.size());
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i; (i = next++) < lines.size();) {
+      std::string item = items[i].dump();
+      if (graph.transitions[i].witness) {
+        item.pop_back();  // the closing brace
+        item += ",\"certificate\":";
+        append_witness(item, *graph.transitions[i].witness);
+        item += '}';
+      }
+      lines[i] = std::move(item);
+    }
+  };
+  std::vector<std::thread> helpers;
+  for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
+  work();
+  for (auto& h : helpers) h.join();
+  return lines;
+}
+
+}  // namespace
+
+std::string graph_file_text(const ContactStateGraph& graph, int threads) {
   // The JSON of graph_to_json without the witnesses, which are spliced in
   // as text (one transition per line).
   const json g = graph_to_json(graph, /*with_witnesses=*/false);
+  const std::vector<std::string> transitions = transition_lines(graph, g["transitions"], std::max(1, threads));
   std::string out = "{\n";
   bool first_key = true;
   for (auto it = g.begin(); it != g.end(); ++it) {
@@ -222,14 +254,7 @@ std::string graph_file_text(const ContactStateGraph& graph) {
       out += "[";
       for (std::size_t i = 0; i < it->size(); ++i) {
         out += i ? ",\n  " : "\n  ";
-        std::string item = (*it)[i].dump();
-        if (it.key() == "transitions" && graph.transitions[i].witness) {
-          item.pop_back();  // the closing brace
-          item += ",\"certificate\":";
-          append_witness(item, *graph.transitions[i].witness);
-          item += '}';
-        }
-        out += item;
+        out += it.key() == "transitions" ? transitions[i] : (*it)[i].dump();
       }
       out += it->empty() ? "]" : "\n ]";
     } else {

@@ -9,6 +9,7 @@
 #include <string>
 
 #include "csgen/graph/contact_state_graph.h"
+#include "csgen/graph/graph_io.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/hypotheses.h"
 #include "csgen/topology/neighbours.h"
@@ -182,6 +183,16 @@ TEST(Graph, GenerationIsTheSameWithOneOrTwoThreads) {
     EXPECT_EQ(a.transitions[i].to, b.transitions[i].to);
   }
   EXPECT_EQ(a.stats.rejected, b.stats.rejected);
+}
+
+TEST(Graph, TheGraphFileIsTheSameTextWrittenOnSeveralThreads) {
+  // The transitions' lines (witnesses spliced in as text) are built in
+  // parallel and joined in order: byte for byte the same file.
+  const ContactStateGraph g = generate_graph(scene("segment_triangle.json"), {});
+  ASSERT_FALSE(g.transitions.empty());
+  const std::string one = graph_file_text(g, 1);
+  EXPECT_EQ(graph_file_text(g, 3), one);
+  EXPECT_NE(one.find("\"certificate\":{\"segments\""), std::string::npos);  // witnesses are in it
 }
 
 // The notch scene: non-convex A (a V-shaped notch with its reflex bottom v4)

@@ -16,8 +16,9 @@ nlohmann::json stats_to_json(const GraphStats& stats);
 // The graph file's text: the JSON of graph_to_json laid out for people and
 // line tools: scene and stats indented, one state or transition per line
 // (certificates hold tens of thousands of numbers; indenting them would
-// double the file).
-std::string graph_file_text(const ContactStateGraph& graph);
+// double the file). The transitions' lines are built on `threads` threads
+// (the text does not depend on it).
+std::string graph_file_text(const ContactStateGraph& graph, int threads = 1);
 
 // Writes atomically (a temporary file renamed into place), so a failure
 // leaves no partial output. Throws InputError naming the file.
