@@ -13,6 +13,7 @@ add_library(csgen_motion
   src/tracking.cpp
   src/parametric_krawczyk.cpp
   src/transition.cpp
+  src/search_variants.cpp
 )
 target_include_directories(csgen_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
 # Eigen and CGAL stay private: only newton.cpp/krawczyk.cpp and the interval

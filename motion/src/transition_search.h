@@ -1,0 +1,74 @@
+#pragma once
+// Internal to motion/: the transition search's shared pieces. transition.cpp
+// builds candidate paths (slices along a path, arrival and departure
+// segments), tracks and certifies them; search_variants.cpp lists the search
+// variants in the order they are tried (paper §V.B's wiggling, DESIGN §5's
+// CF-compliant approaches). Not installed; include only from motion/src.
+
+#include <cstddef>
+#include <functional>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "csgen/motion/tracking.h"
+#include "csgen/motion/transition.h"
+
+namespace csgen::transition_detail {
+
+// A candidate path: its segments, and their numeric tracks once tracked.
+struct PathCandidate {
+  std::vector<PathSegment> segments;
+  std::vector<TrackResult> tracks;
+  std::string variant;
+};
+
+// One hypothesis's search: state i, the CF sought, the assignment tried.
+struct SearchContext {
+  const Scene& scene;
+  const StateAnchor& from;
+  const ContactFormation& cf_i;
+  const ContactFormation& cf_j;
+  const ChangeAssignment& assignment;
+  const TransitionOptions& options;
+  double size;
+  std::vector<double> q_start;
+};
+
+// A candidate path, built on demand.
+// `build(why, level)` builds the path at subdivision `level` or finer (more
+// segments follow the numeric path more closely and re-choose slices more
+// often) and sets `level` to the one whose candidate tracked; a candidate
+// that then fails certification is rebuilt one level finer, up to `levels`.
+struct Attempt {
+  std::string variant;
+  std::function<std::optional<PathCandidate>(std::string&, std::size_t&)> build;
+  std::size_t levels = 1;
+};
+
+// Built in transition.cpp, used by the variants:
+// indices of `segments` + 1 points spread over 0..count-1;
+std::vector<std::size_t> subsample(std::size_t count, std::size_t segments);
+// a CF_i-compliant route from the start to a hint (nullopt: it leaves CF_i);
+std::optional<std::vector<std::vector<double>>> compliant_route(const SearchContext& ctx, const std::vector<double>& hint);
+// the candidate's segments tracked one after another;
+bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reason);
+// an arrival path through the numeric points (approach up to the residual's
+// last maximum or `approach_until`, then the change), `segments` pieces;
+std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& path,
+                                               std::size_t segments, const std::vector<ArrivalProgress>& progress,
+                                               std::string& reason, bool starts_at_fold = false,
+                                               std::size_t approach_until = 0);
+// a departure after approach waypoints within CF_i, free rows moved by `signs`;
+std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
+                                                 const std::vector<int>& signs, std::string& reason);
+// how many departure rows may move either way;
+int free_sign_rows(const ChangeAssignment& a, const Scene& scene);
+// a float as the exact rational it is.
+Rational exact(double v);
+
+// In search_variants.cpp: the variants for an arrival / a departure, in order.
+std::vector<Attempt> arrival_attempts(const SearchContext& ctx);
+std::vector<Attempt> departure_attempts(const SearchContext& ctx);
+
+}  // namespace csgen::transition_detail
