@@ -139,6 +139,18 @@ std::vector<std::pair<std::string, std::string>> stats_rows(const json& st) {
   add("mixed", "rejected as mixing up/down changes");
   add("uncertified", "uncertified (numeric motion only)");
   add("found_by_reverse_end", "found from where the opposite motion ended");
+  if (auto it = st.find("search_variants"); it != st.end() && it->is_object()) {
+    // Which search variants found the motions (the families in
+    // docs/performance.md), most first.
+    std::vector<std::pair<long, std::string>> found;
+    for (const auto& [name, v] : it->items())
+      if (auto n = v.find("valid"); v.is_object() && n != v.end() && n->is_number_integer() && n->get<long>() > 0)
+        found.push_back({n->get<long>(), name});
+    std::sort(found.begin(), found.end(), [](const auto& a, const auto& b) { return a.first != b.first ? a.first > b.first : a.second < b.second; });
+    std::string by;
+    for (const auto& [n, name] : found) by += (by.empty() ? "" : ", ") + name + " " + std::to_string(n);
+    if (!by.empty()) rows.push_back({"motions found, by search variant", by});
+  }
   if (auto s = st.find("seconds"); s != st.end() && s->is_object()) {
     if (auto t = s->find("total"); t != s->end()) rows.push_back({"generation time (s)", value_text(*t)});
   }

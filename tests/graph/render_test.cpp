@@ -4,10 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <cctype>
 #include <cstdio>
 #include <fstream>
 #include <regex>
 #include <set>
+#include <sstream>
 #include <string>
 
 #include "csgen/graph/contact_state_graph.h"
@@ -183,6 +186,14 @@ TEST_F(GraphViewTest, ReadsWhatWasWritten) {
     for (const auto& seg : t.witness->segments) pieces += seg.pieces.size();
   ASSERT_FALSE(v.stats.empty());
   EXPECT_EQ(v.stats.back().second, std::to_string(pieces));
+  // Which variants found the motions: their counts add up to the transitions.
+  auto by_variant = std::find_if(v.stats.begin(), v.stats.end(),
+                                 [](const auto& row) { return row.first == "motions found, by search variant"; });
+  ASSERT_NE(by_variant, v.stats.end());
+  long sum = 0;
+  std::istringstream in(by_variant->second);
+  for (std::string word; in >> word;) sum += std::isdigit(static_cast<unsigned char>(word[0])) ? std::stol(word) : 0;
+  EXPECT_EQ(sum, long(graph_->transitions.size())) << by_variant->second;
 }
 
 TEST_F(GraphViewTest, TheGraphPictureDrawsEachPairOfOppositeTransitionsOnce) {
