@@ -362,7 +362,7 @@ bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& 
 }
 
 SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg, const TrackResult& track,
-                                     const StartKnowledge& start) {
+                                     const StartKnowledge& start, int depth) {
   SegmentCertification out;
   out.certified.segment = seg;
   out.certified.pieces.reserve(64);
@@ -386,16 +386,16 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
   };
   static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
   int successes_at_h = 0;  // double the step only after two successes in a row
-  // s values are dyadic rationals with at most 17 bits: every sum and half
-  // below is exact in double.
+  // s values are dyadic rationals with at most depth + 1 bits (depth <= 30):
+  // every sum and half below is exact in double.
   double s_a = 0;
   double h = 0.25;
-  const double h_min = 1.0 / 65536;
+  const double h_min = std::ldexp(1.0, -depth);
   double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
   while (s_a < 1) {
     if (h < h_min) {
-      out.reason += " (pieces down to 2^-16 near s = " + std::to_string(s_a) + ")";
+      out.reason += " (pieces down to 2^-" + std::to_string(depth) + " near s = " + std::to_string(s_a) + ")";
       return out;
     }
     const double s_b = std::min(1.0, s_a + h);
@@ -519,7 +519,15 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
   return out;
 }
 
-CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const PathCandidate& cand) {
+// Pieces are halved down to 2^-depth of s before a segment is given up.
+// The search certifies at kSearchDepth; a path left uncertified because a
+// predicate stayed undecided (it passes a vertex of A at a small distance)
+// is tried once more at kGrazingDepth, whose thinner boxes can see it apart
+// (always at kGrazingDepth, that made earlier variants win with paths of
+// thousands of pieces: the paper example's file 34 % larger).
+constexpr int kSearchDepth = 16, kGrazingDepth = 24;
+
+CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const PathCandidate& cand, int depth) {
   CertifyPathResult out;
   StartKnowledge start;
   if (from.certificate->kind == StateCertificate::Kind::Exact) {
@@ -541,7 +549,7 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
     start.box_has_unique_zero = true;
   }
   for (std::size_t k = 0; k < cand.segments.size(); ++k) {
-    SegmentCertification sc = certify_segment(scene, cand.segments[k], cand.tracks[k], start);
+    SegmentCertification sc = certify_segment(scene, cand.segments[k], cand.tracks[k], start, depth);
     if (!sc.ok) {
       out.reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + sc.reason;
       return out;
@@ -1249,26 +1257,32 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
 namespace {
 
 std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attempt& attempt, std::size_t& level,
-                                                 VariantTally& tally, std::string& why);
+                                                 VariantTally& tally, std::string& why,
+                                                 std::optional<PathCandidate>& failed_path);
 
 // One search variant: build and track its candidate path; certify it
 // (certified mode), rebuilding it finer when that fails. nullopt when nothing
 // tracked (`why` says what stopped it); else a valid or uncertified outcome
-// (the first failure's). Tallied per variant family.
-std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why) {
+// (the first failure's, its path in `failed_path`). Tallied per variant family.
+std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why,
+                                             std::optional<PathCandidate>& failed_path) {
   static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
   VariantTally& tally = transition_stats().variants[variant_family(attempt.variant)];
   ++tally.tried;
   std::optional<TransitionOutcome> failed;  // the first candidate that tracked but did not certify
   for (std::size_t level = 0; level < attempt.levels; ++level) {
-    std::optional<TransitionOutcome> o = certify_attempt(ctx, attempt, level, tally, why);
+    std::optional<PathCandidate> path;
+    std::optional<TransitionOutcome> o = certify_attempt(ctx, attempt, level, tally, why, path);
     if (!o) break;
     if (o->status == TransitionOutcome::Status::Valid) return o;
     // Only a failed Krawczyk test (a singular point of the slices, which a
     // finer subdivision re-chooses) is worth a rebuild: a grazing contact
     // stays grazing (measured: retrying those cost 30 % of the paper run).
     const bool singular = o->reason.find("parametric Krawczyk failed") != std::string::npos;
-    if (!failed) failed = std::move(o);
+    if (!failed) {
+      failed = std::move(o);
+      failed_path = std::move(path);
+    }
     if (!singular) break;
   }
   if (debug_variants && failed) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), failed->reason.c_str());
@@ -1277,7 +1291,8 @@ std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& 
 
 // One build (from subdivision `level` on), track and certification.
 std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attempt& attempt, std::size_t& level,
-                                                 VariantTally& tally, std::string& why) {
+                                                 VariantTally& tally, std::string& why,
+                                                 std::optional<PathCandidate>& failed_path) {
   static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
   TransitionStats& stats = transition_stats();
   const auto t_search = std::chrono::steady_clock::now();
@@ -1301,7 +1316,7 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
     return o;
   }
   const auto t_cert = std::chrono::steady_clock::now();
-  CertifyPathResult cp = certify_path(ctx.scene, ctx.from, *cand);
+  CertifyPathResult cp = certify_path(ctx.scene, ctx.from, *cand, kSearchDepth);
   const double certified = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
   stats.seconds_certify += certified;
   tally.seconds += certified;
@@ -1319,7 +1334,31 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
   }
   o.status = TransitionOutcome::Status::Uncertified;
   o.reason = "numeric motion found (" + attempt.variant + "), certification failed: " + cp.reason;
+  failed_path = std::move(cand);
   return o;
+}
+
+// The uncertified outcome's path once more with pieces down to
+// kGrazingDepth, when what failed was an undecided predicate.
+bool certify_grazing(const Scene& scene, const StateAnchor& from, const PathCandidate& path, TransitionOutcome& o) {
+  if (o.reason.find("undecided:") == std::string::npos) return false;
+  TransitionStats& stats = transition_stats();
+  const auto t_cert = std::chrono::steady_clock::now();
+  CertifyPathResult cp = certify_path(scene, from, path, kGrazingDepth);
+  const double certified = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
+  stats.seconds_certify += certified;
+  stats.pieces += cp.pieces;
+  VariantTally& tally = stats.variants[variant_family(o.variant)];
+  tally.seconds += certified;
+  if (!cp.ok) return false;
+  ++tally.valid;
+  o.status = TransitionOutcome::Status::Valid;
+  o.reason = "certified witness path (" + o.variant + ", pieces down to 2^-" + std::to_string(kGrazingDepth) + ")";
+  o.pieces = cp.pieces;
+  o.mpfi_pieces = cp.mpfi_pieces;
+  cp.path.samples = o.samples;
+  o.path = std::move(cp.path);
+  return true;
 }
 
 }  // namespace
@@ -1348,6 +1387,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     return finish(out);
   }
   std::optional<TransitionOutcome> uncertified;
+  std::optional<PathCandidate> uncertified_path;
   std::string rejection;
   for (const auto& a : assignments) {
     if (a.direction == ChangeAssignment::Direction::Mixed) {
@@ -1364,17 +1404,24 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     std::string first_reason;
     for (auto& attempt : attempts) {
       std::string why;
-      std::optional<TransitionOutcome> o = run_attempt(ctx, attempt, why);
+      std::optional<PathCandidate> path;
+      std::optional<TransitionOutcome> o = run_attempt(ctx, attempt, why, path);
       if (!o) {
         if (first_reason.empty()) first_reason = attempt.variant + ": " + why;
         continue;
       }
       if (o->status == TransitionOutcome::Status::Valid) return finish(*o);
-      if (!uncertified) uncertified = std::move(*o);
+      if (!uncertified) {
+        uncertified = std::move(*o);
+        uncertified_path = std::move(path);
+      }
     }
     if (rejection.empty()) rejection = "no motion found; " + first_reason;
   }
-  if (uncertified) return finish(*uncertified);
+  if (uncertified) {
+    if (uncertified_path) certify_grazing(scene, from, *uncertified_path, *uncertified);
+    return finish(*uncertified);
+  }
   out.status = TransitionOutcome::Status::Rejected;
   out.reason = rejection;
   if (!assignments.empty()) out.assignment = assignments[0];
