@@ -141,6 +141,28 @@ TEST(Transitions, KeepMotions) {
   EXPECT_EQ(ConstraintSystem(s, covered).equations().size(), 6u);
 }
 
+TEST(Transitions, TwoChangesArrivingTogetherNextToAnEdgeLineCertify) {
+  // On the paper's example, from {e0-v3, v0-e1} (p3 on e0, A's apex v0 on
+  // link 1) both PCs change at once: p3 slides along e0 to A's v1 = (0,0)
+  // (category 6) while link 1 turns about v0 onto e2 (category 1), arriving
+  // at {e2-e1, v1-v3}. As link 1 comes down onto e2's line, p1 approaches
+  // that line too, so "p1 off e2" is tiny on the pieces just before s = 1:
+  // with pieces down to 2^-16 the boxes could not see it apart and the
+  // motion stayed uncertified; it certifies with thinner pieces (2^-24, the
+  // retry of paths left uncertified by an undecided predicate).
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = std::vector<std::array<double, 2>>{
+      {6.4609533984754988, 1.1967091168934858}, {2.0075933182347763, 2.9876820356497547},
+      {-1.4331606874202663, 5.465344618119123}, {0.050555237974281894, 0.075846770199467478}};
+  State st = certified(s, cf(s, "{e0-v3, v0-e1}"), o);
+  const ContactFormation to = cf(s, "{e2-e1, v1-v3}");
+  TransitionOutcome t = find_transition(s, st.anchor(), to);
+  ASSERT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  EXPECT_EQ(t.assignment->direction, ChangeAssignment::Direction::Arrival);
+  EXPECT_TRUE(recheck_witness(s, st.anchor(), to, *t.path).ok);
+}
+
 TEST(Transitions, MixedChangesPassThroughAnotherCf) {
   // {v3-e0, v5-e1} -> {e2-e0} on the notch: v3-e0 -> e2-e0 gains a
   // constraint while v5-e1 is removed: not a neighbouring transition.
