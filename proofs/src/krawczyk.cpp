@@ -60,11 +60,18 @@ std::vector<double> float_jacobian_blend(const std::vector<CompiledRow>& rows, c
 // In place, with one scratch value: no temporaries in the hot loops.
 void eval_into(const CompiledPoly& p, const std::vector<Ival>& x, Ival& out, Ival& m) {
   out = Ival(0);
+  Ival u;
   for (const auto& t : p.terms) {
-    m = t.c;
-    if (t.i >= 0) m *= x[std::size_t(t.i)];
-    if (t.j >= 0) m *= x[std::size_t(t.j)];
-    out += m;
+    if (t.i < 0) {
+      out += t.c;
+    } else if (t.j < 0) {
+      Ival::mul(m, t.c, x[std::size_t(t.i)]);
+      out += m;
+    } else {
+      Ival::mul(u, t.c, x[std::size_t(t.i)]);
+      Ival::mul(m, u, x[std::size_t(t.j)]);
+      out += m;
+    }
   }
 }
 void add_gradient_into(const CompiledPoly& p, const std::vector<Ival>& x, std::vector<Ival>& g, Ival& m) {
@@ -203,6 +210,8 @@ bool point_krawczyk(const std::vector<Poly>& F, const RBox& X, const std::vector
 
 namespace {
 // p(c + sigma t) = alpha + beta sigma + gamma sigma^2 at the point (c, t).
+// (Three-operand products only: `*=` copies its left side first, and the
+// copies were a sixth of the checker's time.)
 void expand_along(const CompiledPoly& p, const std::vector<Ival>& c, const std::vector<Ival>& t, Ival& alpha, Ival& beta,
                   Ival& gamma, Ival& m, Ival& u) {
   alpha = Ival(0);
@@ -213,28 +222,21 @@ void expand_along(const CompiledPoly& p, const std::vector<Ival>& c, const std::
       alpha += term.c;
     } else if (term.j < 0) {
       const std::size_t i = std::size_t(term.i);
-      m = term.c;
-      m *= c[i];
+      Ival::mul(m, term.c, c[i]);
       alpha += m;
-      m = term.c;
-      m *= t[i];
+      Ival::mul(m, term.c, t[i]);
       beta += m;
     } else {
       const std::size_t i = std::size_t(term.i), j = std::size_t(term.j);
-      m = term.c;
-      m *= c[i];
-      m *= c[j];
+      Ival::mul(u, term.c, c[i]);
+      Ival::mul(m, u, c[j]);
       alpha += m;
-      m = c[i];
-      m *= t[j];
-      u = t[i];
-      u *= c[j];
-      m += u;
-      m *= term.c;
+      Ival::mul(m, u, t[j]);  // c_ij c_i t_j
       beta += m;
-      m = term.c;
-      m *= t[i];
-      m *= t[j];
+      Ival::mul(u, term.c, t[i]);
+      Ival::mul(m, u, c[j]);  // c_ij t_i c_j
+      beta += m;
+      Ival::mul(m, u, t[j]);
       gamma += m;
     }
   }

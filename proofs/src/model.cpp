@@ -281,14 +281,7 @@ void Incidences::close() {
     lines_through_[std::size_t(p)] = fixed_lines_through_uncached(p);
     for (int q = 0; q < points_; ++q) coincide_table_[std::size_t(p * points_ + q)] = coincide_uncached(p, q);
   }
-  tabulated_ = true;  // coincide() from the table from here on
-  for (int p = 0; p < points_; ++p)
-    for (int q = p; q < points_; ++q)
-      for (int r = q; r < points_; ++r) {
-        const char c = collinear_uncached(p, q, r);
-        for (auto [a, b, d] : {std::array<int, 3>{p, q, r}, {p, r, q}, {q, p, r}, {q, r, p}, {r, p, q}, {r, q, p}})
-          collinear_table_[std::size_t((a * points_ + b) * points_ + d)] = c;
-      }
+  tabulated_ = true;  // coincide() from the table from here on; collinear() fills its table when asked
 }
 
 void Incidences::close_rules() {
@@ -416,8 +409,17 @@ bool Incidences::coincide(int p, int q) const {
 }
 
 bool Incidences::collinear(int p, int q, int r) const {
-  if (tabulated_) return collinear_table_[std::size_t((p * points_ + q) * points_ + r)] != 0;
-  return collinear_uncached(p, q, r);
+  if (!tabulated_) return collinear_uncached(p, q, r);
+  // 0: not asked yet, 1: no, 2: yes (a closure answers a few of its
+  // triples, for every piece of a segment; filling all of them up front was
+  // a tenth of the checker's time).
+  char& known = collinear_table_[std::size_t((p * points_ + q) * points_ + r)];
+  if (known == 0) {
+    const char c = collinear_uncached(p, q, r) ? 2 : 1;
+    for (auto [a, b, d] : {std::array<int, 3>{p, q, r}, {p, r, q}, {q, p, r}, {q, r, p}, {r, p, q}, {r, q, p}})
+      collinear_table_[std::size_t((a * points_ + b) * points_ + d)] = c;
+  }
+  return known == 2;
 }
 
 bool Incidences::coincide_uncached(int p, int q) const {

@@ -122,7 +122,8 @@ class Incidences {
   mutable std::deque<std::optional<ExactPoint>> scratch_positions_;          // (before tabulation)
   mutable std::deque<std::optional<std::pair<ExactPoint, ExactPoint>>> scratch_lines_;
   int points_ = 0;
-  std::vector<char> coincide_table_, collinear_table_;
+  std::vector<char> coincide_table_;
+  mutable std::vector<char> collinear_table_;  // filled lazily by collinear() (an Incidences is used by one thread)
   std::vector<std::vector<std::pair<ExactPoint, ExactPoint>>> lines_through_;
 };
 
