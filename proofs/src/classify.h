@@ -68,24 +68,30 @@ class Classifier {
     return mv_->side > 0 ? negate(d) : d;
   }
 
+  // cross(Q - P, R - P) or (Q - P) . (R - P), in the scratch values (no
+  // temporaries: orient and dot run for every predicate of every piece).
+  const NT& pair_form(const P2<NT>& P, const P2<NT>& Q, const P2<NT>& R, bool cross) const {
+    NT& v = s1_;
+    v = Q.x;
+    v -= P.x;
+    s2_ = cross ? R.y : R.x;
+    s2_ -= cross ? P.y : P.x;
+    v *= s2_;
+    s2_ = Q.y;
+    s2_ -= P.y;
+    s3_ = cross ? R.x : R.y;
+    s3_ -= cross ? P.x : P.y;
+    s2_ *= s3_;
+    if (cross) v -= s2_;
+    else v += s2_;
+    return v;
+  }
+
   // cross(Q - P, R - P)
   Sgn orient(int p, int q, int r) const {
     if (inc_.collinear(p, q, r)) return Sgn::Zero;
     const P2<NT>&P = pts_[std::size_t(p)], &Q = pts_[std::size_t(q)], &R = pts_[std::size_t(r)];
-    // v = (Q.x - P.x) (R.y - P.y) - (Q.y - P.y) (R.x - P.x), in place
-    NT& v = s1_;
-    v = Q.x;
-    v -= P.x;
-    s2_ = R.y;
-    s2_ -= P.y;
-    v *= s2_;
-    s2_ = Q.y;
-    s2_ -= P.y;
-    s3_ = R.x;
-    s3_ -= P.x;
-    s2_ *= s3_;
-    v -= s2_;
-    Sgn s = Arith<NT>::sign(v);
+    Sgn s = Arith<NT>::sign(pair_form(P, Q, R, /*cross=*/true));
     if (s == Sgn::Unknown && mv_ && mv_->end->collinear(p, q, r)) {
       const P2<NT> dP = vel(p), dQ = vel(q), dR = vel(r);
       NT d = (dQ.x - dP.x) * (R.y - P.y) - (dQ.y - dP.y) * (R.x - P.x) + (Q.x - P.x) * (dR.y - dP.y) -
@@ -98,20 +104,7 @@ class Classifier {
   Sgn dot(int apex, int q, int r) const {
     if (inc_.coincide(apex, q) || inc_.coincide(apex, r)) return Sgn::Zero;
     const P2<NT>&P = pts_[std::size_t(apex)], &Q = pts_[std::size_t(q)], &R = pts_[std::size_t(r)];
-    // v = (Q.x - P.x) (R.x - P.x) + (Q.y - P.y) (R.y - P.y), in place
-    NT& v = s1_;
-    v = Q.x;
-    v -= P.x;
-    s2_ = R.x;
-    s2_ -= P.x;
-    v *= s2_;
-    s2_ = Q.y;
-    s2_ -= P.y;
-    s3_ = R.y;
-    s3_ -= P.y;
-    s2_ *= s3_;
-    v += s2_;
-    Sgn s = Arith<NT>::sign(v);
+    Sgn s = Arith<NT>::sign(pair_form(P, Q, R, /*cross=*/false));
     if (s == Sgn::Unknown && mv_ && (mv_->end->coincide(apex, q) || mv_->end->coincide(apex, r))) {
       const P2<NT> dP = vel(apex), dQ = vel(q), dR = vel(r);
       NT d = (dQ.x - dP.x) * (R.x - P.x) + (dQ.y - dP.y) * (R.y - P.y) + (Q.x - P.x) * (dR.x - dP.x) +
