@@ -2,6 +2,8 @@
 
 #include "box_signs.h"
 
+#include <algorithm>
+
 namespace csgen {
 namespace {
 
@@ -82,6 +84,89 @@ BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStr
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {
   MpfiPrecisionScope scope(bits);
   return run<MpfiInterval>(scene, inc, box, bits);
+}
+
+}  // namespace csgen
+
+namespace csgen {
+namespace {
+
+bool forces_pc(const Scene& scene, const IncidenceStructure& s, const PrincipalContact& pc) {
+  const Polygon& A = scene.polygon;
+  const std::size_t a = std::size_t(pc.a.index), b = std::size_t(pc.b.index);
+  switch (pc.type()) {
+    case PrincipalContact::Type::VV: return s.forces_coincident(PointRef::b(b), PointRef::a(a));
+    case PrincipalContact::Type::VE: return s.forces_collinear(PointRef::a(a), PointRef::b(b), PointRef::b(b + 1));
+    case PrincipalContact::Type::EV: return s.forces_collinear(PointRef::b(b), PointRef::a(a), PointRef::a(A.next(a)));
+    case PrincipalContact::Type::EE:
+      return s.forces_collinear(PointRef::b(b), PointRef::a(a), PointRef::a(A.next(a))) &&
+             s.forces_collinear(PointRef::b(b + 1), PointRef::a(a), PointRef::a(A.next(a)));
+  }
+  return false;
+}
+
+// Chain vertex j's box excludes the exact point p.
+bool apart(const Box& box, std::size_t j, const ExactPoint& p) {
+  const std::size_t x = 2 * j, y = x + 1;
+  return p.x < box.lo[x] || p.x > box.hi[x] || p.y < box.lo[y] || p.y > box.hi[y];
+}
+
+// cross(u1 - u0, p - u0) has one strict sign over chain vertex j's box (it
+// is affine in p: its extremes are at the box's corners).
+bool off_line(const Box& box, std::size_t j, const ExactPoint& u0, const ExactPoint& u1) {
+  const std::size_t x = 2 * j, y = x + 1;
+  int signs = 0;
+  for (const Rational& px : {box.lo[x], box.hi[x]}) {
+    for (const Rational& py : {box.lo[y], box.hi[y]}) {
+      const Rational c = (u1.x - u0.x) * (py - u0.y) - (u1.y - u0.y) * (px - u0.x);
+      if (c == 0) return false;
+      signs |= c > 0 ? 1 : 2;
+    }
+  }
+  return signs != 3;
+}
+
+}  // namespace
+
+bool forces_with_strict_facts(const Scene& scene, const ContactFormation& forced, const ContactFormation& cf,
+                              const Box& box) {
+  const Polygon& A = scene.polygon;
+  std::vector<PrincipalContact> pcs = forced.pcs();
+  // Each round adds at least one PC of a finite set: at most one round per
+  // link and A vertex pair.
+  for (std::size_t round = 0; round <= scene.chain.links() * A.size(); ++round) {
+    const IncidenceStructure s(scene, ContactFormation(pcs));
+    if (!s.contradictions().empty()) return false;
+    if (std::all_of(cf.begin(), cf.end(), [&](const PrincipalContact& pc) { return forces_pc(scene, s, pc); })) return true;
+    std::vector<PrincipalContact> found;
+    for (const auto& ll : s.link_lines()) {
+      for (const auto& line : s.lines()) {
+        if (std::find(line.a_on.begin(), line.a_on.end(), ll.a_vertex) == line.a_on.end()) continue;
+        // An edge of A along the line names the link's new contact.
+        int edge = -1;
+        for (std::size_t e = 0; e < A.size() && edge < 0; ++e) {
+          if (std::find(line.a_on.begin(), line.a_on.end(), e) != line.a_on.end() &&
+              std::find(line.a_on.begin(), line.a_on.end(), A.next(e)) != line.a_on.end()) {
+            edge = int(e);
+          }
+        }
+        for (std::size_t p : {ll.link, ll.link + 1}) {
+          const std::size_t other = p == ll.link ? ll.link + 1 : ll.link;
+          if (!s.forces_collinear(PointRef::b(p), PointRef::a(line.a0), PointRef::a(line.a1))) continue;
+          if (edge >= 0 && apart(box, p, A.vertex(ll.a_vertex))) {
+            found.push_back({Element::edge(edge), Element::edge(int(ll.link))});
+          } else if (off_line(box, other, A.vertex(line.a0), A.vertex(line.a1))) {
+            found.push_back({Element::vertex(int(ll.a_vertex)), Element::vertex(int(p))});
+          }
+        }
+      }
+    }
+    const std::size_t before = pcs.size();
+    for (const auto& pc : found)
+      if (std::find(pcs.begin(), pcs.end(), pc) == pcs.end()) pcs.push_back(pc);
+    if (pcs.size() == before) return false;
+  }
+  return false;
 }
 
 }  // namespace csgen

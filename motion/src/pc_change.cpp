@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <functional>
 
+#include "csgen/motion/constraint_system.h"
 #include "csgen/topology/neighbours.h"
 
 namespace csgen {
@@ -160,6 +161,54 @@ ArrivalProgress arrival_progress(const Scene& scene, const PcChange& c) {
     default: break;
   }
   return p;
+}
+
+ContactFormation with_changes(const ChangeAssignment& a, const std::vector<std::size_t>& applied) {
+  std::vector<PrincipalContact> pcs;
+  for (std::size_t k = 0; k < a.changes.size(); ++k) {
+    const PcChange& c = a.changes[k];
+    const bool made = std::find(applied.begin(), applied.end(), k) != applied.end();
+    if (!made || c.action == PcChange::Action::Keep) pcs.push_back(c.from);
+    else if (c.action == PcChange::Action::Change) pcs.push_back(c.to);
+  }
+  return ContactFormation(pcs);
+}
+
+std::optional<std::vector<std::size_t>> driving_changes(const Scene& scene, const ContactFormation& cf_i,
+                                                        const ContactFormation& cf_j, const ChangeAssignment& a,
+                                                        std::string& why) {
+  std::vector<std::size_t> ups;
+  for (std::size_t k = 0; k < a.changes.size(); ++k)
+    if (a.changes[k].up()) ups.push_back(k);
+  const int dim_j = ConstraintSystem(scene, cf_j).dimension();
+  const int lost = ConstraintSystem(scene, cf_i).dimension() - dim_j;
+  if (lost <= 0) {
+    why = "CF_j's manifold has as many dimensions as CF_i's (" + std::to_string(dim_j) + "): no arrival reaches it";
+    return std::nullopt;
+  }
+  if (std::size_t(lost) >= ups.size()) return ups;
+  // Subsets of `lost` up changes in lexicographic order; the CF after only
+  // their changes (the others' from-PCs kept) must have CF_j's dimension.
+  std::vector<std::size_t> pick;
+  std::optional<std::vector<std::size_t>> found;
+  std::function<void(std::size_t)> choose = [&](std::size_t from) {
+    if (found) return;
+    if (pick.size() == std::size_t(lost)) {
+      if (ConstraintSystem(scene, with_changes(a, pick)).dimension() == dim_j) found = pick;
+      return;
+    }
+    for (std::size_t u = from; u < ups.size(); ++u) {
+      pick.push_back(ups[u]);
+      choose(u + 1);
+      pick.pop_back();
+    }
+  };
+  choose(0);
+  if (!found) {
+    why = std::to_string(ups.size()) + " changes lose " + std::to_string(lost) +
+          " dimension(s), and no " + std::to_string(lost) + " of them alone reach CF_j's dimension";
+  }
+  return found;
 }
 
 std::optional<TurnPivot> turn_pivot(const Scene& scene, const PcChange& c) {

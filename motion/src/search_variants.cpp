@@ -99,8 +99,8 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
   std::vector<ArrivalProgress> progress;
   SeekStage change;
   std::vector<TurnPivot> pivots;
-  for (const auto& c : ctx.assignment.changes) {
-    if (!c.up()) continue;
+  for (std::size_t k : ctx.driving) {
+    const PcChange& c = ctx.assignment.changes[k];
     progress.push_back(arrival_progress(ctx.scene, c));
     change.phi.push_back(progress.back().phi);
     change.target.push_back(progress.back().target);

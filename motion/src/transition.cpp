@@ -511,6 +511,12 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
       successes_at_h = 0;
     }
   }
+  if (seg.end_forced &&
+      !forces_with_strict_facts(scene, *seg.end_forced, *seg.end_cf, tube_at_exact(out.certified.pieces.back().tube, Rational(1)))) {
+    out.reason = "the changes not driving the motion do not follow at its end from " + to_string(*seg.end_forced) +
+                 " and the end's strict facts";
+    return out;
+  }
   out.end_enclosure = incoming.enclosure->exact();
   // A tight enclosure of q(1) for the next segment.
   out.end_tightened = tighten_at_one(seg, out.certified.pieces.back().tube, track.q.back(), scale, {1e-10, 1e-12},
@@ -841,6 +847,7 @@ bool follow_waypoints(const SearchContext& ctx, SliceSet& current, std::size_t f
     if (last && final_values) {
       seg.end_cf = ctx.cf_j;
       seg.end_side = +1;
+      seg.end_forced = ctx.driven_cf;
     }
     for (std::size_t m = 0; m < current.size(); ++m) {
       Rational next = exact(current.f[m].evaluate(to.data()));
@@ -1396,6 +1403,16 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
       continue;
     }
     SearchContext ctx{scene, from, cf_i, to_cf, a, options, scene_size(scene), start_configuration(from)};
+    if (a.direction == ChangeAssignment::Direction::Arrival) {
+      std::string why;
+      std::optional<std::vector<std::size_t>> driving = driving_changes(scene, cf_i, to_cf, a, why);
+      if (!driving) {
+        if (rejection.empty()) rejection = "no motion found; " + why;
+        continue;
+      }
+      if (int(driving->size()) < a.ups()) ctx.driven_cf = with_changes(a, *driving);
+      ctx.driving = std::move(*driving);
+    }
     // Candidate paths in the search order; each that tracks numerically is
     // certified, and the first certified one is the witness (one that fails
     // certification is kept as the uncertified outcome, and the search goes on).

@@ -33,6 +33,11 @@ struct SearchContext {
   const TransitionOptions& options;
   double size;
   std::vector<double> q_start;
+  // Arrivals: the changes whose progress rows drive the motion (indices into
+  // assignment.changes; driving_changes). Departures: empty.
+  std::vector<std::size_t> driving = {};
+  // When not every change drives: the CF the driving changes alone give.
+  std::optional<ContactFormation> driven_cf = {};
 };
 
 // A candidate path, built on demand.

@@ -40,7 +40,17 @@ class Classifier {
   Classifier(const Scene& scene, const Incidences& inc, const std::vector<NT>& coords, const MeanValueEnd<NT>* mv)
       : scene_(scene), A_(scene.polygon), inc_(inc), mv_(mv), m_(int(A_.size())), n_(int(scene.chain.links())) {
     for (int v = 0; v < m_; ++v) pts_.push_back({Arith<NT>::from(A_.vertex(std::size_t(v)).x), Arith<NT>::from(A_.vertex(std::size_t(v)).y)});
-    for (int j = 0; j <= n_; ++j) pts_.push_back({coords[std::size_t(2 * j)], coords[std::size_t(2 * j + 1)]});
+    // A chain vertex the equations put at an exact position (a v-v pin, or
+    // on two fixed lines) is taken there, and does not move along a path:
+    // tighter than its box.
+    for (int j = 0; j <= n_; ++j) {
+      fixed_.push_back(inc.position(B(j)).has_value());
+      if (const std::optional<ExactPoint> at = inc.position(B(j))) {
+        pts_.push_back({Arith<NT>::from(at->x), Arith<NT>::from(at->y)});
+      } else {
+        pts_.push_back({coords[std::size_t(2 * j)], coords[std::size_t(2 * j + 1)]});
+      }
+    }
   }
 
   ClassificationResult run() {
@@ -59,7 +69,7 @@ class Classifier {
   int interior_sign() const { return A_.orientation(); }  // interior on the left of each edge when +1
 
   P2<NT> vel(int p) const {
-    if (p < m_) return {NT(0), NT(0)};
+    if (p < m_ || fixed_[std::size_t(p - m_)]) return {NT(0), NT(0)};
     return mv_->chain_velocity[std::size_t(p - m_)];
   }
   Sgn by_mean_value(const NT& derivative) const {
@@ -148,10 +158,16 @@ class Classifier {
 
   // Is x strictly inside the open segment (s, t), given x on its line?
   // true / false / nullopt.
+  // (Undecided from the ends, also from x itself: on the line, x is
+  // strictly between exactly when (s - x).(t - x) < 0. Next to a changing
+  // end where x meets s or t, this form's derivative is the tighter one.)
   std::optional<bool> strictly_between(int x, int s, int t) const {
     const Sgn d1 = dot(s, x, t), d2 = dot(t, x, s);
     if (d1 == Sgn::Pos && d2 == Sgn::Pos) return true;
     if (d1 == Sgn::Neg || d2 == Sgn::Neg || d1 == Sgn::Zero || d2 == Sgn::Zero) return false;
+    const Sgn at_x = dot(x, s, t);
+    if (at_x == Sgn::Neg) return true;
+    if (at_x == Sgn::Pos || at_x == Sgn::Zero) return false;
     return std::nullopt;
   }
 
@@ -489,6 +505,7 @@ class Classifier {
   const Scene& scene_;
   const Polygon& A_;
   const Incidences& inc_;
+  std::vector<bool> fixed_;  // per chain vertex: at an exact position by the equations
   const MeanValueEnd<NT>* mv_;
   int m_, n_;
   std::vector<P2<NT>> pts_;

@@ -1,5 +1,7 @@
 #include "model.h"
 
+#include "ival.h"
+
 #include <stdexcept>
 
 #include <array>
@@ -48,7 +50,37 @@ Poly c(const Rational& v) { return Poly::constant(v); }
 
 }  // namespace
 
-Catalogue::Catalogue(const Scene& scene) : scene_(&scene) {
+namespace {
+
+// The (vertex, edge) pairs of A with the vertex exactly on the edge's line,
+// not one of its ends. Each cross product is first bounded in intervals
+// (most are far from zero) and computed exactly only when that cannot
+// decide. (Quadratic in A's size: about 1 s per million pairs.)
+std::vector<std::pair<int, int>> vertices_on_edge_lines(const Polygon& A) {
+  const int m = int(A.size());
+  std::vector<Ival> x, y;
+  for (int v = 0; v < m; ++v) {
+    x.push_back(Ival(A.vertex(std::size_t(v)).x, A.vertex(std::size_t(v)).x));
+    y.push_back(Ival(A.vertex(std::size_t(v)).y, A.vertex(std::size_t(v)).y));
+  }
+  std::vector<std::pair<int, int>> out;
+  for (int e = 0; e < m; ++e) {
+    const int b = int(A.next(std::size_t(e)));
+    const Ival ux = x[std::size_t(b)] - x[std::size_t(e)], uy = y[std::size_t(b)] - y[std::size_t(e)];
+    for (int v = 0; v < m; ++v) {
+      if (v == e || v == b) continue;
+      const Ival cross = ux * (y[std::size_t(v)] - y[std::size_t(e)]) - uy * (x[std::size_t(v)] - x[std::size_t(e)]);
+      if (cross.certainly_positive() || cross.certainly_negative()) continue;
+      const ExactPoint &a0 = A.vertex(std::size_t(e)), &a1 = A.vertex(std::size_t(b)), &p = A.vertex(std::size_t(v));
+      if ((a1.x - a0.x) * (p.y - a0.y) - (a1.y - a0.y) * (p.x - a0.x) == 0) out.push_back({v, e});
+    }
+  }
+  return out;
+}
+
+}  // namespace
+
+Catalogue::Catalogue(const Scene& scene) : scene_(&scene), a_on_lines_(vertices_on_edge_lines(scene.polygon)) {
   const Polygon& A = scene.polygon;
   const int m = int(A.size()), links = int(scene.chain.links());
   for (int k = 0; k < links; ++k) all_.push_back(lengths()[std::size_t(k)]);
@@ -137,8 +169,9 @@ std::vector<Fact> Catalogue::recognise(const Poly& f) const {
 
 // ------------------------------------------------------------- incidences
 
-Incidences::Incidences(const Scene& scene)
+Incidences::Incidences(const Scene& scene, const Catalogue& catalogue)
     : scene_(&scene), m_(int(scene.polygon.size())), n_(int(scene.chain.links())) {
+  for (const auto& [v, e] : catalogue.a_vertices_on_edge_lines()) on_.insert({v, e});
   const int points = m_ + n_ + 1, lines = m_ + n_;
   for (int p = 0; p < points; ++p) point_parent_.push_back(p);
   for (int l = 0; l < lines; ++l) line_parent_.push_back(l);
@@ -364,13 +397,29 @@ void Incidences::close_rules() {
         if (on_line(chain_point(f.p), f.q) && union_points(chain_point(f.p), a_point(f.end))) changed = true;
       }
     }
-    // A point on two fixed, non-parallel lines is at their intersection.
+    // A point on two fixed, non-parallel lines is at their intersection; a
+    // point with one coordinate known on a fixed line that is not parallel
+    // to that coordinate's axis is at the line's point with that coordinate.
     for (int p = 0; p < points && !changed; ++p) {
       if (position(p) || find_point(p) != p) continue;
       std::vector<std::pair<ExactPoint, ExactPoint>> through;
       for (const auto& [q, l] : on_)
         if (q == p)
           if (auto fl = fixed_line(l)) through.push_back(*fl);
+      auto& x = x_[std::size_t(p)];
+      auto& y = y_[std::size_t(p)];
+      for (const auto& [a, b] : through) {
+        if (x && a.x != b.x) {  // a + t (b - a) with that x
+          y = a.y + (*x - a.x) / (b.x - a.x) * (b.y - a.y);
+          changed = true;
+          break;
+        }
+        if (y && a.y != b.y) {
+          x = a.x + (*y - a.y) / (b.y - a.y) * (b.x - a.x);
+          changed = true;
+          break;
+        }
+      }
       for (std::size_t i = 0; i < through.size() && !changed; ++i) {
         for (std::size_t j = i + 1; j < through.size() && !changed; ++j) {
           const auto &[a, b] = through[i];
@@ -480,6 +529,13 @@ bool Incidences::implies(const Fact& f) const {
     }
   }
   return false;
+}
+
+bool Incidences::fixes_length(int k) const {
+  const std::optional<ExactPoint> a = position(chain_point(k)), b = position(chain_point(k + 1));
+  if (!a || !b) return false;
+  const Rational dx = b->x - a->x, dy = b->y - a->y;
+  return dx * dx + dy * dy == scene_->chain.length_squared(std::size_t(k));
 }
 
 std::map<int, Rational> Incidences::fixed_coordinates() const {

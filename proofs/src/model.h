@@ -56,17 +56,25 @@ class Catalogue {
   // The facts whose polynomials are proportional to f (several when edges
   // are parallel or on one line; pins are recognised for any value).
   std::vector<Fact> recognise(const Poly& f) const;
+  // (A's vertex, edge) pairs with the vertex exactly on the edge's line but
+  // not one of its ends (two edges of a notch's rim on one line): facts of
+  // the scene, found once (exact, behind an interval filter).
+  const std::vector<std::pair<int, int>>& a_vertices_on_edge_lines() const { return a_on_lines_; }
 
  private:
   const Scene* scene_;
   std::vector<Fact> all_;  // lengths, chain-on-edge-line, A-vertex-on-link
+  std::vector<std::pair<int, int>> a_on_lines_;
 };
 
 // Points: A's vertices 0..m-1, then chain vertices m..m+n. Lines: A's edge
 // lines 0..m-1, then link lines m..m+n-1.
 class Incidences {
  public:
-  explicit Incidences(const Scene& scene);
+  // Starts from the scene's own incidences: each chain vertex on its links'
+  // lines, each A vertex on its edges' lines and on every other edge line it
+  // lies on exactly (the catalogue's a_vertices_on_edge_lines).
+  Incidences(const Scene& scene, const Catalogue& catalogue);
   void add(const Fact& f);
   // Points p and q (point indices below) are distinct: a strict inequality
   // certified over a box known to hold the configuration, not an equation.
@@ -84,6 +92,9 @@ class Incidences {
   // The point's exact position when the facts fix it.
   std::optional<ExactPoint> position(int p) const;
   bool implies(const Fact& f) const;
+  // Link k's length holds because the facts put both its ends at exact
+  // positions that far apart (a link spanning two pinned vertices).
+  bool fixes_length(int k) const;
   // The fixed lines (each given by two distinct exact points) the point is
   // known to lie on. After close() only (a reference into its table).
   const std::vector<std::pair<ExactPoint, ExactPoint>>& fixed_lines_through(int p) const;

@@ -75,7 +75,7 @@ void add_strict_facts(const Scene& scene, Incidences& inc, const RBox& box) {
 // rows, e.g. slices and progress rows, state nothing the checker uses).
 Incidences closure_of(const Scene& scene, const Catalogue& cat, const std::vector<Poly>& rows,
                       const RBox* holding = nullptr) {
-  Incidences inc(scene);
+  Incidences inc(scene, cat);
   for (const Poly& p : rows)
     for (const Fact& f : cat.recognise(p)) inc.add(f);
   if (holding) add_strict_facts(scene, inc, *holding);
@@ -92,7 +92,8 @@ bool has_proportional(const std::vector<Poly>& rows, const Poly& f) {
 void require_cf_equations(const Scene& scene, const Catalogue& cat, const std::set<Pc>& cf, const std::vector<Poly>& rows,
                           const Incidences& inc, const std::string& what) {
   for (const Fact& f : cat.lengths())
-    if (!has_proportional(rows, f.poly)) fail(what + " lacks the length equation of link e" + std::to_string(f.p));
+    if (!has_proportional(rows, f.poly) && !inc.fixes_length(f.p))
+      fail(what + " lacks the length equation of link e" + std::to_string(f.p));
   for (const Pc& pc : cf) {
     for (const Fact& f : cat.of_pc(pc)) {
       if (!has_proportional(rows, f.poly) && !inc.implies(f)) fail(what + " does not force " + to_string(pc));
@@ -105,7 +106,7 @@ void require_cf_equations(const Scene& scene, const Catalogue& cat, const std::s
 // the CF's equations imply. (So the rows define the CF's manifold, no more.)
 void require_only_cf_equations(const Scene& scene, const Catalogue& cat, const std::set<Pc>& cf, const std::vector<Poly>& rows,
                                const std::string& what) {
-  Incidences mine(scene);
+  Incidences mine(scene, cat);
   for (const Pc& pc : cf)
     for (const Fact& f : cat.of_pc(pc)) mine.add(f);
   mine.close();
@@ -461,7 +462,9 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
   } else if (!inside(start.box, t.endpoint)) {
     fail("the endpoint box does not hold the path's end");
   }
-  const Incidences end_inc = closure_of(scene, cat, end_rows);
+  // (With the endpoint box's strict facts: changes implied at the end by
+  // others, DESIGN §5's dependent rows, follow from them.)
+  const Incidences end_inc = closure_of(scene, cat, end_rows, &t.endpoint);
   require_cf_equations(scene, cat, to.cf, end_rows, end_inc, "G(., 1)");
   require_classified(classify_configuration<Ival>(scene, end_inc, hull_of(t.endpoint)), to.cf, "the endpoint");
 }

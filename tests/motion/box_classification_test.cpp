@@ -62,3 +62,45 @@ TEST(BoxClassification, AnUndecidedLabelThatDecidesCoveringLeavesTheBoxUndecided
 
 }  // namespace
 }  // namespace csgen
+
+namespace csgen {
+namespace {
+
+Box box_around(const std::vector<double>& q, double r) { return Box::around(q, std::vector<double>(q.size(), r)); }
+
+TEST(ForcesWithStrictFacts, ALinkThroughARimReachesTheLineItsNeighbourLiesOn) {
+  // The notch: e2 (v2 (6,4) to v3 (4,4)) and e5 (v5 (2,4) to v6 (0,4)) lie
+  // on y = 4. With link 0 on e2 (p0, p1 on y = 4) and A's v5 on link 1, the
+  // line of link 1 passes through p1 and v5, both on y = 4: it is that line
+  // (so e5-e1 holds) exactly when p1 is apart from v5.
+  const Scene s = read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/notch_two_links.json");
+  const ContactFormation driven = cf(s, "{e2-e0, v5-e1}"), full = cf(s, "{e2-e0, e5-e1}");
+  // p0 = (6, 4), p1 = (3, 4), p2 = (1, 4): p1's box misses v5 = (2, 4).
+  EXPECT_TRUE(forces_with_strict_facts(s, driven, full, box_around({6, 4, 3, 4, 1, 4}, 1e-3)));
+  // The same with a box so wide that p1 may be at v5: nothing follows.
+  EXPECT_FALSE(forces_with_strict_facts(s, driven, full, box_around({6, 4, 3, 4, 1, 4}, 1.5)));
+  // A PC neither forced nor derivable (p2 on e4's line) never follows.
+  EXPECT_FALSE(forces_with_strict_facts(s, driven, cf(s, "{e2-e0, e4-v2}"), box_around({6, 4, 3, 4, 1, 4}, 1e-3)));
+}
+
+TEST(ForcesWithStrictFacts, TwoDistinctLinesMeetOnce) {
+  // The paper's scene, e0 from v0 (1.996667, 2.99555) to v1 (0, 0). With
+  // link 0 on e0 (p0, p1 on e0's line) and v1 on link 1, the lines of e0 and
+  // link 1 share v1 and p1; if p2 is off e0's line they are distinct, meet
+  // once, and p1 = v1 (the v-v at the e-e's end).
+  const Scene& s = builtin_paper_scene();
+  const ContactFormation driven = cf(s, "{e0-e0, v1-e1}"), full = cf(s, "{e0-e0, v1-v1}");
+  // p0 = 4.8 (0.5547, 0.8321) along e0's direction from p1 = v1; link 1 to
+  // p2 = (4.24, 0) on y = 0, off e0's line; link 2 from there.
+  const double ux = 1.996667 / std::hypot(1.996667, 2.99555), uy = 2.99555 / std::hypot(1.996667, 2.99555);
+  const std::vector<double> q{4.8 * ux, 4.8 * uy, 0, 0, 4.24, 0, 4.24, -5.59};
+  EXPECT_TRUE(forces_with_strict_facts(s, driven, full, box_around(q, 1e-3)));
+  // With p2 allowed onto e0's line the lines may be one: undecided.
+  std::vector<double> on_line = q;
+  on_line[4] = 4.24 * ux;
+  on_line[5] = 4.24 * uy;
+  EXPECT_FALSE(forces_with_strict_facts(s, driven, full, box_around(on_line, 1e-3)));
+}
+
+}  // namespace
+}  // namespace csgen

@@ -13,6 +13,7 @@
 #include <unistd.h>
 
 #include "csgen/graph/graph_io.h"
+#include "csgen/motion/transition.h"
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/proofs/verify.h"
@@ -100,6 +101,118 @@ TEST(Verify, AcceptsJointsSlidingOffACorner) {
   EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
   EXPECT_EQ(r.transitions, g.transitions.size());
   std::remove(path.c_str());
+}
+
+// One certified transition as a graph file of two states (the from-state
+// certified at `from_vertices`, the to-state near the motion's end), and the
+// checker's verdict on it. Fails the test when no motion certifies.
+struct OneTransition {
+  TransitionOutcome outcome;
+  proofs::VerifyReport report;
+};
+OneTransition verify_one(const Scene& s, const std::string& from, const std::vector<std::array<double, 2>>& from_vertices,
+                         const std::string& to) {
+  OneTransition out;
+  ContactStateGraph g{s, true, {}, {}, {}};
+  const ContactFormation cf_i = parse_contact_formation(from, s, "", ""), cf_j = parse_contact_formation(to, s, "", "");
+  CertifyOptions co;
+  co.guess = from_vertices;
+  CertifyResult ci = certify_state(s, cf_i, co);
+  EXPECT_TRUE(ci.certified) << from << ": " << ci.reason;
+  if (!ci.certified) return out;
+  const ConstraintSystem sys_i(s, cf_i), sys_j(s, cf_j);
+  out.outcome = find_transition(s, StateAnchor{&*ci.certificate, &sys_i}, cf_j);
+  EXPECT_EQ(out.outcome.status, TransitionOutcome::Status::Valid) << from << " -> " << to << ": " << out.outcome.reason;
+  if (out.outcome.status != TransitionOutcome::Status::Valid) return out;
+  CertifyResult cj = certify_near(s, sys_j, out.outcome.endpoint_float);
+  EXPECT_TRUE(cj.certified) << to << ": " << cj.reason;
+  if (!cj.certified) return out;
+  for (int k = 0; k < 2; ++k) {
+    ContactState st;
+    st.id = k;
+    st.cf = k == 0 ? cf_i : cf_j;
+    st.dimension = (k == 0 ? sys_i : sys_j).dimension();
+    st.certificate = k == 0 ? *ci.certificate : *cj.certificate;
+    st.vertices = st.certificate->vertices_float;
+    g.states.push_back(std::move(st));
+  }
+  Transition t;
+  t.from = 0;
+  t.to = 1;
+  t.assignment = *out.outcome.assignment;
+  t.variant = out.outcome.variant;
+  t.witness = out.outcome.path;
+  t.certified = true;
+  t.samples = {out.outcome.endpoint_float};
+  g.transitions.push_back(std::move(t));
+  const std::string path = temp_path("one");
+  write(path, graph_file_text(g));
+  out.report = verify(path, true);
+  std::remove(path.c_str());
+  return out;
+}
+
+// Rows of the changing segment that drive a change ("turn of link ...",
+// "progress of ..."): one per driving change.
+int progress_rows(const WitnessPath& w) {
+  int rows = 0;
+  for (const auto& r : w.segments.back().segment.rows)
+    rows += r.label.rfind("turn of", 0) == 0 || r.label.rfind("progress of", 0) == 0;
+  return rows;
+}
+
+TEST(Verify, AcceptsArrivalsWhoseChangesAreDependent) {
+  // DESIGN §5: several PCs change at one instant while the manifold loses
+  // fewer dimensions than there are changes. The arrival is driven by an
+  // independent subset of the changes; the others are implied at the end,
+  // where the checker derives them with strict facts of the end's box.
+  {
+    // The notch (A's rim vertices v3 = (4, 4) and v5 = (2, 4), its bottom
+    // v4 = (3, 3/2); e2 and e5 both lie on y = 4). Link 0 (length 3) rests
+    // on v3, link 1 (length 2) on v5, the joint p1 = (3, 13/4) below the
+    // mouth: p0 = p1 + 3 (v3 - p1) / |v3 - p1| = (27/5, 101/20) and
+    // p2 = p1 + 2 (v5 - p1) / |v5 - p1| = (7/5, 89/20). Raise p1 straight up:
+    // both links turn about their rims and reach y = 4 at the same instant,
+    // link 0 along e2, link 1 along e5. Two changes, one equation: CF_i has
+    // 6 - 4 = 2 dimensions, CF_j = {e2-e0, e5-e1} (p0, p1, p2 on y = 4, two
+    // lengths) has 1. Once link 0 is horizontal through v3, p1 is on y = 4,
+    // and link 1, through p1 and v5 (apart), is the line y = 4 as well.
+    const Scene s = read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/notch_two_links.json");
+    const OneTransition t = verify_one(s, "{v3-e0, v5-e1}", {{5.4, 5.05}, {3, 3.25}, {1.4, 4.45}}, "{e2-e0, e5-e1}");
+    ASSERT_TRUE(t.outcome.path.has_value());
+    EXPECT_EQ(progress_rows(*t.outcome.path), 1);
+    EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
+    EXPECT_EQ(t.report.transitions, 1u);
+  }
+  const Scene& paper = builtin_paper_scene();
+  // The paper's scene: A = v0 (1.996667, 2.99555), v1 (0, 0), v2 (6, 0);
+  // links 4.8, 4.24, 5.59. From the seed's neighbour {v0-e0, v1-e1} (link 0
+  // through A's apex v0, link 1 through v1 = (0, 0), link 2 free):
+  {
+    // ... links 0 and 1 come to lie along e0 (the line through v0 and v1)
+    // together: once link 0 lies on it, p1 is on it and link 1, through p1
+    // and v1 (apart), lies on it too. CF_i: 8 - 3 - 2 = 3 dimensions;
+    // {e0-e0, e0-e1}: p0, p1, p2 on one line, 8 - 6 = 2.
+    const OneTransition t = verify_one(paper, "{v0-e0, v1-e1}", {{3.359, 3.782}, {-0.798, 1.382}, {1.322, -2.290}, {6.808, -1.215}},
+                                       "{e0-e0, e0-e1}");
+    ASSERT_TRUE(t.outcome.path.has_value());
+    EXPECT_EQ(progress_rows(*t.outcome.path), 1);
+    EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
+  }
+  {
+    // ... an e-e arriving with a v-v at its end: link 0 turns onto e0 while
+    // v1 slides along link 1 to the joint p1. Driven by the turn alone: link
+    // 0 on e0's line puts p1 on it; link 1's line meets e0's line at v1 and
+    // at p1, and p2 is off e0's line, so the two lines are distinct and meet
+    // once: p1 = v1. (Next to the end both "v1 on link 0's line" and "v1 at
+    // p1" vanish; the checker tells v1 outside the open link 0 by the sign of
+    // (p0 - v1).(p1 - v1), whose derivative at the end is first order.)
+    const OneTransition t = verify_one(paper, "{v0-e0, v1-e1}", {{3.359, 3.782}, {-0.798, 1.382}, {1.322, -2.290}, {6.808, -1.215}},
+                                       "{e0-e0, v1-v1}");
+    ASSERT_TRUE(t.outcome.path.has_value());
+    EXPECT_EQ(progress_rows(*t.outcome.path), 1);
+    EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
+  }
 }
 
 TEST(Verify, AcceptsThePapersExample) {

@@ -51,6 +51,17 @@ BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStr
                                           const DoubleBox& box, const IncidenceStructure& end, const DoubleBox& velocity,
                                           int side);
 
+// Whether the incidences of `cf` hold at a configuration inside `box`
+// wherever the equations of `forced` do (DESIGN §5, changes whose rows are
+// dependent: the changes not driving an arrival are implied at its end).
+// `forced` is closed under two plane-geometry rules fed by strict facts of
+// the box, as the checker closes a changing end's rows: a link through A's
+// vertex a with an end p on a line through a lies on that line when p is
+// apart from a; when instead its other end is off that line, the link meets
+// the line only at a, so p = a. Exact (rational box bounds).
+bool forces_with_strict_facts(const Scene& scene, const ContactFormation& forced, const ContactFormation& cf,
+                              const Box& box);
+
 // A path piece's box (double bounds) in double intervals, without recording
 // forced facts.
 BoxClassification classify_piece_box(const Scene& scene, const IncidenceStructure& incidences, const DoubleBox& box);

@@ -33,6 +33,11 @@ struct PathSegment {
   // on the adjacent piece by the mean value form.
   std::optional<ContactFormation> end_cf;
   int end_side = 0;  // +1: the end at s = 1; -1: the end at s = 0
+  // An arrival driven by only some of its changes (driving_changes): the CF
+  // the rows force at s = 1, from which end_cf follows with strict facts of
+  // the end's box (forces_with_strict_facts, checked when the segment is
+  // certified; the checker derives it on its own). Not in the graph file.
+  std::optional<ContactFormation> end_forced;
 
   std::size_t size() const { return rows.size(); }
 };

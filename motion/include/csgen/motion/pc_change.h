@@ -58,6 +58,23 @@ struct ArrivalProgress {
 };
 ArrivalProgress arrival_progress(const Scene& scene, const PcChange& change);
 
+// The up changes whose progress rows drive an arrival (indices into
+// a.changes). Usually every up change. When the rows are dependent (DESIGN
+// §5: several PCs change at one instant but the manifold loses fewer
+// dimensions than there are changes, e.g. two links through two rims on one
+// line reaching that line together), the first subset of as many changes as
+// dimensions lost whose changes alone already give a system of CF_j's
+// dimension; the other changes are implied at the end (the checker derives
+// them from the end's equations and strict facts of its box). nullopt, with
+// `why`, when CF_j does not have fewer dimensions than CF_i or no subset
+// reaches CF_j's dimension.
+// CF_i with only the given changes made (indices into a.changes; the other
+// changes' PCs as they were, removals made).
+ContactFormation with_changes(const ChangeAssignment& a, const std::vector<std::size_t>& applied);
+std::optional<std::vector<std::size_t>> driving_changes(const Scene& scene, const ContactFormation& cf_i,
+                                                        const ContactFormation& cf_j, const ChangeAssignment& a,
+                                                        std::string& why);
+
 // Where a turn (categories 1 and 3) pivots, as a function of the
 // configuration: 1, A's vertex a along link k, (a - pk).(p(k+1) - pk); 3, the
 // chain vertex j along A's edge e, (pj - ea).(eb - ea); `middle` is its value
