@@ -110,10 +110,39 @@ class BoxSigns {
     return certified(s);
   }
   bool excludes_open_segment(PointRef x, PointRef a, PointRef b) const {
-    if (!inc_->forces_outside_open_segment(x, a, b)) return false;
-    ++tally_.from_equations;
-    return true;
+    if (inc_->forces_outside_open_segment(x, a, b) || a_vertex_outside_open_link(x, a, b)) {
+      ++tally_.from_equations;
+      return true;
+    }
+    return false;
   }
+  // A's edge and the link [p, q] cannot cross properly when an end of the
+  // link is held by the equations on an edge line L of A, its other end is
+  // certainly strictly on one side of L, and both of the edge's vertices lie
+  // on the closed other side: the link meets L only at its end, the edge
+  // lies in the other closed half-plane (a joint sliding past A's corner
+  // along an edge, the next link turning away from A).
+  bool separates(std::size_t edge, PointRef p, PointRef q) const {
+    const Polygon& poly = scene_->polygon;
+    for (const auto& line : inc_->lines()) {
+      const PointRef l0 = PointRef::a(line.a0), l1 = PointRef::a(line.a1);
+      for (auto [end, other] : {std::pair{p, q}, std::pair{q, p}}) {
+        if (!inc_->forces_collinear(end, l0, l1) || inc_->forces_collinear(other, l0, l1)) continue;
+        const Sign side = sign_of(orientation_det(at(l0), at(l1), at(other)));
+        if (!is_certain(side) || side == Sign::Zero) continue;
+        auto closed_other_side = [&](std::size_t v) {
+          const Sign sv = sign_of_int(sgn(orientation_det(poly.vertex(line.a0), poly.vertex(line.a1), poly.vertex(v))));
+          return sv == Sign::Zero || sv == negate(side);
+        };
+        if (closed_other_side(edge) && closed_other_side(poly.next(edge))) {
+          ++tally_.from_equations;
+          return true;
+        }
+      }
+    }
+    return false;
+  }
+
   Tri coincide(PointRef p, PointRef q) const {
     if (inc_->forces_coincident(p, q)) {
       forced({2, {id(p), id(q), 0}}, Sign::Zero);
@@ -162,6 +191,25 @@ class BoxSigns {
       }
     }
   }
+  // A's vertex x in the open link (a, b) needs the whole link on any line
+  // through x that holds one of its ends (else x would be that end): x is
+  // outside when the equations put an end on an edge line through x and
+  // the other end is certainly off it (a joint sliding past A's corner
+  // along an edge, the next link turning away).
+  bool a_vertex_outside_open_link(PointRef x, PointRef a, PointRef b) const {
+    if (x.body != PointRef::Body::A || a.body != PointRef::Body::B || b.body != PointRef::Body::B) return false;
+    for (const auto& line : inc_->lines()) {
+      if (std::find(line.a_on.begin(), line.a_on.end(), std::size_t(x.index)) == line.a_on.end()) continue;
+      const PointRef l0 = PointRef::a(line.a0), l1 = PointRef::a(line.a1);
+      for (auto [end, other] : {std::pair{a, b}, std::pair{b, a}}) {
+        if (!inc_->forces_collinear(end, l0, l1) || inc_->forces_collinear(other, l0, l1)) continue;
+        const Sign off = sign_of(orientation_det(at(l0), at(l1), at(other)));
+        if (is_certain(off) && off != Sign::Zero) return true;
+      }
+    }
+    return false;
+  }
+
   const Point2<NT>& at(PointRef p) const {
     if (p.body == PointRef::Body::B) {
       int pin = inc_->located_at(static_cast<std::size_t>(p.index));

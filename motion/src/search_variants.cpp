@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <memory>
 
 #include "csgen/motion/state_certificate.h"
 #include "transition_search.h"
@@ -282,7 +283,17 @@ std::optional<PathCandidate> leave_after(const SearchContext& ctx, const std::ve
 struct DepartureApproach {
   bool to_pivot = false;  // seek the changes' pivots (departure_approach) first
   bool long_way = false;  // ... the long way round
+  enum class Held { Nothing, LinkDirections, JointTurns };
+  Held held = Held::Nothing;  // ... as a translation, or moving the chain rigidly
   int walk_seed = 0;      // > 0: a CF-compliant random walk first
+};
+
+// A family's approach within CF_i, computed once and shared by its sign
+// combinations (the approach does not depend on the signs; recomputing it
+// for each was a tenth of the paper example's search).
+struct ApproachCache {
+  bool done = false;
+  NumericPath path;  // ok: the points from q_start; else reason
 };
 
 }  // namespace
@@ -306,30 +317,49 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
   auto named = [combos](const std::string& name, int combo) {
     return combos > 1 ? name + " signs " + std::to_string(combo) : name;
   };
+  // The approach a family's variants share: to the pivots (held as asked),
+  // a random walk, or none (an empty path).
+  auto approach = [&ctx, pivots](const DepartureApproach& how) {
+    NumericPath np;
+    if (!how.to_pivot) {
+      np.ok = true;
+      np.points.push_back(ctx.q_start);
+      if (how.walk_seed > 0)
+        np.points.push_back(random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
+                                        ctx.options.seed * 7919u + unsigned(how.walk_seed)));
+      return np;
+    }
+    if (pivots.phi.empty()) {
+      np.reason = "no pivot to approach";
+      return np;
+    }
+    SeekStyle style;
+    style.long_way = how.long_way;
+    if (how.held == DepartureApproach::Held::LinkDirections) style.held = link_directions(ctx.q_start);
+    if (how.held == DepartureApproach::Held::JointTurns) style.held = joint_turns(ctx.scene.chain.links());
+    np = seek_targets(ctx.scene, *ctx.from.system, pivots.phi, pivots.target, ctx.q_start, ctx.size, style);
+    if (!np.ok) np.reason = "approach: " + np.reason;
+    return np;
+  };
   std::vector<Attempt> attempts;
   auto variant = [&](const std::string& family, DepartureApproach how) {
+    auto cache = std::make_shared<ApproachCache>();
     for (int combo = 0; combo < combos; ++combo) {
       const std::string name = named(family, combo);
       attempts.push_back({name,
-                          [&ctx, signs = signs_of(combo), how, name, pivots](std::string& why, std::size_t& level) -> std::optional<PathCandidate> {
-                            if (!how.to_pivot) {
-                              std::vector<std::vector<double>> waypoints;
-                              if (how.walk_seed > 0)
-                                waypoints.push_back(random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
-                                                                ctx.options.seed * 7919u + unsigned(how.walk_seed)));
-                              return leave_after(ctx, waypoints, signs, name, why);
+                          [&ctx, signs = signs_of(combo), how, name, cache, approach](std::string& why, std::size_t& level) -> std::optional<PathCandidate> {
+                            if (!cache->done) {
+                              cache->path = approach(how);
+                              cache->done = true;
                             }
-                            if (pivots.phi.empty()) {
-                              why = "no pivot to approach";
-                              return std::nullopt;
-                            }
-                            SeekStyle style;
-                            style.long_way = how.long_way;
-                            NumericPath np = seek_targets(ctx.scene, *ctx.from.system, pivots.phi, pivots.target,
-                                                          ctx.q_start, ctx.size, style);
+                            const NumericPath& np = cache->path;
                             if (!np.ok) {
-                              why = "approach: " + np.reason;
+                              why = np.reason;
                               return std::nullopt;
+                            }
+                            if (!how.to_pivot) {
+                              const std::vector<std::vector<double>> waypoints(np.points.begin() + 1, np.points.end());
+                              return leave_after(ctx, waypoints, signs, name, why);
                             }
                             // Follow the numeric approach closely enough: more waypoints
                             // when sparse ones cut a corner through A.
@@ -357,13 +387,20 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
     }
   }
   if (!ctx.options.hints.empty()) return attempts;
+  using Held = DepartureApproach::Held;
   variant("direct", {});
   if (!ctx.options.try_variants) return attempts;
-  variant("approach-pivot", {true, false, 0});
-  variant("approach-walk", {false, false, 2});
-  variant("approach-walk-2", {false, false, 3});
-  variant("approach-walk-3", {false, false, 4});
-  variant("approach-pivot-long-way", {true, true, 0});
+  variant("approach-pivot", {true, false, Held::Nothing, 0});
+  // The pivot approached as a translation (every link's direction held)
+  // or moving the chain rigidly: the minimum-norm approach turns the
+  // joints as it slides, and links meet each other or A on the way
+  // (DESIGN §5's "a translation of e^B along e^A is needed first").
+  variant("translate-to-pivot", {true, false, Held::LinkDirections, 0});
+  if (ctx.scene.chain.links() > 1) variant("rigid-to-pivot", {true, false, Held::JointTurns, 0});
+  variant("approach-walk", {false, false, Held::Nothing, 2});
+  variant("approach-walk-2", {false, false, Held::Nothing, 3});
+  variant("approach-walk-3", {false, false, Held::Nothing, 4});
+  variant("approach-pivot-long-way", {true, true, Held::Nothing, 0});
   return attempts;
 }
 

@@ -384,10 +384,33 @@ class Classifier {
     if (a == Sgn::Unknown || b == Sgn::Unknown) return Tri::Unknown;
     return a != b ? Tri::True : Tri::False;
   }
+  // Edge e and link k cannot cross properly when the equations hold an end
+  // of the link on a fixed line that has the link's other end strictly on
+  // one side and both of the edge's vertices on the closed other side: the
+  // link meets that line only at its end, the edge lies in the other closed
+  // half-plane.
+  bool separated(int e, int k) const {
+    const ExactPoint &a0 = A_.vertex(std::size_t(e)), &a1 = A_.vertex(A_.next(std::size_t(e)));
+    for (int end : {k, k + 1}) {
+      const P2<NT>& other = pts_[std::size_t(B(end == k ? k + 1 : k))];
+      for (const auto& [u, w] : inc_.fixed_lines_through(B(end))) {
+        const NT side_nt = NT(Arith<NT>::from(w.x - u.x) * (other.y - Arith<NT>::from(u.y))) -
+                           NT(Arith<NT>::from(w.y - u.y) * (other.x - Arith<NT>::from(u.x)));
+        const Sgn side = Arith<NT>::sign(side_nt);
+        if (side != Sgn::Pos && side != Sgn::Neg) continue;
+        auto closed_other_side = [&](const ExactPoint& v) {
+          const Rational c = cross(u, w, v);
+          return c == 0 || (c > 0) != (side == Sgn::Pos);
+        };
+        if (closed_other_side(a0) && closed_other_side(a1)) return true;
+      }
+    }
+    return false;
+  }
   void crossings() {
     for (int e = 0; e < m_; ++e) {
       for (int k = 0; k < n_; ++k) {
-        if (apart(A(e), A(next(e)), B(k), B(k + 1))) continue;
+        if (apart(A(e), A(next(e)), B(k), B(k + 1)) || separated(e, k)) continue;
         const Tri crosses =
             tri_and(strictly_opposite(orient(A(e), A(next(e)), B(k)), orient(A(e), A(next(e)), B(k + 1))),
                     strictly_opposite(orient(B(k), B(k + 1), A(e)), orient(B(k), B(k + 1), A(next(e)))));

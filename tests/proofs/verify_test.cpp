@@ -215,6 +215,26 @@ TEST(Verify, AcceptsArrivalsWhoseChangesAreDependent) {
   }
 }
 
+TEST(Verify, AcceptsADepartureThatSlidesToItsPivotFirst) {
+  // The paper's scene: A = v0 (1.996667, 2.99555), v1 (0, 0), v2 (6, 0).
+  // {e1-e0} with link 0 on the base e1 (y = 0) at x in [-4.669, 0.131], the
+  // rest of the chain hanging below: p2 = (2.087, -3.762), p3 = (6.729,
+  // -0.648). To tilt link 0 about A's v2 (category 2, into {v2-e0}) v2 must
+  // lie inside link 0, so the link first slides right by more than 5.87.
+  // The minimum-norm approach to the pivot turns the joints on the way (links
+  // 0 and 2 meet); as a translation (every link's direction held) the chain
+  // slides along y = 0, the joint p1 passing exactly over A's corner v2. There
+  // the pair v2-v1 is covered by e1-e0 (the CF stays), and A's vertex v2 is
+  // not in the open link 1, nor can link 1 cross e2: p1 is held on y = 0,
+  // p2 is strictly below it, and e2 lies in y >= 0 (they meet at most at p1).
+  const Scene& paper = builtin_paper_scene();
+  const OneTransition t = verify_one(paper, "{e1-e0}", {{-4.668919, 0}, {0.131081, 0}, {2.087092, -3.761864}, {6.729307, -0.647712}},
+                                     "{v2-e0}");
+  ASSERT_TRUE(t.outcome.path.has_value());
+  EXPECT_GT(t.outcome.path->segments.size(), 1u);  // an approach within {e1-e0} first
+  EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
+}
+
 TEST(Verify, AcceptsThePapersExample) {
   const proofs::VerifyReport r = verify(generated("paper"), true);
   EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);

@@ -26,6 +26,19 @@ std::string_view to_string(JointState s) {
   return "?";
 }
 
+std::string describe_undecided(const Penetration& p) {
+  const std::string a = std::to_string(p.unknown_a_element);
+  switch (p.unknown_kind) {
+    case Penetration::Kind::CrossesEdge: return "a crossing of edge e" + a;
+    case Penetration::Kind::ThroughVertex: return "a pass through vertex v" + a;
+    case Penetration::Kind::EndOnEdgeInward: return "an end on edge e" + a + " pointing inwards";
+    case Penetration::Kind::EndAtVertexInward: return "an end at vertex v" + a + " pointing inwards";
+    case Penetration::Kind::EndInside: return "an end inside A";
+    case Penetration::Kind::None: break;
+  }
+  return "?";
+}
+
 std::string describe(const FreenessViolation& v, const Scene& scene) {
   using K = FreenessViolation::Kind;
   const std::string link = "link e" + std::to_string(v.link);

@@ -14,8 +14,15 @@
 //        true only when x cannot lie in the open segment (a, b) whatever the
 //        signs say (the box source: x is held on a line through a but not b,
 //        and two lines meet only at a); the exact source never needs it.
+//   bool separates(std::size_t edge, PointRef p, PointRef q) const;
+//        true only when A's edge and the link [p, q] cannot cross properly
+//        whatever the signs say (the box source: an end of the link is held
+//        on a line that has the link's other end strictly on one side and
+//        the edge on the closed other side, so they meet at most where the
+//        link ends); the exact source never needs it.
 
 #include <cstddef>
+#include <string>
 
 #include "csgen/kernel/exact_signs.h"
 #include "csgen/kernel/sign.h"
@@ -155,7 +162,11 @@ struct Penetration {
   Kind kind = Kind::None;
   int a_element = -1;
   int b_vertex = -1;
+  // result Unknown: the first test that was undecided (for messages).
+  Kind unknown_kind = Kind::None;
+  int unknown_a_element = -1;
 };
+std::string describe_undecided(const Penetration& p);  // "a crossing of edge e2", "link end v1 on edge e2", ...
 
 // Link [p, q] (B's vertices jp, jq) meets the interior of A. Complete and
 // sound: a component of link ∩ int(A) either ends at a boundary point where
@@ -174,9 +185,14 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
   auto consider = [&](Tri t, Penetration::Kind kind, int a_element, int b_vertex) {
     if (t == Tri::True) out = {Tri::True, kind, a_element, b_vertex};
     else out.result = tri_or(out.result, t);
+    if (t == Tri::Unknown && out.unknown_kind == Penetration::Kind::None) {
+      out.unknown_kind = kind;
+      out.unknown_a_element = a_element;
+    }
     return out.result == Tri::True;
   };
   for (std::size_t i = 0; i < m; ++i) {
+    if (s.separates(i, p, q)) continue;
     Tri crosses = strictly_opposite(s.orientation(vertex_a(i), vertex_a(poly.next(i)), p),
                                     s.orientation(vertex_a(i), vertex_a(poly.next(i)), q));
     crosses = tri_and_then(crosses, [&] {
@@ -207,8 +223,13 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
     }
   }
   if (touches == Tri::True) return out;
-  // Touching the boundary nowhere: the link is inside A or outside it entirely.
-  Tri inside = tri_and_then(tri_not(touches), [&] { return strictly_inside(s, p); });
+  // Touching the boundary nowhere: the link is inside A or outside it
+  // entirely, and either end tells which (one may lie too close to A's
+  // boundary for the test, e.g. a joint passing A's corner).
+  Tri inside = tri_and_then(tri_not(touches), [&] {
+    const Tri at_p = strictly_inside(s, p);
+    return at_p == Tri::Unknown ? strictly_inside(s, q) : at_p;
+  });
   consider(inside, Penetration::Kind::EndInside, -1, static_cast<int>(jp));
   return out;
 }

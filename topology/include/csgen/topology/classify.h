@@ -186,7 +186,7 @@ Classification classify(const S& s, ClassifyScope scope = ClassifyScope::Full) {
   // 4. Freeness: no link meets A's interior, no self-contact, joint limits.
   for (std::size_t k = 0; k < n; ++k) {
     Penetration p = link_meets_interior(s, k, k + 1);
-    if (p.result == Tri::Unknown) return undecided("penetration of link e" + std::to_string(k));
+    if (p.result == Tri::Unknown) return undecided("penetration of link e" + std::to_string(k) + " (" + describe_undecided(p) + ")");
     if (p.result == Tri::True) {
       FreenessViolation v{FreenessViolation::Kind::Penetration, p};
       v.link = static_cast<int>(k);
