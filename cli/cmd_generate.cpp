@@ -1,5 +1,6 @@
 // csgen generate [SCENE] [-o graph.json] [--float-only] [--threads N] [--auto-seeds]
 //                [--graphml FILE] [--dot FILE] [--keep-uncertified] [--seed N] [--quiet]
+//                [--representatives N] [--no-reversal]
 
 #include <nlohmann/json.hpp>
 
@@ -21,6 +22,8 @@ struct GenerateCliOptions {
   std::string output, graphml, dot, log;
   bool float_only = false, auto_seeds = false, keep_uncertified = false, quiet = false;
   int threads = 1;
+  int representatives = 4;
+  bool no_reversal = false;
   std::uint64_t seed = 1;
 };
 
@@ -47,6 +50,9 @@ int run_generate(const GenerateCliOptions& o) {
   go.auto_seeds = o.auto_seeds;
   go.keep_uncertified = o.keep_uncertified;
   go.seed = o.seed;
+  if (o.representatives < 1 || o.representatives > 64) throw ArgumentError("--representatives", "must be between 1 and 64");
+  go.max_representatives = o.representatives;
+  go.reverse_arrivals = !o.no_reversal;
   const bool tty = isatty(STDERR_FILENO) && !o.quiet;
   if (tty) {
     go.progress = [](const GenerateProgress& p) {
@@ -88,6 +94,9 @@ Runner add_generate(CLI::App& app) {
   app.add_option("--log", o->log, "write one line per hypothesis checked: its outcome and why");
   app.add_flag("--keep-uncertified", o->keep_uncertified, "keep transitions found numerically but not certified (marked)");
   app.add_option("--seed", o->seed, "random seed of the searches (deterministic)");
+  app.add_option("--representatives", o->representatives,
+                 "certified configurations kept per state, each tried again where the others failed (default 4; 1: the paper's one per state)");
+  app.add_flag("--no-reversal", o->no_reversal, "do not try failed arrivals as the opposite departure run backwards");
   app.add_flag("-q,--quiet", o->quiet, "print nothing");
   return [o] { return run_generate(*o); };
 }

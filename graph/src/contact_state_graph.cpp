@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
 #include <deque>
 #include <functional>
 #include <map>
@@ -11,6 +13,7 @@
 #include <thread>
 
 #include "csgen/kernel/predicate_stats.h"
+#include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
 #include "csgen/topology/hypotheses.h"
 
@@ -59,338 +62,603 @@ std::vector<std::array<double, 2>> pairs(const std::vector<double>& q) {
   return v;
 }
 
-// A state's certified anchor, kept with its system for transitions.
-struct Node {
-  ContactState state;
-  std::optional<ConstraintSystem> system;
-};
-
-// Float-only: a stand-in anchor holding the float configuration (never
-// certified; the search only tracks numerically from it).
-StateAnchor anchor_of(const Node& n, StateCertificate& float_cert) {
-  if (n.state.certificate) return StateAnchor{&*n.state.certificate, &*n.system};
-  float_cert.kind = StateCertificate::Kind::Exact;
-  float_cert.cf = n.state.cf;
-  for (const auto& v : n.state.vertices) {
-    float_cert.exact_vertices.push_back({rational_from_double(v[0]), rational_from_double(v[1])});
+std::vector<double> flat(const std::vector<std::array<double, 2>>& v) {
+  std::vector<double> q;
+  for (const auto& p : v) {
+    q.push_back(p[0]);
+    q.push_back(p[1]);
   }
-  return StateAnchor{&float_cert, &*n.system};
+  return q;
 }
 
-// The result of checking one hypothesis (possibly on a worker thread).
-struct HypothesisResult {
-  ContactFormation to;
-  TransitionOutcome outcome;
-  std::optional<StateCertificate> new_state;   // certified mode: the reached state's own certificate
-  std::optional<std::vector<double>> new_float;  // float-only mode
-  std::string new_state_failure;
-  double seconds_states = 0;
+// The LN graph under construction (see generate_graph). Nodes are states by
+// CF; each keeps its representatives. Work items are (state, representative)
+// pairs: a state's hypotheses are checked from its first representative,
+// and those not yet found valid again from each further one.
+class GraphBuilder {
+ public:
+  GraphBuilder(const Scene& scene, const GenerateOptions& options)
+      : scene_(scene), options_(options), size_(scene_size(scene)), graph_{scene, options.certify, {}, {}, {}} {}
+
+  ContactStateGraph run();
+
+ private:
+  struct Rep {
+    std::optional<StateCertificate> certificate;  // certified mode
+    std::vector<double> q;                        // float view
+  };
+  struct Node {
+    ContactState state;  // (its certificate and vertices are rep 0's; set at the end)
+    ConstraintSystem system;
+    std::vector<Rep> reps;
+    std::optional<HypothesisReport> hypotheses;   // from the first expansion on
+    std::set<ContactFormation> reached;           // CFs a transition from here reaches
+  };
+  // A hypothesis that failed (not as mixed) from some representative.
+  struct Failure {
+    TransitionOutcome::Status status;
+    int rep = 0;
+    bool arrival = false;
+    std::vector<double> endpoint;  // where an uncertified motion ended
+  };
+  struct WorkItem {
+    int node, rep;
+  };
+  // The result of checking one hypothesis (possibly on a worker thread).
+  struct HypothesisResult {
+    ContactFormation to;
+    TransitionOutcome outcome;
+    std::optional<Rep> new_state;       // the reached CF's first representative, when it is no state yet
+    std::string new_state_failure;
+    std::vector<double> typical;        // where the motion ended, walked into the CF
+    bool joined = false;                // typical joins a representative the reached state had ...
+    std::size_t reps_seen = 0;          // ... among its first reps_seen (0: it was no state yet)
+    double seconds_states = 0;
+  };
+  // A configuration that may stand for another region of a state.
+  struct Candidate {
+    int node;
+    std::vector<double> q;
+    std::size_t checked_reps;  // representatives it is known not to join
+  };
+
+  // --- helpers
+  int find_node(const ContactFormation& cf) const {
+    auto it = index_.find(cf);
+    return it == index_.end() ? -1 : it->second;
+  }
+  StateAnchor anchor(const Node& n, int rep, StateCertificate& float_cert) const;
+  template <class F>
+  void parallel_for(std::size_t count, F&& f);
+  int add_node(const ContactFormation& cf, Rep rep, int seed_index, bool is_seed);
+  bool add_representative(int id, const std::vector<double>& q);
+  bool joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const;
+  std::optional<Rep> certified_rep(const ConstraintSystem& sys, const std::vector<double>& q,
+                                   const std::vector<double>* fallback, std::string* failure) const;
+  void add_transition(int from, int to, int from_rep, const TransitionOutcome& o);
+
+  // --- phases
+  void try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess, bool automatic,
+                int budget);
+  void expand(WorkItem item);
+  void run_bfs();
+  void auto_seeds();
+  void reverse_pass();
+  bool reverse_arrivals();
+  ContactStateGraph finish();
+
+  const Scene& scene_;
+  const GenerateOptions& options_;
+  const double size_;
+  ContactStateGraph graph_;
+  GraphStats& st_ = graph_.stats;
+  const Clock::time_point t_total_ = Clock::now();
+  std::deque<Node> nodes_;  // (stable references while it grows)
+  std::map<ContactFormation, int> index_;
+  std::deque<WorkItem> frontier_;
+  std::mutex stats_mutex_;
+  std::size_t checked_ = 0;
+  std::set<ContactFormation> hypothesized_cfs_;
+  std::map<std::pair<int, ContactFormation>, Failure> failed_;
 };
+
+StateAnchor GraphBuilder::anchor(const Node& n, int rep, StateCertificate& float_cert) const {
+  const Rep& r = n.reps[std::size_t(rep)];
+  if (r.certificate) return StateAnchor{&*r.certificate, &n.system};
+  // Float-only: a stand-in holding the float configuration (never
+  // certified; the search only tracks numerically from it).
+  float_cert.kind = StateCertificate::Kind::Exact;
+  float_cert.cf = n.state.cf;
+  for (std::size_t i = 0; i + 1 < r.q.size(); i += 2)
+    float_cert.exact_vertices.push_back({rational_from_double(r.q[i]), rational_from_double(r.q[i + 1])});
+  return StateAnchor{&float_cert, &n.system};
+}
+
+// f(0) .. f(count - 1) on the generator's threads; each worker counts in
+// its own thread-local statistics, merged at the end.
+template <class F>
+void GraphBuilder::parallel_for(std::size_t count, F&& f) {
+  std::atomic<std::size_t> next{0};
+  auto work = [&]() {
+    krawczyk_stats() = {};
+    transition_stats() = {};
+    for (std::size_t k = next++; k < count; k = next++) f(k);
+    std::lock_guard<std::mutex> lock(stats_mutex_);
+    st_.krawczyk.merge(krawczyk_stats());
+    st_.search.merge(transition_stats());
+  };
+  const int threads = std::max(1, std::min<int>(options_.threads, int(count)));
+  std::vector<std::thread> pool;
+  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
+  work();
+  for (auto& th : pool) th.join();
+}
+
+int GraphBuilder::add_node(const ContactFormation& cf, Rep rep, int seed_index, bool is_seed) {
+  const int id = int(nodes_.size());
+  nodes_.push_back(Node{ContactState{}, ConstraintSystem(scene_, cf), {}, std::nullopt, {}});
+  Node& n = nodes_.back();
+  n.state.id = id;
+  n.state.cf = cf;
+  n.state.dimension = n.system.dimension();
+  n.state.seed = is_seed;
+  n.state.found_from_seed = seed_index;
+  n.reps.push_back(std::move(rep));
+  index_[cf] = id;
+  frontier_.push_back({id, 0});
+  if (seed_index >= 0) ++st_.seeds[std::size_t(seed_index)].states_contributed;
+  return id;
+}
+
+// A configuration of the state's CF joins one of its representatives from
+// `from_rep` on by a CF-compliant route (numerically: a guide).
+bool GraphBuilder::joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const {
+  for (std::size_t r = from_rep; r < n.reps.size(); ++r)
+    if (compliant_route(scene_, n.system, n.reps[r].q, q, size_)) return true;
+  return false;
+}
+
+// A representative at q (certified mode: certified near q, else near the
+// fallback configuration); nullopt with the reason when that fails.
+std::optional<GraphBuilder::Rep> GraphBuilder::certified_rep(const ConstraintSystem& sys, const std::vector<double>& q,
+                                                             const std::vector<double>* fallback,
+                                                             std::string* failure) const {
+  if (!options_.certify) return Rep{std::nullopt, q};
+  CertifyResult c = certify_near(scene_, sys, q, true, 256, true);
+  if (!c.certified && fallback) c = certify_near(scene_, sys, *fallback, true, 256, true);
+  if (!c.certified) {
+    if (failure) *failure = c.reason;
+    return std::nullopt;
+  }
+  std::vector<double> view = flat(c.certificate->vertices_float);
+  return Rep{std::move(c.certificate), std::move(view)};
+}
+
+// Another representative of state `id` at q, when there is room for one and
+// it is certified; then its failed hypotheses are checked from it too.
+bool GraphBuilder::add_representative(int id, const std::vector<double>& q) {
+  Node& n = nodes_[std::size_t(id)];
+  if (int(n.reps.size()) >= options_.max_representatives) return false;
+  std::optional<Rep> rep = certified_rep(n.system, q, nullptr, nullptr);
+  if (!rep) return false;
+  n.reps.push_back(std::move(*rep));
+  ++st_.representatives;
+  frontier_.push_back({id, int(n.reps.size()) - 1});
+  return true;
+}
+
+void GraphBuilder::add_transition(int from, int to, int from_rep, const TransitionOutcome& o) {
+  if (o.status == TransitionOutcome::Status::Valid) {
+    ++st_.geometrically_valid;
+    ++st_.found_by_variant[o.variant];
+  }
+  Transition t;
+  t.id = int(graph_.transitions.size());
+  t.from = from;
+  t.to = to;
+  t.assignment = *o.assignment;
+  t.variant = o.variant;
+  t.witness = o.path;
+  t.from_representative = from_rep;
+  t.certified = options_.certify && o.status == TransitionOutcome::Status::Valid;
+  // A handful of configurations along the path for drawing (the last is
+  // the path's end).
+  const std::size_t count = o.samples.size();
+  for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
+  graph_.transitions.push_back(std::move(t));
+  nodes_[std::size_t(from)].reached.insert(nodes_[std::size_t(to)].state.cf);
+}
+
+void GraphBuilder::try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess,
+                            bool automatic, int budget) {
+  GraphStats::SeedInfo info;
+  info.cf = to_string(cf);
+  info.automatic = automatic;
+  const int existing = find_node(cf);
+  if (existing >= 0) {
+    nodes_[std::size_t(existing)].state.seed = true;
+    info.certified = true;
+    info.reason = "already a state";
+    st_.seeds.push_back(info);
+    return;
+  }
+  CertifyOptions co;
+  co.guess = std::move(guess);
+  co.seed = options_.seed;
+  co.max_candidates = budget;
+  const int seed_index = int(st_.seeds.size());
+  if (options_.certify) {
+    CertifyResult r = certify_state(scene_, cf, co);
+    info.certified = r.certified;
+    info.reason = r.certified ? "" : r.reason;
+    st_.seeds.push_back(info);
+    if (r.certified) {
+      std::vector<double> view = flat(r.certificate->vertices_float);
+      add_node(cf, Rep{std::move(r.certificate), std::move(view)}, seed_index, true);
+    }
+  } else {
+    std::optional<std::vector<double>> q = find_float_state(scene_, cf, co);
+    info.certified = q.has_value();
+    info.reason = q ? "" : "no configuration found";
+    st_.seeds.push_back(info);
+    if (q) add_node(cf, Rep{std::nullopt, *q}, seed_index, true);
+  }
+}
+
+// One work item: the state's hypotheses from one of its representatives (all
+// of them from the first; from a further one those that failed so far), in
+// parallel, merged in hypothesis order (the same graph whatever the thread
+// count). The first expansion also looks at float samples of the CF for
+// configurations no route joins to the first representative.
+void GraphBuilder::expand(WorkItem item) {
+  const int id = item.node;
+  const bool first = item.rep == 0;
+  if (first) {
+    Node& node = nodes_[std::size_t(id)];
+    const auto t_h = Clock::now();
+    node.hypotheses = hypothesize(scene_, node.state.cf);
+    st_.seconds_hypothesize += since(t_h);
+    const HypothesisReport& h = *node.hypotheses;
+    st_.raw_combinations += h.raw_assignments;
+    st_.candidates += h.candidates;
+    for (std::size_t r = 0; r < 10; ++r) st_.rule_pruned[r] += h.removed_by_rule[r];
+    st_.hypothesized += h.hypotheses.size();
+    hypothesized_cfs_.insert(h.hypotheses.begin(), h.hypotheses.end());
+  }
+  const Node& node = nodes_[std::size_t(id)];
+  std::vector<ContactFormation> todo;
+  std::size_t already = 0;  // (first expansion) hypotheses some earlier motion already settled
+  for (const auto& to : node.hypotheses->hypotheses) {
+    if (node.reached.count(to)) {
+      already += first;
+      continue;
+    }
+    if (first || failed_.count({id, to})) todo.push_back(to);
+  }
+  st_.geometrically_valid += already;  // (counted when they were added as someone's reverse)
+  const bool sample = first && options_.samples_per_state > 0 && options_.max_representatives > 1;
+  std::vector<HypothesisResult> results(todo.size());
+  std::vector<std::vector<double>> samples;  // not joined to the first representative
+  TransitionOptions to_opts;
+  to_opts.certify = options_.certify;
+  to_opts.seed = unsigned(options_.seed);
+  to_opts.random_approaches = first;  // (a further representative is itself another start)
+  const auto t_t = Clock::now();
+  parallel_for(todo.size() + (sample ? 1 : 0), [&](std::size_t k) {
+    if (k == todo.size()) {
+      for (auto& q : sample_float_states(scene_, node.state.cf, options_.samples_per_state, 4 * options_.samples_per_state,
+                                         options_.seed * 7919u + unsigned(id)))
+        if (!joins_any(node, q, 0)) samples.push_back(std::move(q));
+      return;
+    }
+    HypothesisResult& res = results[k];
+    res.to = todo[k];
+    StateCertificate float_cert;
+    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, to_opts);
+    if (res.outcome.status != TransitionOutcome::Status::Valid) return;
+    const auto t_s = Clock::now();
+    // Where the motion ended (just past the CF's boundary), walked to a
+    // typical configuration of the CF: the new state's representative, or
+    // perhaps another region of a state.
+    const int target = find_node(res.to);  // (the nodes do not change while workers run)
+    const ConstraintSystem sys_j = target >= 0 ? nodes_[std::size_t(target)].system : ConstraintSystem(scene_, res.to);
+    res.typical = random_walk(scene_, sys_j, res.outcome.endpoint_float, size_, 6, 0.03,
+                              unsigned(options_.seed) * 104729u + unsigned(k) + 7u * unsigned(item.rep));
+    if (target < 0) {
+      res.new_state = certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure);
+    } else {
+      const Node& t = nodes_[std::size_t(target)];
+      res.reps_seen = t.reps.size();
+      res.joined = int(t.reps.size()) >= options_.max_representatives || joins_any(t, res.typical, 0);
+    }
+    res.seconds_states = since(t_s);
+  });
+  st_.seconds_transitions += since(t_t);
+  std::vector<Candidate> candidates;
+  for (auto& res : results) {
+    ++checked_;
+    const TransitionOutcome& o = res.outcome;
+    if (std::getenv("CSGEN_DEBUG_TIMES")) std::fprintf(stderr, "T %d %d %.6f %s\n", int(o.status), item.rep, o.seconds, o.reason.substr(0, 60).c_str());
+    if (options_.on_outcome) options_.on_outcome(nodes_[std::size_t(id)].state, res.to, o);
+    st_.seconds_states += res.seconds_states;
+    if (!first) ++st_.retried;
+    const bool mixed = o.reason.find("passes through another CF") != std::string::npos;
+    const bool valid = o.status == TransitionOutcome::Status::Valid ||
+                       (o.status == TransitionOutcome::Status::Uncertified && options_.keep_uncertified);
+    if (first && o.status == TransitionOutcome::Status::Rejected) {
+      ++st_.rejected;
+      if (mixed) ++st_.mixed;
+    }
+    if (first && o.status == TransitionOutcome::Status::Uncertified) ++st_.uncertified;
+    if (!valid) {
+      if (first && !mixed) {
+        const bool arrival = o.assignment && o.assignment->direction == ChangeAssignment::Direction::Arrival;
+        failed_[{id, res.to}] = Failure{o.status, item.rep, arrival, o.status == TransitionOutcome::Status::Uncertified
+                                                                           ? o.endpoint_float
+                                                                           : std::vector<double>{}};
+      }
+      continue;
+    }
+    if (!first) {
+      // Recounted: from the first representative it was rejected or uncertified.
+      const Failure was = failed_.at({id, res.to});
+      if (was.status == TransitionOutcome::Status::Rejected) --st_.rejected;
+      else --st_.uncertified;
+      ++st_.found_from_other_representative;
+      failed_.erase({id, res.to});
+    }
+    int to = find_node(res.to);
+    if (to < 0) {
+      if (options_.certify && !res.new_state) {
+        ++st_.state_certificate_failed;
+        continue;
+      }
+      if (nodes_.size() >= options_.max_states) continue;
+      to = add_node(res.to, res.new_state ? std::move(*res.new_state) : Rep{std::nullopt, res.typical},
+                    nodes_[std::size_t(id)].state.found_from_seed, false);
+    } else if (!res.joined) {
+      candidates.push_back({to, res.typical, res.reps_seen});
+    }
+    add_transition(id, to, item.rep, o);
+  }
+  for (auto& q : samples) candidates.push_back({id, std::move(q), 1});
+  // Candidates for further representatives, in order: checked against the
+  // representatives added since the workers looked (rarely any), certified.
+  for (Candidate& c : candidates) {
+    const Node& n = nodes_[std::size_t(c.node)];
+    if (int(n.reps.size()) >= options_.max_representatives || joins_any(n, c.q, c.checked_reps)) continue;
+    add_representative(c.node, c.q);
+  }
+}
+
+void GraphBuilder::run_bfs() {
+  while (!frontier_.empty()) {
+    const WorkItem item = frontier_.front();
+    frontier_.pop_front();
+    expand(item);
+    if (options_.progress) options_.progress({nodes_.size(), frontier_.size(), checked_, since(t_total_)});
+  }
+}
+
+// Every CF of the highest cardinality found that survives the rules (single
+// PCs when the scene has no seeds, or none was certified) seeds a BFS.
+void GraphBuilder::auto_seeds() {
+  std::size_t k = 1;
+  for (const auto& n : nodes_) k = std::max(k, n.state.cf.cardinality());
+  std::vector<PrincipalContact> all;
+  for (std::size_t i = 0; i < scene_.polygon.size(); ++i) {
+    for (int kind_a = 0; kind_a < 2; ++kind_a) {
+      Element a = kind_a ? Element::vertex(int(i)) : Element::edge(int(i));
+      for (std::size_t j = 0; j <= scene_.chain.links(); ++j) all.push_back({a, Element::vertex(int(j))});
+      for (std::size_t j = 0; j < scene_.chain.links(); ++j) all.push_back({a, Element::edge(int(j))});
+    }
+  }
+  RuleContext ctx(scene_);
+  std::vector<std::size_t> pick;
+  std::vector<ContactFormation> candidates;
+  std::function<void(std::size_t)> choose = [&](std::size_t from) {
+    if (pick.size() == k) {
+      std::vector<PrincipalContact> pcs;
+      for (std::size_t p : pick) pcs.push_back(all[p]);
+      ContactFormation cf(pcs);
+      if (first_firing_rule(ctx, cf) == 0 && find_node(cf) < 0) candidates.push_back(cf);
+      return;
+    }
+    for (std::size_t p = from; p < all.size(); ++p) {
+      pick.push_back(p);
+      choose(p + 1);
+      pick.pop_back();
+    }
+  };
+  if (k > 0) choose(0);
+  std::sort(candidates.begin(), candidates.end());
+  for (const auto& cf : candidates) {
+    if (find_node(cf) >= 0) continue;  // reached by an earlier automatic seed's BFS
+    const auto t_s = Clock::now();
+    const std::size_t before = st_.seeds.size();
+    try_seed(cf, std::nullopt, true, options_.auto_seed_candidates);
+    st_.seconds_seeds += since(t_s);
+    if (st_.seeds.size() > before && !st_.seeds.back().certified) st_.seeds.pop_back();  // unrealizable: not a seed
+    run_bfs();
+  }
+}
+
+// The reverse pass: a motion x -> j that was found, whose reverse j -> x was
+// hypothesised from j but not found from j's representatives, is searched
+// again starting where x -> j ended (see TransitionOptions::hints).
+void GraphBuilder::reverse_pass() {
+  struct Retry {
+    int from, to;
+    std::vector<double> hint;
+    TransitionOutcome outcome;
+  };
+  std::vector<Retry> retries;
+  std::set<std::pair<int, int>> present;
+  for (const auto& t : graph_.transitions) present.insert({t.from, t.to});
+  for (const auto& t : graph_.transitions) {
+    if (t.samples.empty() || present.count({t.to, t.from})) continue;
+    if (!failed_.count({t.to, nodes_[std::size_t(t.from)].state.cf})) continue;
+    retries.push_back({t.to, t.from, t.samples.back(), {}});
+    present.insert({t.to, t.from});  // one retry per pair
+  }
+  const auto t_r = Clock::now();
+  parallel_for(retries.size(), [&](std::size_t k) {
+    Retry& r = retries[k];
+    TransitionOptions to_opts;
+    to_opts.certify = options_.certify;
+    to_opts.seed = unsigned(options_.seed);
+    to_opts.hints = {r.hint};
+    StateCertificate float_cert;
+    r.outcome = find_transition(scene_, anchor(nodes_[std::size_t(r.from)], 0, float_cert),
+                                nodes_[std::size_t(r.to)].state.cf, to_opts);
+  });
+  st_.seconds_transitions += since(t_r);
+  for (const auto& r : retries) {
+    const ContactFormation& to_cf = nodes_[std::size_t(r.to)].state.cf;
+    if (options_.on_outcome) options_.on_outcome(nodes_[std::size_t(r.from)].state, to_cf, r.outcome);
+    if (r.outcome.status != TransitionOutcome::Status::Valid) continue;
+    // Recounted: the hypothesis was counted as rejected or uncertified.
+    if (failed_.at({r.from, to_cf}).status == TransitionOutcome::Status::Rejected) --st_.rejected;
+    else --st_.uncertified;
+    failed_.erase({r.from, to_cf});
+    ++st_.found_by_reverse_end;
+    add_transition(r.from, r.to, 0, r.outcome);
+  }
+}
+
+// A failed arrival i -> j into a CF that is no state, tried the other way:
+// CF_j certified where the search ended (or at state i's representative
+// projected onto CF_j's manifold), and the departure j -> i searched from
+// there. When it certifies, j becomes a state with that departure, and
+// i -> j is recorded as the departure run backwards (an arrival into CF_j:
+// DESIGN §5). Departures leave a manifold easily where arrivals must hit a
+// thin target (a state of dimension 0 only by its coincidences). Returns
+// whether a state was added.
+bool GraphBuilder::reverse_arrivals() {
+  struct Attempt {
+    int from;  // state i
+    ContactFormation to;
+    Failure failure;
+    std::optional<Rep> rep;  // CF_j's certified configuration
+    TransitionOutcome outcome;
+  };
+  std::vector<Attempt> attempts;
+  std::set<ContactFormation> seen;
+  for (const auto& [key, f] : failed_) {
+    if (!f.arrival || find_node(key.second) >= 0 || !seen.insert(key.second).second) continue;
+    attempts.push_back({key.first, key.second, f, std::nullopt, {}});
+  }
+  const auto t_r = Clock::now();
+  parallel_for(attempts.size(), [&](std::size_t k) {
+    Attempt& a = attempts[k];
+    const ConstraintSystem sys_j(scene_, a.to);
+    if (!sys_j.incidences().contradictions().empty() || sys_j.dimension() < 0) return;
+    std::vector<double> guess = a.failure.endpoint;
+    if (guess.empty()) {
+      std::vector<QuadraticPolynomial> eqs;
+      for (const auto& e : sys_j.equations()) eqs.push_back(e.poly);
+      NewtonResult proj = project_onto(eqs, nodes_[std::size_t(a.from)].reps[std::size_t(a.failure.rep)].q);
+      if (!proj.converged) return;
+      guess = proj.q;
+    }
+    if (!check_configuration(scene_, sys_j.incidences(), a.to, guess).ok) return;
+    const std::vector<double> typical = random_walk(scene_, sys_j, guess, size_, 6, 0.03, unsigned(options_.seed) * 7u + unsigned(k));
+    a.rep = certified_rep(sys_j, typical, &guess, nullptr);
+    if (!a.rep) return;
+    StateCertificate float_cert;
+    Node tmp{ContactState{}, sys_j, {*a.rep}, std::nullopt, {}};
+    tmp.state.cf = a.to;
+    TransitionOptions to_opts;
+    to_opts.certify = options_.certify;
+    to_opts.seed = unsigned(options_.seed);
+    a.outcome = find_transition(scene_, anchor(tmp, 0, float_cert), nodes_[std::size_t(a.from)].state.cf, to_opts);
+  });
+  st_.seconds_transitions += since(t_r);
+  bool added = false;
+  for (Attempt& a : attempts) {
+    if (!a.rep || a.outcome.status != TransitionOutcome::Status::Valid) continue;
+    if (nodes_.size() >= options_.max_states) break;
+    const int j = add_node(a.to, std::move(*a.rep), nodes_[std::size_t(a.from)].state.found_from_seed, false);
+    added = true;
+    // j -> i, a departure found from j's representative (counted as valid
+    // when j's hypotheses are counted at its expansion); and i -> j, the
+    // hypothesis that failed, now valid as its reverse.
+    TransitionOutcome departure = a.outcome;
+    add_transition(j, a.from, 0, departure);
+    --st_.geometrically_valid;  // (see expand: counted with j's hypotheses)
+    const int departure_id = int(graph_.transitions.size()) - 1;
+    if (a.failure.status == TransitionOutcome::Status::Rejected) --st_.rejected;
+    else --st_.uncertified;
+    failed_.erase({a.from, a.to});
+    ++st_.found_by_reversal;
+    ++st_.geometrically_valid;
+    Transition t;
+    t.id = int(graph_.transitions.size());
+    t.from = a.from;
+    t.to = j;
+    const std::vector<ChangeAssignment> as = change_assignments(scene_, nodes_[std::size_t(a.from)].state.cf, a.to);
+    for (const auto& c : as)
+      if (c.direction == ChangeAssignment::Direction::Arrival) t.assignment = c;
+    t.variant = "reversal of " + a.outcome.variant;
+    t.from_representative = -1;
+    t.reverse_of = departure_id;
+    t.certified = options_.certify;
+    for (auto it = graph_.transitions[std::size_t(departure_id)].samples.rbegin();
+         it != graph_.transitions[std::size_t(departure_id)].samples.rend(); ++it)
+      t.samples.push_back(*it);
+    if (options_.on_outcome) {
+      options_.on_outcome(nodes_[std::size_t(j)].state, nodes_[std::size_t(a.from)].state.cf, a.outcome);
+      TransitionOutcome reversed;
+      reversed.status = TransitionOutcome::Status::Valid;
+      reversed.assignment = t.assignment;
+      reversed.variant = t.variant;
+      reversed.reason = "certified as the opposite departure (transition " + std::to_string(departure_id) + ") run backwards";
+      options_.on_outcome(nodes_[std::size_t(a.from)].state, a.to, reversed);
+    }
+    graph_.transitions.push_back(std::move(t));
+    nodes_[std::size_t(a.from)].reached.insert(a.to);
+  }
+  return added;
+}
+
+ContactStateGraph GraphBuilder::finish() {
+  for (auto& n : nodes_) {
+    ContactState s = std::move(n.state);
+    s.certificate = std::move(n.reps[0].certificate);
+    s.vertices = s.certificate ? s.certificate->vertices_float : pairs(n.reps[0].q);
+    for (std::size_t r = 1; r < n.reps.size(); ++r) {
+      Representative rep;
+      rep.vertices = n.reps[r].certificate ? n.reps[r].certificate->vertices_float : pairs(n.reps[r].q);
+      rep.certificate = std::move(n.reps[r].certificate);
+      s.representatives.push_back(std::move(rep));
+    }
+    graph_.states.push_back(std::move(s));
+  }
+  st_.states = graph_.states.size();
+  st_.distinct_hypothesized = hypothesized_cfs_.size();
+  st_.transitions = graph_.transitions.size();
+  for (const auto& s : graph_.states) ++st_.states_by_cardinality[s.cf.cardinality()];
+  st_.seconds_total = since(t_total_);
+  return std::move(graph_);
+}
+
+ContactStateGraph GraphBuilder::run() {
+  const auto t_seeds = Clock::now();
+  for (const auto& seed : parse_seeds(scene_)) try_seed(seed.cf, seed.spec->guess, false, 400);
+  st_.seconds_seeds += since(t_seeds);
+  run_bfs();
+  if (options_.auto_seeds) auto_seeds();
+  // New states from reversed arrivals are expanded in turn (a few rounds:
+  // each adds states only where the last one found some).
+  for (int round = 0; round < 4 && options_.reverse_arrivals && reverse_arrivals(); ++round) run_bfs();
+  reverse_pass();
+  return finish();
+}
 
 }  // namespace
 
 ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& options) {
-  const auto t_total = Clock::now();
-  ContactStateGraph g{scene, options.certify, {}, {}, {}};
-  GraphStats& st = g.stats;
-  std::vector<Node> nodes;
-  std::deque<int> frontier;
-  std::mutex stats_mutex;
-  std::size_t checked = 0;
-
-  auto add_state = [&](const ContactFormation& cf, std::optional<StateCertificate> cert,
-                       std::vector<std::array<double, 2>> vertices, int seed_index, bool is_seed) {
-    Node n;
-    n.state.id = int(nodes.size());
-    n.state.cf = cf;
-    n.system.emplace(scene, cf);
-    n.state.dimension = n.system->dimension();
-    n.state.seed = is_seed;
-    n.state.found_from_seed = seed_index;
-    n.state.vertices = cert ? cert->vertices_float : std::move(vertices);
-    n.state.certificate = std::move(cert);
-    nodes.push_back(std::move(n));
-    frontier.push_back(int(nodes.size()) - 1);
-    if (seed_index >= 0) ++st.seeds[std::size_t(seed_index)].states_contributed;
-    return int(nodes.size()) - 1;
-  };
-  auto find_node = [&](const ContactFormation& cf) {
-    for (const auto& n : nodes)
-      if (n.state.cf == cf) return n.state.id;
-    return -1;
-  };
-
-  // Seeds: certify (or, float-only, snap) each and start from it.
-  auto try_seed = [&](const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess, bool automatic,
-                      int budget) {
-    GraphStats::SeedInfo info;
-    info.cf = to_string(cf);
-    info.automatic = automatic;
-    const int existing = find_node(cf);
-    CertifyOptions co;
-    co.guess = std::move(guess);
-    co.seed = options.seed;
-    co.max_candidates = budget;
-    const int seed_index = int(st.seeds.size());
-    if (existing >= 0) {
-      nodes[std::size_t(existing)].state.seed = true;
-      info.certified = true;
-      info.reason = "already a state";
-      st.seeds.push_back(info);
-      return;
-    }
-    if (options.certify) {
-      CertifyResult r = certify_state(scene, cf, co);
-      info.certified = r.certified;
-      info.reason = r.certified ? "" : r.reason;
-      st.seeds.push_back(info);
-      if (r.certified) add_state(cf, std::move(r.certificate), {}, seed_index, true);
-    } else {
-      std::optional<std::vector<double>> q = find_float_state(scene, cf, co);
-      info.certified = q.has_value();
-      info.reason = q ? "" : "no configuration found";
-      st.seeds.push_back(info);
-      if (q) add_state(cf, std::nullopt, pairs(*q), seed_index, true);
-    }
-  };
-
-  auto add_transition = [&](int from, int to, const TransitionOutcome& o) {
-    if (o.status == TransitionOutcome::Status::Valid) {
-      ++st.geometrically_valid;
-      ++st.found_by_variant[o.variant];
-    }
-    Transition t;
-    t.id = int(g.transitions.size());
-    t.from = from;
-    t.to = to;
-    t.assignment = *o.assignment;
-    t.variant = o.variant;
-    t.witness = o.path;
-    t.certified = options.certify && o.status == TransitionOutcome::Status::Valid;
-    // A handful of configurations along the path for drawing (the last is
-    // the path's end).
-    const std::size_t count = o.samples.size();
-    for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
-    g.transitions.push_back(std::move(t));
-  };
-  std::set<ContactFormation> hypothesized_cfs;
-  // Hypotheses whose search failed (not as mixed), for the reverse pass.
-  std::map<std::pair<int, ContactFormation>, TransitionOutcome::Status> failed;
-
-  // BFS, one state's hypotheses checked in parallel, merged in order.
-  auto expand = [&](int id) {
-    Node& node = nodes[std::size_t(id)];
-    const auto t_h = Clock::now();
-    HypothesisReport h = hypothesize(scene, node.state.cf);
-    st.seconds_hypothesize += since(t_h);
-    st.raw_combinations += h.raw_assignments;
-    st.candidates += h.candidates;
-    for (std::size_t r = 0; r < 10; ++r) st.rule_pruned[r] += h.removed_by_rule[r];
-    st.hypothesized += h.hypotheses.size();
-    hypothesized_cfs.insert(h.hypotheses.begin(), h.hypotheses.end());
-
-    std::vector<HypothesisResult> results(h.hypotheses.size());
-    std::atomic<std::size_t> next{0};
-    const Node* from = &node;
-    TransitionOptions to_opts;
-    to_opts.certify = options.certify;
-    to_opts.seed = unsigned(options.seed);
-    auto work = [&]() {
-      // Each worker counts in its own thread-local stats and merges them at the end.
-      krawczyk_stats() = {};
-      transition_stats() = {};
-      for (std::size_t k = next++; k < results.size(); k = next++) {
-        HypothesisResult& res = results[k];
-        res.to = h.hypotheses[k];
-        StateCertificate float_cert;
-        res.outcome = find_transition(scene, anchor_of(*from, float_cert), res.to, to_opts);
-        if (res.outcome.status != TransitionOutcome::Status::Valid) continue;
-        const auto t_s = Clock::now();
-        // The new state's representative: a CF-compliant walk from the
-        // path's endpoint (which lies just past the CF's boundary) to a
-        // typical configuration of the CF, then its own certificate.
-        ConstraintSystem sys_j(scene, res.to);
-        const double size = scene_size(scene);
-        std::vector<double> typical = random_walk(scene, sys_j, res.outcome.endpoint_float, size, 6, 0.03,
-                                                  unsigned(options.seed) * 104729u + unsigned(k));
-        if (options.certify) {
-          CertifyResult c = certify_near(scene, sys_j, typical, true, 256, true);
-          if (!c.certified) c = certify_near(scene, sys_j, res.outcome.endpoint_float, true, 256, true);
-          if (c.certified) res.new_state = std::move(c.certificate);
-          else res.new_state_failure = c.reason;
-        } else {
-          res.new_float = typical;
-        }
-        res.seconds_states = since(t_s);
-      }
-      std::lock_guard<std::mutex> lock(stats_mutex);
-      st.krawczyk.merge(krawczyk_stats());
-      st.search.merge(transition_stats());
-    };
-    const auto t_t = Clock::now();
-    const int threads = std::max(1, std::min<int>(options.threads, int(results.size())));
-    if (threads <= 1) {
-      work();
-    } else {
-      std::vector<std::thread> pool;
-      for (int t = 0; t < threads; ++t) pool.emplace_back(work);
-      for (auto& th : pool) th.join();
-    }
-    st.seconds_transitions += since(t_t);
-    // Merge in hypothesis order (deterministic whatever the thread count).
-    for (auto& res : results) {
-      ++checked;
-      const TransitionOutcome& o = res.outcome;
-      if (options.on_outcome) options.on_outcome(nodes[std::size_t(id)].state, res.to, o);
-      st.seconds_states += res.seconds_states;
-      if (o.status == TransitionOutcome::Status::Rejected) {
-        ++st.rejected;
-        if (o.reason.find("passes through another CF") != std::string::npos) {
-          ++st.mixed;
-        } else {
-          failed[{id, res.to}] = o.status;
-        }
-        continue;
-      }
-      if (o.status == TransitionOutcome::Status::Uncertified) {
-        ++st.uncertified;
-        if (!options.keep_uncertified) {
-          failed[{id, res.to}] = o.status;
-          continue;
-        }
-      }
-      int to = find_node(res.to);
-      if (to < 0) {
-        if (options.certify && !res.new_state) {
-          ++st.state_certificate_failed;
-          continue;
-        }
-        if (nodes.size() >= options.max_states) continue;
-        to = add_state(res.to, res.new_state, res.new_float ? pairs(*res.new_float) : std::vector<std::array<double, 2>>{},
-                       nodes[std::size_t(id)].state.found_from_seed, false);
-      }
-      add_transition(id, to, o);
-    }
-  };
-
-  const auto t_seeds = Clock::now();
-  for (const auto& seed : parse_seeds(scene)) try_seed(seed.cf, seed.spec->guess, false, 400);
-  st.seconds_seeds += since(t_seeds);
-  auto run_bfs = [&]() {
-    while (!frontier.empty()) {
-      const int id = frontier.front();
-      frontier.pop_front();
-      expand(id);
-      if (options.progress) {
-        options.progress({nodes.size(), frontier.size(), checked, since(t_total)});
-      }
-    }
-  };
-  run_bfs();
-  if (options.auto_seeds) {
-    // Every CF of the highest cardinality found that survives the rules
-    // (single PCs when the scene has no seeds, or none was certified).
-    std::size_t k = 1;
-    for (const auto& n : nodes) k = std::max(k, n.state.cf.cardinality());
-    std::vector<PrincipalContact> all;
-    for (std::size_t i = 0; i < scene.polygon.size(); ++i) {
-      for (int kind_a = 0; kind_a < 2; ++kind_a) {
-        Element a = kind_a ? Element::vertex(int(i)) : Element::edge(int(i));
-        for (std::size_t j = 0; j <= scene.chain.links(); ++j) all.push_back({a, Element::vertex(int(j))});
-        for (std::size_t j = 0; j < scene.chain.links(); ++j) all.push_back({a, Element::edge(int(j))});
-      }
-    }
-    RuleContext ctx(scene);
-    std::vector<std::size_t> pick;
-    std::vector<ContactFormation> candidates;
-    std::function<void(std::size_t)> choose = [&](std::size_t from) {
-      if (pick.size() == k) {
-        std::vector<PrincipalContact> pcs;
-        for (std::size_t p : pick) pcs.push_back(all[p]);
-        ContactFormation cf(pcs);
-        if (first_firing_rule(ctx, cf) == 0 && find_node(cf) < 0) candidates.push_back(cf);
-        return;
-      }
-      for (std::size_t p = from; p < all.size(); ++p) {
-        pick.push_back(p);
-        choose(p + 1);
-        pick.pop_back();
-      }
-    };
-    if (k > 0) choose(0);
-    std::sort(candidates.begin(), candidates.end());
-    for (const auto& cf : candidates) {
-      if (find_node(cf) >= 0) continue;  // reached by an earlier automatic seed's BFS
-      const auto t_s = Clock::now();
-      const std::size_t before = st.seeds.size();
-      try_seed(cf, std::nullopt, true, options.auto_seed_candidates);
-      st.seconds_seeds += since(t_s);
-      if (st.seeds.size() > before && !st.seeds.back().certified) st.seeds.pop_back();  // unrealizable: not a seed
-      run_bfs();
-    }
-  }
-  // The reverse pass: a motion x -> j that was found, whose reverse j -> x
-  // was hypothesised from j but not found from j's representative, is
-  // searched again starting where x -> j ended (see TransitionOptions::hints).
-  {
-    struct Retry {
-      int from, to;
-      std::vector<double> hint;
-      TransitionOutcome outcome;
-    };
-    std::vector<Retry> retries;
-    std::set<std::pair<int, int>> present;
-    for (const auto& t : g.transitions) present.insert({t.from, t.to});
-    for (const auto& t : g.transitions) {
-      if (t.samples.empty() || present.count({t.to, t.from})) continue;
-      auto it = failed.find({t.to, nodes[std::size_t(t.from)].state.cf});
-      if (it == failed.end()) continue;
-      retries.push_back({t.to, t.from, t.samples.back(), {}});
-      present.insert({t.to, t.from});  // one retry per pair
-    }
-    const auto t_r = Clock::now();
-    std::atomic<std::size_t> next{0};
-    auto work = [&]() {
-      krawczyk_stats() = {};
-      transition_stats() = {};
-      for (std::size_t k = next++; k < retries.size(); k = next++) {
-        Retry& r = retries[k];
-        TransitionOptions to_opts;
-        to_opts.certify = options.certify;
-        to_opts.seed = unsigned(options.seed);
-        to_opts.hints = {r.hint};
-        StateCertificate float_cert;
-        r.outcome = find_transition(scene, anchor_of(nodes[std::size_t(r.from)], float_cert),
-                                    nodes[std::size_t(r.to)].state.cf, to_opts);
-      }
-      std::lock_guard<std::mutex> lock(stats_mutex);
-      st.krawczyk.merge(krawczyk_stats());
-      st.search.merge(transition_stats());
-    };
-    const int threads = std::max(1, std::min<int>(options.threads, int(retries.size())));
-    std::vector<std::thread> pool;
-    for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-    work();
-    for (auto& th : pool) th.join();
-    st.seconds_transitions += since(t_r);
-    for (const auto& r : retries) {
-      if (options.on_outcome) options.on_outcome(nodes[std::size_t(r.from)].state, nodes[std::size_t(r.to)].state.cf, r.outcome);
-      if (r.outcome.status != TransitionOutcome::Status::Valid) continue;
-      // Recounted: the hypothesis was counted as rejected or uncertified.
-      const auto was = failed.at({r.from, nodes[std::size_t(r.to)].state.cf});
-      if (was == TransitionOutcome::Status::Rejected) --st.rejected;
-      else --st.uncertified;
-      ++st.found_by_reverse_end;
-      add_transition(r.from, r.to, r.outcome);
-    }
-  }
-  for (auto& n : nodes) g.states.push_back(std::move(n.state));
-  st.states = g.states.size();
-  st.distinct_hypothesized = hypothesized_cfs.size();
-  st.transitions = g.transitions.size();
-  for (const auto& s : g.states) ++st.states_by_cardinality[s.cf.cardinality()];
-  st.seconds_total = since(t_total);
-  return g;
+  return GraphBuilder(scene, options).run();
 }
 
 }  // namespace csgen

@@ -194,6 +194,10 @@ json stats_to_json(const GraphStats& st) {
           {"uncertified", st.uncertified},
           {"state_certificate_failed", st.state_certificate_failed},
           {"found_by_reverse_end", st.found_by_reverse_end},
+          {"found_from_other_representative", st.found_from_other_representative},
+          {"found_by_reversal", st.found_by_reversal},
+          {"representatives", st.representatives},
+          {"retried", st.retried},
           {"states", st.states},
           {"transitions", st.transitions},
           {"states_by_cardinality", by_card},
@@ -284,6 +288,16 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
       sj["b_vertex_labels"] = labels;
       sj["certificate"] = state_certificate_to_json(*s.certificate, ConstraintSystem(g.scene, s.cf));
     }
+    if (!s.representatives.empty()) {
+      // Representatives 1, 2, ... (the state's own certificate is 0).
+      json reps = json::array();
+      for (const auto& r : s.representatives) {
+        json rj = {{"vertices", r.vertices}};
+        if (r.certificate) rj["certificate"] = state_certificate_to_json(*r.certificate, ConstraintSystem(g.scene, s.cf));
+        reps.push_back(rj);
+      }
+      sj["representatives"] = reps;
+    }
     states.push_back(sj);
   }
   j["states"] = states;
@@ -293,6 +307,8 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
                {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
                {"changes", assignment_json(t.assignment)}, {"variant", t.variant},
                {"certified", t.certified}, {"samples", t.samples}};
+    if (t.from_representative != 0) tj["from_representative"] = t.from_representative;
+    if (t.reverse_of >= 0) tj["reverse_of"] = t.reverse_of;
     if (t.witness && with_witnesses) tj["certificate"] = witness_to_json(*t.witness);
     transitions.push_back(tj);
   }
@@ -401,9 +417,18 @@ std::string summary_table(const ContactStateGraph& g) {
   std::string rules;
   for (std::size_t r = 0; r < 10; ++r) rules += (r ? " " : "") + std::to_string(st.rule_pruned[r]);
   row("pruned by rule 1..10", rules);
+  std::string how;
+  auto part = [&](std::uint64_t v, const std::string& what) {
+    if (v) how += (how.empty() ? "" : ", ") + std::to_string(v) + " " + what;
+  };
+  part(st.found_from_other_representative, "from another representative");
+  part(st.found_by_reverse_end, "from where the opposite motion ended");
+  part(st.found_by_reversal, "as the opposite departure run backwards");
   row(g.certified ? "geometrically valid (certified)" : "geometrically valid (numeric)",
-      std::to_string(st.geometrically_valid) +
-          (st.found_by_reverse_end ? "  (" + std::to_string(st.found_by_reverse_end) + " from where the opposite motion ended)" : ""));
+      std::to_string(st.geometrically_valid) + (how.empty() ? "" : "  (" + how + ")"));
+  if (st.representatives)
+    row("further representatives", std::to_string(st.representatives) + "  (" + std::to_string(st.retried) +
+                                       " hypotheses checked again from them)");
   row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes)");
   row("uncertified (numeric motion only)", std::to_string(st.uncertified));
   if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));

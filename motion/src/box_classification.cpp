@@ -72,10 +72,12 @@ BoxClassification classify_piece_box(const Scene& scene, const IncidenceStructur
 }
 
 BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box,
-                                          const IncidenceStructure& end, const DoubleBox& velocity, int side) {
+                                          const IncidenceStructure& end, const DoubleBox& velocity, int side,
+                                          const std::vector<ExactPoint>* exact_end) {
   RoundingGuard guard;
   detail::MeanValueEnd<Interval> mv;
   mv.structure = &end;
+  mv.exact = exact_end;
   mv.side = side;
   mv.velocity = chain_of(velocity);
   return run_piece(scene, inc, box, &mv);

@@ -40,6 +40,29 @@ struct MeanValueEnd {
   const IncidenceStructure* structure = nullptr;
   std::vector<Point2<NT>> velocity;  // enclosure of d/ds of each chain vertex
   int side = 0;
+  // The chain's vertices at the end, when known exactly (a departure that
+  // leaves an exact state at once): predicates that vanish there get the
+  // mean value form as well, though the end's equations do not force them
+  // (a joint exactly at A's vertex by the lengths, not by a v-v contact).
+  const std::vector<ExactPoint>* exact = nullptr;
+
+  const ExactPoint& exact_at(const Polygon& poly, PointRef p) const {
+    return p.body == PointRef::Body::A ? poly.vertex(std::size_t(p.index)) : (*exact)[std::size_t(p.index)];
+  }
+  bool zero_orientation(const Polygon& poly, PointRef p, PointRef q, PointRef r) const {
+    return structure->forces_collinear(p, q, r) ||
+           (exact && sgn(orientation_det(exact_at(poly, p), exact_at(poly, q), exact_at(poly, r))) == 0);
+  }
+  bool zero_dot(const Polygon& poly, PointRef apex, PointRef q, PointRef r) const {
+    return structure->forces_coincident(apex, q) || structure->forces_coincident(apex, r) ||
+           (exact && sgn(dot_det(exact_at(poly, apex), exact_at(poly, q), exact_at(poly, r))) == 0);
+  }
+  bool coincident(const Polygon& poly, PointRef p, PointRef q) const {
+    if (structure->forces_coincident(p, q)) return true;
+    if (!exact) return false;
+    const ExactPoint &a = exact_at(poly, p), &b = exact_at(poly, q);
+    return a.x == b.x && a.y == b.y;
+  }
 };
 
 // A fact the equations force, kept compact until it is printed.
@@ -76,7 +99,7 @@ class BoxSigns {
   Sign orientation(PointRef p, PointRef q, PointRef r) const {
     if (inc_->forces_collinear(p, q, r)) return forced({0, {id(p), id(q), id(r)}}, Sign::Zero);
     Sign s = sign_of(orientation_det(at(p), at(q), at(r)));
-    if (s == Sign::Uncertain && end_ && end_->structure->forces_collinear(p, q, r)) {
+    if (s == Sign::Uncertain && end_ && end_->zero_orientation(polygon(), p, q, r)) {
       // d/ds cross(Q - P, R - P) = cross(Q' - P', R - P) + cross(Q - P, R' - P')
       const Point2<NT> &P = at(p), &Q = at(q), &R = at(r), &dP = vel(p), &dQ = vel(q), &dR = vel(r);
       NT d = (dQ.x - dP.x) * (R.y - P.y) - (dQ.y - dP.y) * (R.x - P.x) + (Q.x - P.x) * (dR.y - dP.y) -
@@ -90,8 +113,7 @@ class BoxSigns {
       return forced({1, {id(apex), id(q), id(r)}}, Sign::Zero);
     }
     Sign s = sign_of(dot_det(at(apex), at(q), at(r)));
-    if (s == Sign::Uncertain && end_ &&
-        (end_->structure->forces_coincident(apex, q) || end_->structure->forces_coincident(apex, r))) {
+    if (s == Sign::Uncertain && end_ && end_->zero_dot(polygon(), apex, q, r)) {
       const Point2<NT> &A = at(apex), &Q = at(q), &R = at(r), &dA = vel(apex), &dQ = vel(q), &dR = vel(r);
       NT d = (dQ.x - dA.x) * (R.x - A.x) + (dQ.y - dA.y) * (R.y - A.y) + (Q.x - A.x) * (dR.x - dA.x) +
              (Q.y - A.y) * (dR.y - dA.y);
@@ -102,7 +124,7 @@ class BoxSigns {
   Sign ray_side(PointRef p, int dx, int dy, PointRef a) const {
     if (inc_->forces_coincident(p, a)) return forced({2, {id(p), id(a), 0}}, Sign::Zero);
     Sign s = sign_of(ray_side_det(at(p), dx, dy, at(a)));
-    if (s == Sign::Uncertain && end_ && end_->structure->forces_coincident(p, a)) {
+    if (s == Sign::Uncertain && end_ && end_->coincident(polygon(), p, a)) {
       // d/ds cross(d, A - P) = cross(d, A' - P')
       const Point2<NT> &dP = vel(p), &dA = vel(a);
       return mean_value(sign_of(NT(dx) * (dA.y - dP.y) - NT(dy) * (dA.x - dP.x)));
@@ -128,7 +150,7 @@ class BoxSigns {
       const PointRef l0 = PointRef::a(line.a0), l1 = PointRef::a(line.a1);
       for (auto [end, other] : {std::pair{p, q}, std::pair{q, p}}) {
         if (!inc_->forces_collinear(end, l0, l1) || inc_->forces_collinear(other, l0, l1)) continue;
-        const Sign side = sign_of(orientation_det(at(l0), at(l1), at(other)));
+        const Sign side = orientation(l0, l1, other);  // (mean value form next to a changing end)
         if (!is_certain(side) || side == Sign::Zero) continue;
         auto closed_other_side = [&](std::size_t v) {
           const Sign sv = sign_of_int(sgn(orientation_det(poly.vertex(line.a0), poly.vertex(line.a1), poly.vertex(v))));
@@ -154,7 +176,7 @@ class BoxSigns {
       ++tally_.interval;
       return Tri::False;
     }
-    if (end_ && end_->structure->forces_coincident(p, q)) {
+    if (end_ && end_->coincident(polygon(), p, q)) {
       // They meet at the end; before it (or after it) a coordinate difference
       // with a certified non-zero derivative keeps them apart.
       Sign vx = sign_of(vel(p).x - vel(q).x), vy = sign_of(vel(p).y - vel(q).y);
@@ -203,7 +225,7 @@ class BoxSigns {
       const PointRef l0 = PointRef::a(line.a0), l1 = PointRef::a(line.a1);
       for (auto [end, other] : {std::pair{a, b}, std::pair{b, a}}) {
         if (!inc_->forces_collinear(end, l0, l1) || inc_->forces_collinear(other, l0, l1)) continue;
-        const Sign off = sign_of(orientation_det(at(l0), at(l1), at(other)));
+        const Sign off = orientation(l0, l1, other);  // (mean value form next to a changing end)
         if (is_certain(off) && off != Sign::Zero) return true;
       }
     }

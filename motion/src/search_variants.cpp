@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <map>
 #include <memory>
 
 #include "csgen/motion/state_certificate.h"
@@ -156,6 +157,7 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
   if (!ctx.options.hints.empty()) return attempts;
   staged("direct", {change}, 0);
   if (!ctx.options.try_variants) return attempts;
+  const bool random = ctx.options.random_approaches;
   // The order: by motions certified per second of search in the paper
   // example's BFS (stats.search_variants, docs/performance.md), held-pivot
   // turns and translations first (cheap, and what the minimum-norm step
@@ -186,7 +188,7 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
     about_pivot_long_way.long_way = true;
     staged("turn-about-pivot-long-way", {with_style(about_pivot_long_way)}, 0);
     staged("turn-about-pivot", {with_style(about_pivot)}, 0);
-    staged("approach-walk", {change}, 1);
+    if (random) staged("approach-walk", {change}, 1);
     staged("long-way", {with_style(long_way)}, 0);
     staged("centred-pivot-long-way", {centre, with_style(about_pivot_long_way)}, 0);
     staged("centred-pivot", {centre, with_style(about_pivot)}, 0);
@@ -196,15 +198,17 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
     SeekStyle translation;
     translation.held = link_directions(ctx.q_start);
     staged("translate", {with_style(translation)}, 0);
-    staged("approach-walk", {change}, 1);
+    if (random) staged("approach-walk", {change}, 1);
     staged("long-way", {with_style(long_way)}, 0);
   }
   // (A wiggle along the other free direction, and one twice as strong and
   // fast, certified nothing after these on any of the four scenes while
   // costing 7 % of the paper example's time: dropped.)
-  staged("wiggle", {with_style(wiggle(0.5, 1.0, 0))}, 0);
-  staged("approach-walk-2", {change}, 2);
-  staged("approach-walk-3", {change}, 3);
+  if (random) {
+    staged("wiggle", {with_style(wiggle(0.5, 1.0, 0))}, 0);
+    staged("approach-walk-2", {change}, 2);
+    staged("approach-walk-3", {change}, 3);
+  }
   if (ctx.scene.chain.links() > 1) {
     SeekStyle rigid;
     rigid.held = joint_turns(ctx.scene.chain.links());
@@ -269,14 +273,28 @@ std::optional<SeekStage> departure_approach(const Scene& scene, const PcChange& 
 // Departure: every change loses a constraint (or a PC is removed). Each
 // variant approaches within CF_i (not at all, to a pivot, by a walk) and then
 // leaves; rows that may move either way are tried with every sign.
-// A departure candidate leaving CF_i after the approach waypoints, tracked.
-std::optional<PathCandidate> leave_after(const SearchContext& ctx, const std::vector<std::vector<double>>& waypoints,
-                                         const std::vector<int>& signs, const std::string& name, std::string& why) {
-  std::optional<PathCandidate> c = departure_candidate(ctx, waypoints, signs, why);
-  if (!c) return std::nullopt;
-  c->variant = name;
-  if (track_all(ctx, *c, why)) return c;
-  return std::nullopt;
+// A departure leaving CF_i after the approach waypoints, tracked; the
+// prepared approach (built and tracked once) shared by every sign.
+struct SharedDeparture {
+  bool done = false;
+  std::optional<PreparedDeparture> prepared;
+  std::string reason;  // why it could not be prepared
+};
+std::optional<PathCandidate> leave_after(const SearchContext& ctx, SharedDeparture& shared,
+                                         const std::vector<std::vector<double>>& waypoints, const std::vector<int>& signs,
+                                         const std::string& name, std::string& why) {
+  if (!shared.done) {
+    shared.done = true;
+    shared.prepared = prepare_departure(ctx, waypoints, shared.reason);
+  }
+  if (!shared.prepared) {
+    why = shared.reason;
+    return std::nullopt;
+  }
+  PathCandidate c;
+  if (!track_departure(ctx, *shared.prepared, signs, c, why)) return std::nullopt;
+  c.variant = name;
+  return c;
 }
 
 // How a departure variant first moves within CF_i.
@@ -290,10 +308,12 @@ struct DepartureApproach {
 
 // A family's approach within CF_i, computed once and shared by its sign
 // combinations (the approach does not depend on the signs; recomputing it
-// for each was a tenth of the paper example's search).
+// for each was a tenth of the paper example's search), with the departure
+// prepared on it at each subdivision tried.
 struct ApproachCache {
   bool done = false;
   NumericPath path;  // ok: the points from q_start; else reason
+  std::map<std::size_t, SharedDeparture> by_subdivision;
 };
 
 }  // namespace
@@ -359,30 +379,48 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
                             }
                             if (!how.to_pivot) {
                               const std::vector<std::vector<double>> waypoints(np.points.begin() + 1, np.points.end());
-                              return leave_after(ctx, waypoints, signs, name, why);
+                              return leave_after(ctx, cache->by_subdivision[0], waypoints, signs, name, why);
                             }
                             // Follow the numeric approach closely enough: more waypoints
                             // when sparse ones cut a corner through A.
-                            return first_that_tracks(ctx, {4, 16, 64}, np.points.size(), level, name, why, [&](std::size_t count) {
+                            const std::vector<std::size_t> counts{4, 16, 64};
+                            for (std::size_t l = level; l < counts.size(); ++l) {
+                              if (l > 0 && np.points.size() <= counts[l - 1] + 1) {
+                                if (l == level) why = "no finer subdivision of the numeric path";
+                                return std::nullopt;
+                              }
                               std::vector<std::vector<double>> waypoints;
-                              for (std::size_t k : subsample(np.points.size(), count))
+                              for (std::size_t k : subsample(np.points.size(), counts[l]))
                                 if (k > 0) waypoints.push_back(np.points[k]);
-                              return departure_candidate(ctx, waypoints, signs, why);
-                            });
+                              SharedDeparture& shared = cache->by_subdivision[counts[l]];
+                              if (std::optional<PathCandidate> c = leave_after(ctx, shared, waypoints, signs, name, why)) {
+                                level = l;
+                                return c;
+                              }
+                              // (A finer approach chooses other slices along it, and so
+                              // leaves in another direction: worth trying when this one
+                              // could be prepared at all.)
+                              if (!shared.prepared) return std::nullopt;
+                            }
+                            return std::nullopt;
                           },
                           std::size_t(how.to_pivot ? 3 : 1)});
     }
   };
   for (std::size_t hk = 0; hk < ctx.options.hints.size(); ++hk) {
+    auto shared = std::make_shared<SharedDeparture>();  // (one route to the hint for every sign)
     for (int combo = 0; combo < combos; ++combo) {
       const std::string name = named("reverse-end" + (hk ? "-" + std::to_string(hk + 1) : std::string()), combo);
-      attempts.push_back({name, [&ctx, signs = signs_of(combo), hk, name](std::string& why, std::size_t&) -> std::optional<PathCandidate> {
-                            std::optional<std::vector<std::vector<double>>> route = compliant_route(ctx, ctx.options.hints[hk]);
-                            if (!route) {
-                              why = "no CF-compliant route to the reverse end";
-                              return std::nullopt;
+      attempts.push_back({name, [&ctx, signs = signs_of(combo), hk, name, shared](std::string& why, std::size_t&) -> std::optional<PathCandidate> {
+                            std::optional<std::vector<std::vector<double>>> route;
+                            if (!shared->done) {
+                              route = compliant_route(ctx, ctx.options.hints[hk]);
+                              if (!route) {
+                                shared->done = true;
+                                shared->reason = "no CF-compliant route to the reverse end";
+                              }
                             }
-                            return leave_after(ctx, *route, signs, name, why);
+                            return leave_after(ctx, *shared, route ? *route : std::vector<std::vector<double>>{}, signs, name, why);
                           }});
     }
   }
@@ -397,9 +435,11 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
   // (DESIGN §5's "a translation of e^B along e^A is needed first").
   variant("translate-to-pivot", {true, false, Held::LinkDirections, 0});
   if (ctx.scene.chain.links() > 1) variant("rigid-to-pivot", {true, false, Held::JointTurns, 0});
-  variant("approach-walk", {false, false, Held::Nothing, 2});
-  variant("approach-walk-2", {false, false, Held::Nothing, 3});
-  variant("approach-walk-3", {false, false, Held::Nothing, 4});
+  if (ctx.options.random_approaches) {
+    variant("approach-walk", {false, false, Held::Nothing, 2});
+    variant("approach-walk-2", {false, false, Held::Nothing, 3});
+    variant("approach-walk-3", {false, false, Held::Nothing, 4});
+  }
   variant("approach-pivot-long-way", {true, true, Held::Nothing, 0});
   return attempts;
 }

@@ -498,6 +498,20 @@ std::optional<std::vector<double>> find_float_state(const Scene& scene, const Co
   return std::nullopt;
 }
 
+std::vector<std::vector<double>> sample_float_states(const Scene& scene, const ContactFormation& cf, int count, int attempts,
+                                                     std::uint64_t seed) {
+  std::vector<std::vector<double>> out;
+  ConstraintSystem sys(scene, cf);
+  if (!sys.incidences().contradictions().empty() || sys.dimension() < 0) return out;
+  const std::vector<QuadraticPolynomial> eqs = polys(sys);
+  CandidateGenerator gen(scene, cf, seed);
+  for (int attempt = 0; attempt < attempts && int(out.size()) < count; ++attempt) {
+    NewtonResult proj = project_onto(eqs, gen.next(attempt));
+    if (proj.converged && check_configuration(scene, sys.incidences(), cf, proj.q).ok) out.push_back(proj.q);
+  }
+  return out;
+}
+
 CertifyResult certify_state(const Scene& scene, const ContactFormation& cf, const CertifyOptions& options) {
   ConstraintSystem sys(scene, cf);
   if (options.guess) {

@@ -2,6 +2,7 @@
 
 #include <Eigen/Dense>
 
+#include <algorithm>
 #include <cmath>
 #include <random>
 
@@ -304,6 +305,34 @@ std::vector<double> random_walk(const Scene& scene, const ConstraintSystem& sys,
     if (check_configuration(scene, sys.incidences(), sys.cf(), proj.q).ok) q = proj.q;
   }
   return q;
+}
+
+std::optional<std::vector<std::vector<double>>> compliant_route(const Scene& scene, const ConstraintSystem& sys,
+                                                                const std::vector<double>& from,
+                                                                const std::vector<double>& to, double size, double step) {
+  if (from.size() != to.size()) return std::nullopt;
+  std::vector<QuadraticPolynomial> eqs;
+  for (const auto& e : sys.equations()) eqs.push_back(e.poly);
+  double dist = 0;
+  for (std::size_t i = 0; i < from.size(); ++i) dist = std::max(dist, std::fabs(to[i] - from[i]));
+  const int count = std::max(2, int(std::ceil(dist / (step * size))));
+  std::vector<std::vector<double>> route;
+  std::vector<double> last = from;
+  for (int k = 1; k <= count; ++k) {
+    const double w = double(k) / count;
+    std::vector<double> x(from.size());
+    for (std::size_t i = 0; i < x.size(); ++i) x[i] = (1 - w) * from[i] + w * to[i];
+    NewtonResult proj = project_onto(eqs, x);
+    if (!proj.converged) return std::nullopt;
+    // No jump to another branch of the manifold between two points.
+    double jump = 0;
+    for (std::size_t i = 0; i < x.size(); ++i) jump = std::max(jump, std::fabs(proj.q[i] - last[i]));
+    if (jump > 3 * std::max(step * size, dist / count)) return std::nullopt;
+    if (!check_configuration(scene, sys.incidences(), sys.cf(), proj.q).ok) return std::nullopt;
+    route.push_back(proj.q);
+    last = proj.q;
+  }
+  return route;
 }
 
 }  // namespace csgen

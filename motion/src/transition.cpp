@@ -9,6 +9,7 @@
 #include <cmath>
 #include <array>
 #include <functional>
+#include <map>
 
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
@@ -232,6 +233,15 @@ bool chains_into(const StartKnowledge& k, const Tube& tube, const DoubleBox& ima
   return k.box_has_unique_zero && box_inside(enclosure_at(tube, image, tube.s_lo).exact(), *k.box);
 }
 
+// The chain's vertices at s = 0 of a departure that starts at an exact
+// point (the exact state's configuration, nothing before it).
+std::optional<std::vector<ExactPoint>> exact_departure_start(const PathSegment& seg, const StartKnowledge& start) {
+  if (seg.end_side >= 0 || !start.point) return std::nullopt;
+  std::vector<ExactPoint> pts;
+  for (std::size_t i = 0; i + 1 < start.point->size(); i += 2) pts.push_back({(*start.point)[i], (*start.point)[i + 1]});
+  return pts;
+}
+
 bool piece_touches_end(const PathSegment& seg, const Tube& t) {
   return (seg.end_side > 0 && t.s_hi == 1) || (seg.end_side < 0 && t.s_lo == 0);
 }
@@ -275,7 +285,8 @@ double short_radius(double r) { return short_outward(r, +1, 3); }
 // the stored one (re-checking), then used as stored.
 std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
                            const std::optional<IncidenceStructure>& end, const std::vector<double>& Y,
-                           CertifiedPiece& piece, bool check_stored_velocity = false) {
+                           CertifiedPiece& piece, bool check_stored_velocity = false,
+                           const std::vector<ExactPoint>* exact_end = nullptr) {
   const DoubleBox hull = tube_hull(piece.tube);
   BoxClassification bc;
   if (end && piece_touches_end(seg, piece.tube)) {
@@ -288,7 +299,7 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
     } else if (!box_inside(*v, *piece.velocity)) {
       return "the stored derivative enclosure does not hold q'(s)";
     }
-    bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side);
+    bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side, exact_end);
   } else {
     bc = classify_piece_box(scene, holds, hull);
   }
@@ -367,6 +378,9 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
   out.certified.segment = seg;
   out.certified.pieces.reserve(64);
   const std::size_t n = seg.size();
+  // A departure from an exact point (an exact state left at once): its
+  // configuration at s = 0 is known exactly.
+  const std::optional<std::vector<ExactPoint>> exact_start = exact_departure_start(seg, start);
   const IncidenceStructure holds(scene, seg.holds);
   std::optional<IncidenceStructure> end;
   if (seg.end_cf) end.emplace(scene, *seg.end_cf);
@@ -385,6 +399,14 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     return q;
   };
   static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
+  // Newton's points on the path by s (dyadic, so exact as keys); those
+  // behind the current piece are dropped as it moves on.
+  std::map<double, PointOnPath> points;
+  auto on_path = [&](double s) -> const PointOnPath& {
+    auto it = points.find(s);
+    if (it == points.end()) it = points.emplace(s, point_on(seg, guess_at(s), s)).first;
+    return it->second;
+  };
   int successes_at_h = 0;  // double the step only after two successes in a row
   // s values are dyadic rationals with at most depth + 1 bits (depth <= 30):
   // every sum and half below is exact in double.
@@ -400,8 +422,11 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     }
     const double s_b = std::min(1.0, s_a + h);
     const double sm = 0.5 * (s_a + s_b);
-    PointOnPath mid = point_on(seg, guess_at(sm), sm);
-    PointOnPath pa = point_on(seg, guess_at(s_a), s_a), pb = point_on(seg, guess_at(s_b), s_b);
+    // Points on the path, each computed once: a piece's start is the last
+    // piece's end, and after a halving the new end is the old middle.
+    const PointOnPath& pa = on_path(s_a);
+    const PointOnPath& pb = on_path(s_b);
+    const PointOnPath& mid = on_path(sm);
     if (!mid.ok || !pa.ok || !pb.ok) {
       out.reason = "Newton lost the path near s = " + std::to_string(sm);
       h /= 2;
@@ -486,7 +511,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
       continue;
     }
     CertifiedPiece piece{tube, pr.precision_bits, pr.image, std::nullopt, {}};
-    std::string problem = classify_piece(scene, seg, holds, end, *Y, piece);
+    std::string problem = classify_piece(scene, seg, holds, end, *Y, piece, false, exact_start ? &*exact_start : nullptr);
     if (!problem.empty() && seg.end_side > 0 && s_b < 1 && 1 - s_a <= end_span / 4) {
       // Near an arrival's end the predicates that vanish there are tiny but
       // certified only by the mean value form on the piece that reaches the
@@ -505,6 +530,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
     }
     incoming = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, s_b)};
     out.certified.pieces.push_back(std::move(piece));
+    points.erase(points.begin(), points.lower_bound(s_b));
     s_a = s_b;
     if (++successes_at_h >= 2) {
       h = std::min(2 * h, 0.5);
@@ -615,25 +641,9 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
 
 // -------------------------------------------------------------- the search
 
-// A CF_i-compliant route from q_start to a hint: interpolated points
-// projected onto CF_i's manifold, each with CF_i and free (float check);
-// nullopt when a point leaves CF_i. The route ends at the projected hint.
+// A CF_i-compliant route from q_start to a hint (nullopt: it leaves CF_i).
 std::optional<std::vector<std::vector<double>>> compliant_route(const SearchContext& ctx, const std::vector<double>& hint) {
-  if (hint.size() != ctx.q_start.size()) return std::nullopt;
-  std::vector<QuadraticPolynomial> eqs;
-  for (const auto& e : ctx.from.system->equations()) eqs.push_back(e.poly);
-  std::vector<std::vector<double>> route;
-  const int count = 12;
-  for (int k = 1; k <= count; ++k) {
-    const double w = double(k) / count;
-    std::vector<double> x(hint.size());
-    for (std::size_t i = 0; i < x.size(); ++i) x[i] = (1 - w) * ctx.q_start[i] + w * hint[i];
-    NewtonResult proj = project_onto(eqs, x);
-    if (!proj.converged) return std::nullopt;
-    if (!check_configuration(ctx.scene, ctx.from.system->incidences(), ctx.cf_i, proj.q).ok) return std::nullopt;
-    route.push_back(proj.q);
-  }
-  return route;
+  return csgen::compliant_route(ctx.scene, *ctx.from.system, ctx.q_start, hint, ctx.size, 0.01);
 }
 
 // Numerically tracks the candidate's segments one after another.
@@ -1046,17 +1056,12 @@ int gradient_rank(const std::vector<QuadraticPolynomial>& rows, const std::vecto
   return int(lu.rank());
 }
 
-std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
-                                                 const std::vector<int>& signs, std::string& reason) {
+std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
+                                                   std::string& reason) {
   const ConstraintSystem& sys_i = *ctx.from.system;
   const ConstraintSystem sys_j(ctx.scene, ctx.cf_j);
-  struct ProgressRow {
-    QuadraticPolynomial phi;
-    Rational start;
-    int direction;
-    std::string label;
-  };
-  std::vector<ProgressRow> progress;
+  PreparedDeparture prep;
+  std::vector<PreparedDeparture::Progress>& progress = prep.progress;
   // Changes before removals: when rows must be dropped as redundant (below),
   // a change's row says what the end CF is in the form the checker's closure
   // reads directly (a link parallel to an edge through a common point lies
@@ -1065,7 +1070,7 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
     for (const auto& c : ctx.assignment.changes) {
       if (!c.down() || (c.action == PcChange::Action::Remove) != removals) continue;
       const DepartureProgress d = departure_progress(ctx.scene, c);
-      for (std::size_t k = 0; k < d.phi.size(); ++k) progress.push_back({d.phi[k], d.start[k], d.direction[k], d.label});
+      for (std::size_t k = 0; k < d.phi.size(); ++k) progress.push_back({d.phi[k], d.start[k], d.direction[k], d.label, 0});
     }
   }
   const std::size_t lost = sys_i.equations().size() - std::min(sys_i.equations().size(), sys_j.equations().size());
@@ -1074,14 +1079,17 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
              " -> " + std::to_string(sys_j.equations().size()) + " + " + std::to_string(progress.size()) + ")";
     return std::nullopt;
   }
-  PathCandidate cand;
-  // Approach within CF_i (at least one segment, so that the path starts with
-  // state i's own system), slices re-chosen along it where needed.
+  // Approach within CF_i, slices re-chosen along it where needed. From a box
+  // state at least one segment, so that the path starts with the state's own
+  // system; an exact state is left at once when there is no approach (the
+  // departure's G(., 0) vanishes exactly at its configuration, and the
+  // predicates that vanish there get the mean value form).
   std::vector<std::vector<double>> waypoints = approach;
+  const bool leave_at_once = waypoints.empty() && ctx.from.certificate->kind == StateCertificate::Kind::Exact;
   if (waypoints.empty()) waypoints.push_back(ctx.q_start);
   SliceSet current = initial_slices(ctx);
-  if (!follow_waypoints(ctx, current, 0, ctx.q_start, waypoints, nullptr, PathSegment::Kind::Approach, cand.segments,
-                        reason)) {
+  if (!leave_at_once && !follow_waypoints(ctx, current, 0, ctx.q_start, waypoints, nullptr, PathSegment::Kind::Approach,
+                                          prep.approach.segments, reason)) {
     return std::nullopt;
   }
   const std::vector<double>& junction = waypoints.back();
@@ -1096,7 +1104,7 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
     std::vector<QuadraticPolynomial> basis;
     for (const auto& e : sys_j.equations()) basis.push_back(e.poly);
     int rank = gradient_rank(basis, junction);
-    std::vector<ProgressRow> kept;
+    std::vector<PreparedDeparture::Progress> kept;
     for (const auto& p : progress) {
       basis.push_back(p.phi);
       const int r = gradient_rank(basis, junction);
@@ -1115,34 +1123,62 @@ std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const
     }
     progress = std::move(kept);
   }
+  for (auto& p : progress) {
+    // The progress moves by about departure_step * size in configuration space.
+    std::vector<double> g(junction.size(), 0.0);
+    p.phi.add_gradient(junction.data(), g.data());
+    for (double x : g) p.gradient += x * x;
+    p.gradient = std::sqrt(p.gradient);
+    if (p.gradient == 0) {
+      reason = "a departure progress row has no gradient";
+      return std::nullopt;
+    }
+  }
+  prep.equations = constant_rows(sys_j);
+  for (std::size_t m = 0; m < current.size(); ++m) {
+    prep.slices.push_back(moving_row(current.f[m], current.value[m], current.f[m], current.value[m], current.label[m]));
+  }
+  return prep;
+}
+
+PathSegment departure_segment(const SearchContext& ctx, const PreparedDeparture& prep, const std::vector<int>& signs) {
   PathSegment seg;
   seg.kind = PathSegment::Kind::Departure;
   seg.holds = ctx.cf_j;
   seg.end_cf = ctx.cf_i;
   seg.end_side = -1;
-  seg.rows = constant_rows(sys_j);
+  seg.rows = prep.equations;
   std::size_t sign_index = 0;
-  for (const auto& p : progress) {
-    // Move the progress by about departure_step * size in configuration space.
-    std::vector<double> g(junction.size(), 0.0);
-    p.phi.add_gradient(junction.data(), g.data());
-    double grad = 0;
-    for (double x : g) grad += x * x;
-    grad = std::sqrt(grad);
+  for (const auto& p : prep.progress) {
     int dir = p.direction;
     if (dir == 0) dir = signs[sign_index++ % std::max<std::size_t>(1, signs.size())];
-    if (grad == 0) {
-      reason = "a departure progress row has no gradient";
-      return std::nullopt;
-    }
-    Rational delta = approximate_rational(dir * ctx.options.departure_step * ctx.size * grad, 1e-3 * ctx.options.departure_step * ctx.size * grad);
-    seg.rows.push_back(moving_row(p.phi, p.start, p.phi, p.start + delta, p.label));
+    const double step = ctx.options.departure_step * ctx.size * p.gradient;
+    seg.rows.push_back(moving_row(p.phi, p.start, p.phi, p.start + approximate_rational(dir * step, 1e-3 * step), p.label));
   }
-  for (std::size_t m = 0; m < current.size(); ++m) {
-    seg.rows.push_back(moving_row(current.f[m], current.value[m], current.f[m], current.value[m], current.label[m]));
+  seg.rows.insert(seg.rows.end(), prep.slices.begin(), prep.slices.end());
+  return seg;
+}
+
+bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const std::vector<int>& signs,
+                     PathCandidate& out, std::string& reason) {
+  if (!prep.approach_tracked) {
+    prep.approach_tracked = true;
+    prep.approach_ok = track_all(ctx, prep.approach, prep.approach_failure);
   }
-  cand.segments.push_back(std::move(seg));
-  return cand;
+  if (!prep.approach_ok) {
+    reason = prep.approach_failure;
+    return false;
+  }
+  out = prep.approach;
+  out.segments.push_back(departure_segment(ctx, prep, signs));
+  const std::vector<double>& q0 = out.tracks.empty() ? ctx.q_start : out.tracks.back().q.back();
+  TrackResult tr = track_segment(ctx.scene, out.segments.back(), q0);
+  if (!tr.reached) {
+    reason = "departure segment " + std::to_string(out.segments.size() - 1) + ": " + tr.stop_reason;
+    return false;
+  }
+  out.tracks.push_back(std::move(tr));
+  return true;
 }
 
 int free_sign_rows(const ChangeAssignment& a, const Scene& scene) {
@@ -1210,6 +1246,7 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
     const IncidenceStructure holds(scene, cs.segment.holds);
     std::optional<IncidenceStructure> end;
     if (cs.segment.end_cf) end.emplace(scene, *cs.segment.end_cf);
+    const std::optional<std::vector<ExactPoint>> exact_start = exact_departure_start(cs.segment, start);
     double s_expected = 0;
     for (std::size_t p = 0; p < cs.pieces.size(); ++p) {
       const std::string pw = where + " piece " + std::to_string(p);
@@ -1225,7 +1262,8 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
       // The stored image must hold K; chaining then uses the stored image.
       if (!box_inside(pr.image, piece.image)) return fail(pw + ": the stored enclosure does not hold K");
       if (!chains_into(start, tube, piece.image)) return fail(pw + ": does not chain with what precedes it");
-      std::string problem = classify_piece(scene, cs.segment, holds, end, *Y, piece, /*check_stored_velocity=*/true);
+      std::string problem = classify_piece(scene, cs.segment, holds, end, *Y, piece, /*check_stored_velocity=*/true,
+                                           exact_start ? &*exact_start : nullptr);
       if (!problem.empty()) return fail(pw + ": " + problem);
       start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, piece.image, tube.s_hi)};
       s_expected = tube.s_hi;
@@ -1274,6 +1312,8 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
 std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why,
                                              std::optional<PathCandidate>& failed_path) {
   static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
+  static const std::string skip = std::getenv("CSGEN_SKIP_VARIANTS") ? std::getenv("CSGEN_SKIP_VARIANTS") : "";
+  if (!skip.empty() && ("," + skip + ",").find("," + variant_family(attempt.variant) + ",") != std::string::npos) return std::nullopt;
   VariantTally& tally = transition_stats().variants[variant_family(attempt.variant)];
   ++tally.tried;
   std::optional<TransitionOutcome> failed;  // the first candidate that tracked but did not certify

@@ -64,9 +64,28 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
                                                std::size_t segments, const std::vector<ArrivalProgress>& progress,
                                                std::string& reason, bool starts_at_fold = false,
                                                std::size_t approach_until = 0);
-// a departure after approach waypoints within CF_i, free rows moved by `signs`;
-std::optional<PathCandidate> departure_candidate(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
-                                                 const std::vector<int>& signs, std::string& reason);
+// a departure after approach waypoints within CF_i, before the directions of
+// its free progress rows are chosen: the approach segments (tracked once,
+// when first needed) and the departure segment's rows held or moving;
+struct PreparedDeparture {
+  PathCandidate approach;
+  bool approach_tracked = false, approach_ok = false;
+  std::string approach_failure;
+  std::vector<PathRow> equations, slices;  // of the departure segment, constant in s
+  struct Progress {
+    QuadraticPolynomial phi;
+    Rational start;
+    int direction;  // 0: either way (a free sign row)
+    std::string label;
+    double gradient;  // |grad phi| at the junction
+  };
+  std::vector<Progress> progress;
+};
+std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
+                                                   std::string& reason);
+// the departure with its free rows moved by `signs`, tracked after the approach.
+bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const std::vector<int>& signs, PathCandidate& out,
+                     std::string& reason);
 // how many departure rows may move either way;
 int free_sign_rows(const ChangeAssignment& a, const Scene& scene);
 // a float as the exact rational it is.

@@ -24,6 +24,10 @@ struct MeanValueEnd {
   const Incidences* end = nullptr;     // the incidences at the changing end
   std::vector<P2<NT>> chain_velocity;  // enclosure of d/ds of each chain vertex
   int side = 0;                        // +1: the end is s = 1 (piece before it); -1: s = 0 (after it)
+  // The configuration at the end when it is known exactly (a departure
+  // leaving an exact state at once: x0, y0, x1, ...): a predicate that
+  // vanishes there exactly gets the mean value form too.
+  const std::vector<Rational>* exact = nullptr;
 };
 
 struct ClassificationResult {
@@ -97,12 +101,27 @@ class Classifier {
     return v;
   }
 
+  // A point's exact position at the end (mv_->exact set).
+  ExactPoint end_point(int p) const {
+    if (p < m_) return A_.vertex(std::size_t(p));
+    const std::size_t j = std::size_t(p - m_);
+    return {(*mv_->exact)[2 * j], (*mv_->exact)[2 * j + 1]};
+  }
+  // cross(Q - P, R - P) (or the dot product) vanishes exactly at the end.
+  bool exact_at_end(int p, int q, int r, bool cross) const {
+    if (!mv_->exact) return false;
+    const ExactPoint P = end_point(p), Q = end_point(q), R = end_point(r);
+    const Rational v = cross ? Rational((Q.x - P.x) * (R.y - P.y) - (Q.y - P.y) * (R.x - P.x))
+                             : Rational((Q.x - P.x) * (R.x - P.x) + (Q.y - P.y) * (R.y - P.y));
+    return v == 0;
+  }
+
   // cross(Q - P, R - P)
   Sgn orient(int p, int q, int r) const {
     if (inc_.collinear(p, q, r)) return Sgn::Zero;
     const P2<NT>&P = pts_[std::size_t(p)], &Q = pts_[std::size_t(q)], &R = pts_[std::size_t(r)];
     Sgn s = Arith<NT>::sign(pair_form(P, Q, R, /*cross=*/true));
-    if (s == Sgn::Unknown && mv_ && mv_->end->collinear(p, q, r)) {
+    if (s == Sgn::Unknown && mv_ && (mv_->end->collinear(p, q, r) || exact_at_end(p, q, r, /*cross=*/true))) {
       const P2<NT> dP = vel(p), dQ = vel(q), dR = vel(r);
       NT d = (dQ.x - dP.x) * (R.y - P.y) - (dQ.y - dP.y) * (R.x - P.x) + (Q.x - P.x) * (dR.y - dP.y) -
              (Q.y - P.y) * (dR.x - dP.x);
@@ -115,7 +134,8 @@ class Classifier {
     if (inc_.coincide(apex, q) || inc_.coincide(apex, r)) return Sgn::Zero;
     const P2<NT>&P = pts_[std::size_t(apex)], &Q = pts_[std::size_t(q)], &R = pts_[std::size_t(r)];
     Sgn s = Arith<NT>::sign(pair_form(P, Q, R, /*cross=*/false));
-    if (s == Sgn::Unknown && mv_ && (mv_->end->coincide(apex, q) || mv_->end->coincide(apex, r))) {
+    if (s == Sgn::Unknown && mv_ &&
+        (mv_->end->coincide(apex, q) || mv_->end->coincide(apex, r) || exact_at_end(apex, q, r, /*cross=*/false))) {
       const P2<NT> dP = vel(apex), dQ = vel(q), dR = vel(r);
       NT d = (dQ.x - dP.x) * (R.x - P.x) + (dQ.y - dP.y) * (R.y - P.y) + (Q.x - P.x) * (dR.x - dP.x) +
              (Q.y - P.y) * (dR.y - dP.y);
@@ -140,7 +160,7 @@ class Classifier {
     const Sgn sx = Arith<NT>::sign(NT(P.x - Q.x)), sy = Arith<NT>::sign(NT(P.y - Q.y));
     if (sx == Sgn::Pos || sx == Sgn::Neg || sy == Sgn::Pos || sy == Sgn::Neg) return false;
     if (sx == Sgn::Zero && sy == Sgn::Zero) return true;  // exact arithmetic only
-    if (mv_ && mv_->end->coincide(p, q)) {
+    if (mv_ && (mv_->end->coincide(p, q) || (mv_->exact && end_point(p).x == end_point(q).x && end_point(p).y == end_point(q).y))) {
       const P2<NT> dP = vel(p), dQ = vel(q);
       if (by_mean_value(NT(dP.x - dQ.x)) != Sgn::Unknown || by_mean_value(NT(dP.y - dQ.y)) != Sgn::Unknown) return false;
     }
@@ -201,14 +221,26 @@ class Classifier {
       const int other = end == k ? k + 1 : k;
       for (const auto& [u, w] : inc_.fixed_lines_through(B(end))) {
         if (cross(u, w, a) != 0) continue;
-        const P2<NT>& P = pts_[std::size_t(B(other))];
-        const NT side = NT(Arith<NT>::from(w.x - u.x) * (P.y - Arith<NT>::from(u.y))) -
-                        NT(Arith<NT>::from(w.y - u.y) * (P.x - Arith<NT>::from(u.x)));
-        const Sgn sg = Arith<NT>::sign(side);
+        const Sgn sg = side_of_line(u, w, B(other));
         if (sg == Sgn::Pos || sg == Sgn::Neg) return true;
       }
     }
     return false;
+  }
+  // The sign of cross(w - u, P - u) for the fixed line through u and w;
+  // next to a changing end where P reaches that line (exactly there, or by
+  // the end's equations), from the mean value form.
+  Sgn side_of_line(const ExactPoint& u, const ExactPoint& w, int point) const {
+    const P2<NT>& P = pts_[std::size_t(point)];
+    const Sgn sg = Arith<NT>::sign(NT(NT(Arith<NT>::from(w.x - u.x) * (P.y - Arith<NT>::from(u.y))) -
+                                      NT(Arith<NT>::from(w.y - u.y) * (P.x - Arith<NT>::from(u.x)))));
+    if (sg != Sgn::Unknown || !mv_) return sg;
+    bool zero_at_end = mv_->exact && cross(u, w, end_point(point)) == 0;
+    for (const auto& [a, b] : mv_->end->fixed_lines_through(point))
+      zero_at_end = zero_at_end || (cross(a, b, u) == 0 && cross(a, b, w) == 0);
+    if (!zero_at_end) return sg;
+    const P2<NT> dP = vel(point);
+    return by_mean_value(NT(NT(Arith<NT>::from(w.x - u.x) * dP.y) - NT(Arith<NT>::from(w.y - u.y) * dP.x)));
   }
   bool excluded_from_point(int j, const ExactPoint& a) const {
     for (const auto& [u, v] : inc_.fixed_lines_through(B(j)))
@@ -392,11 +424,9 @@ class Classifier {
   bool separated(int e, int k) const {
     const ExactPoint &a0 = A_.vertex(std::size_t(e)), &a1 = A_.vertex(A_.next(std::size_t(e)));
     for (int end : {k, k + 1}) {
-      const P2<NT>& other = pts_[std::size_t(B(end == k ? k + 1 : k))];
+      const int other = B(end == k ? k + 1 : k);
       for (const auto& [u, w] : inc_.fixed_lines_through(B(end))) {
-        const NT side_nt = NT(Arith<NT>::from(w.x - u.x) * (other.y - Arith<NT>::from(u.y))) -
-                           NT(Arith<NT>::from(w.y - u.y) * (other.x - Arith<NT>::from(u.x)));
-        const Sgn side = Arith<NT>::sign(side_nt);
+        const Sgn side = side_of_line(u, w, other);
         if (side != Sgn::Pos && side != Sgn::Neg) continue;
         auto closed_other_side = [&](const ExactPoint& v) {
           const Rational c = cross(u, w, v);
@@ -420,6 +450,21 @@ class Classifier {
     }
   }
 
+  // The side of A's vertex v relative to the line through chain vertex j
+  // along (1, r): the sign of (v.y - P.y) - r (v.x - P.x); next to a
+  // changing end where P reaches v, from the mean value form.
+  Sgn ray_side(int j, int v, int r) const {
+    const P2<NT>&P = pts_[std::size_t(B(j))], &a = pts_[std::size_t(A(v))];
+    const NT rr(r);
+    const Sgn sg = Arith<NT>::sign(NT((a.y - P.y) - rr * (a.x - P.x)));
+    if (sg != Sgn::Unknown || !mv_) return sg;
+    const bool meet = mv_->end->coincide(B(j), A(v)) ||
+                      (mv_->exact && end_point(B(j)).x == end_point(A(v)).x && end_point(B(j)).y == end_point(A(v)).y);
+    if (!meet) return sg;
+    const P2<NT> dP = vel(B(j));
+    return by_mean_value(NT(rr * dP.x - dP.y));
+  }
+
   // Is chain vertex j strictly outside A? Ray casting along (1, r) for a few
   // integer slopes r until every crossing is decided.
   std::optional<bool> strictly_outside(int j) {
@@ -430,9 +475,7 @@ class Classifier {
       for (int e = 0; e < m_ && decided; ++e) {
         const P2<NT>&a0 = pts_[std::size_t(A(e))], &a1 = pts_[std::size_t(A(next(e)))];
         // sides of a0, a1 relative to the ray's line: cross(d, a - P), d = (1, r)
-        const NT rr(r);
-        const Sgn s0 = Arith<NT>::sign(NT((a0.y - P.y) - rr * (a0.x - P.x)));
-        const Sgn s1 = Arith<NT>::sign(NT((a1.y - P.y) - rr * (a1.x - P.x)));
+        const Sgn s0 = ray_side(j, e, r), s1 = ray_side(j, next(e), r);
         if (s0 == Sgn::Unknown || s1 == Sgn::Unknown || s0 == Sgn::Zero || s1 == Sgn::Zero) {
           decided = false;
           break;

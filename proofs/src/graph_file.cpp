@@ -128,6 +128,36 @@ struct Reader {
   }
 };
 
+// A state certificate (exact configuration or Krawczyk box) into s.
+void read_certificate(const Reader& r, const json& c, const std::string& cp, FileState& s, const Limits& limits) {
+  const std::string kind = r.string(r.member(c, "kind", cp), cp + ".kind");
+  if (kind == "exact") {
+    s.exact = true;
+    const json& vs = r.array(r.member(c, "vertices", cp), cp + ".vertices", r.variables / 2);
+    if (vs.size() != r.variables / 2) r.fail(cp + ".vertices", "expected " + std::to_string(r.variables / 2) + " vertices");
+    for (std::size_t v = 0; v < vs.size(); ++v) {
+      std::vector<Rational> xy = r.numbers(vs[v], cp + ".vertices[" + std::to_string(v) + "]", 2);
+      s.vertices.push_back(xy[0]);
+      s.vertices.push_back(xy[1]);
+    }
+  } else if (kind == "box") {
+    const json& sys = r.array(r.member(c, "system", cp), cp + ".system", r.variables);
+    for (std::size_t e = 0; e < sys.size(); ++e) {
+      const std::string ep = cp + ".system[" + std::to_string(e) + "]";
+      s.system.push_back(r.poly(r.member(sys[e], "terms", ep), ep + ".terms"));
+    }
+    const json& sl = r.array(r.member(c, "slices", cp), cp + ".slices", limits.max_slices);
+    for (std::size_t e = 0; e < sl.size(); ++e) {
+      const std::string ep = cp + ".slices[" + std::to_string(e) + "]";
+      s.slices.push_back(r.poly(r.member(sl[e], "terms", ep), ep + ".terms"));
+    }
+    s.box = r.box(r.member(c, "box", cp), cp + ".box");
+    s.centre = r.numbers(r.member(c, "centre", cp), cp + ".centre", r.variables);
+  } else {
+    r.fail(cp + ".kind", "expected \"exact\" or \"box\"");
+  }
+}
+
 }  // namespace
 
 GraphFile::GraphFile(const std::string& path, const Limits& limits)
@@ -153,33 +183,18 @@ GraphFile::GraphFile(const std::string& path, const Limits& limits)
     s.id = int(r.integer(r.member(sj, "id", place), place + ".id", 0, long(limits_.max_states)));
     s.cf = r.cf(r.member(sj, "cf", place), place + ".cf", scene_);
     s.dimension = int(r.integer(r.member(sj, "dimension", place), place + ".dimension", 0, long(r.variables)));
-    const std::string cp = place + ".certificate";
-    const json& c = r.member(sj, "certificate", place);
-    const std::string kind = r.string(r.member(c, "kind", cp), cp + ".kind");
-    if (kind == "exact") {
-      s.exact = true;
-      const json& vs = r.array(r.member(c, "vertices", cp), cp + ".vertices", r.variables / 2);
-      if (vs.size() != r.variables / 2) r.fail(cp + ".vertices", "expected " + std::to_string(r.variables / 2) + " vertices");
-      for (std::size_t v = 0; v < vs.size(); ++v) {
-        std::vector<Rational> xy = r.numbers(vs[v], cp + ".vertices[" + std::to_string(v) + "]", 2);
-        s.vertices.push_back(xy[0]);
-        s.vertices.push_back(xy[1]);
+    read_certificate(r, r.member(sj, "certificate", place), place + ".certificate", s, limits_);
+    if (const json* reps = r.optional_member(sj, "representatives")) {
+      const json& rs = r.array(*reps, place + ".representatives", limits_.max_representatives);
+      for (std::size_t k = 0; k < rs.size(); ++k) {
+        const std::string rp = place + ".representatives[" + std::to_string(k) + "]";
+        FileState rep;
+        rep.id = s.id;
+        rep.cf = s.cf;
+        rep.dimension = s.dimension;
+        read_certificate(r, r.member(rs[k], "certificate", rp), rp + ".certificate", rep, limits_);
+        s.representatives.push_back(std::move(rep));
       }
-    } else if (kind == "box") {
-      const json& sys = r.array(r.member(c, "system", cp), cp + ".system", r.variables);
-      for (std::size_t e = 0; e < sys.size(); ++e) {
-        const std::string ep = cp + ".system[" + std::to_string(e) + "]";
-        s.system.push_back(r.poly(r.member(sys[e], "terms", ep), ep + ".terms"));
-      }
-      const json& sl = r.array(r.member(c, "slices", cp), cp + ".slices", limits_.max_slices);
-      for (std::size_t e = 0; e < sl.size(); ++e) {
-        const std::string ep = cp + ".slices[" + std::to_string(e) + "]";
-        s.slices.push_back(r.poly(r.member(sl[e], "terms", ep), ep + ".terms"));
-      }
-      s.box = r.box(r.member(c, "box", cp), cp + ".box");
-      s.centre = r.numbers(r.member(c, "centre", cp), cp + ".centre", r.variables);
-    } else {
-      r.fail(cp + ".kind", "expected \"exact\" or \"box\"");
     }
     states_.push_back(std::move(s));
   }
@@ -223,6 +238,13 @@ FileTransition GraphFile::convert_transition(std::size_t i) const {
       r.fail(cp + ".action", "expected keep, change or remove");
     }
     t.changes.push_back(c);
+  }
+  if (const json* fr = r.optional_member(tj, "from_representative"))
+    t.from_representative = int(r.integer(*fr, place + ".from_representative", -1, long(limits_.max_representatives)));
+  if (const json* rev = r.optional_member(tj, "reverse_of")) {
+    t.reverse_of = int(r.integer(*rev, place + ".reverse_of", 0, long(limits_.max_transitions) - 1));
+    if (r.optional_member(tj, "certificate")) r.fail(place + ".certificate", "a transition certified as another's reverse has no witness of its own");
+    return t;
   }
   const json* cert = r.optional_member(tj, "certificate");
   if (!cert) return t;  // uncertified: the checker reports it

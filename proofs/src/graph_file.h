@@ -22,6 +22,7 @@ struct Limits {
   std::size_t max_pieces = 200000;     // per segment
   std::size_t max_terms = 64;          // per polynomial
   std::size_t max_slices = 64;
+  std::size_t max_representatives = 64;  // per state
   int max_precision_bits = 1024;
 };
 
@@ -34,6 +35,10 @@ struct FileState {
   std::vector<Poly> system, slices;
   RBox box;
   std::vector<Rational> centre;
+  // Representatives 1, 2, ... of the same CF (this one is 0), each with its
+  // own certificate.
+  std::vector<FileState> representatives;
+  const FileState& representative(int k) const { return k == 0 ? *this : representatives[std::size_t(k - 1)]; }
 };
 
 struct FileChange {
@@ -62,6 +67,8 @@ struct FileSegment {
 
 struct FileTransition {
   int id = 0, from = 0, to = 0;
+  int from_representative = 0;  // whose certificate the witness starts at (-1 with reverse_of)
+  int reverse_of = -1;          // >= 0: certified as that transition run backwards (no witness here)
   std::string kind;  // arrival, departure
   std::vector<FileChange> changes;
   bool certified = false;

@@ -336,8 +336,22 @@ struct TransitionCounts {
 void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile& file, const FileTransition& t,
                       TransitionCounts& counts) {
   if (!t.certified) fail("marked uncertified");
-  const FileState &from = file.state(std::size_t(t.from)), &to = file.state(std::size_t(t.to));
-  check_claims(scene, t, from.cf, to.cf);
+  const FileState& from_state = file.state(std::size_t(t.from));
+  const FileState& to = file.state(std::size_t(t.to));
+  check_claims(scene, t, from_state.cf, to.cf);
+  if (t.reverse_of >= 0) {
+    // Certified as another transition run backwards: that one must be the
+    // opposite motion (to -> from) with a witness of its own, and verifies
+    // on its own (checked after all transitions, verify_graph_file).
+    if (t.reverse_of >= int(file.transition_count())) fail("reverse_of names no transition");
+    if (t.from_representative != -1) fail("a reversed transition starts at no representative (from_representative must be -1)");
+    return;
+  }
+  if (t.from_representative < 0 || t.from_representative > int(from_state.representatives.size())) {
+    fail("from_representative " + std::to_string(t.from_representative) + " is not a representative of state " +
+         std::to_string(t.from));
+  }
+  const FileState& from = from_state.representative(t.from_representative);
   if (t.segments.empty()) fail("no witness path");
   const std::size_t vars = 2 * (scene.chain.links() + 1);
   // The segments' CFs: CF_i up to the last segment, whose changing end is
@@ -431,6 +445,10 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
         MeanValueEnd<Ival> mv;
         mv.end = &*end;
         mv.side = seg.end_side;
+        // A departure that is the path's first segment from an exact state
+        // starts exactly there (segment 0's G(., 0) vanishes at it, checked
+        // above, and its tube at s = 0 holds it, checked below).
+        if (k == 0 && from.exact && seg.end_side < 0) mv.exact = &from.vertices;
         const std::vector<Ival> vel = hull_of(*piece.velocity);
         for (std::size_t j = 0; 2 * j + 1 < vel.size(); ++j) mv.chain_velocity.push_back({vel[2 * j], vel[2 * j + 1]});
         c = classify_configuration<Ival>(scene, holds, hull_of(hull), &mv);
@@ -490,6 +508,13 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
       auto [it, fresh] = by_cf.emplace(s.cf, s.id);
       if (!fresh) fail("duplicates state " + std::to_string(it->second) + " (states are identified by their CF)");
       check_state(scene, cat, s);
+      for (std::size_t k = 0; k < s.representatives.size(); ++k) {
+        try {
+          check_state(scene, cat, s.representatives[k]);
+        } catch (const Failed& f) {
+          fail("representative " + std::to_string(k + 1) + ": " + f.reason);
+        }
+      }
     } catch (const Failed& f) {
       ++out.states_failed;
       record(item, f.reason);
@@ -501,6 +526,14 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   const std::size_t count = out.failures.empty() || options.all ? file.transition_count() : 0;
   std::vector<std::optional<VerifyFailure>> results(count);
   std::vector<TransitionCounts> counts(count);
+  // What a reversed transition needs of the one it names (checked at the end).
+  struct Summary {
+    bool read = false;
+    int from = 0, to = 0, reverse_of = -1;
+    std::string kind;
+    std::string item;
+  };
+  std::vector<Summary> summaries(count);
   std::atomic<std::size_t> next{0};
   std::atomic<bool> stop{false};
   std::mutex input_error_mutex;
@@ -511,6 +544,7 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
       try {
         FileTransition t = file.take_transition(i);
         item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
+        summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.kind, item};
         if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
         check_transition(scene, cat, file, t, counts[i]);
       } catch (const Failed& f) {
@@ -528,6 +562,21 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   work();
   for (auto& th : pool) th.join();
   if (input_error) throw *input_error;
+  // A reversed transition holds when the one it names is the opposite
+  // motion (to -> from, the other kind), has a witness of its own, and
+  // verified: its witness read from s = 1 to 0 is this motion.
+  for (std::size_t i = 0; i < count; ++i) {
+    const Summary& me = summaries[i];
+    if (!me.read || me.reverse_of < 0 || results[i]) continue;
+    const Summary& other = summaries[std::size_t(me.reverse_of)];
+    std::string why;
+    if (!other.read) why = "transition " + std::to_string(me.reverse_of) + ", its reverse, was not checked";
+    else if (other.reverse_of >= 0) why = "transition " + std::to_string(me.reverse_of) + " is itself a reverse";
+    else if (other.from != me.to || other.to != me.from) why = "transition " + std::to_string(me.reverse_of) + " is not the opposite motion";
+    else if (other.kind == me.kind) why = "transition " + std::to_string(me.reverse_of) + " has the same kind, " + me.kind + ", not the opposite";
+    else if (results[std::size_t(me.reverse_of)]) why = "its reverse, transition " + std::to_string(me.reverse_of) + ", fails";
+    if (!why.empty()) results[i] = VerifyFailure{me.item, why};
+  }
   for (std::size_t i = 0; i < count; ++i) {
     ++out.transitions;
     out.segments += counts[i].segments;

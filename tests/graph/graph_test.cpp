@@ -37,9 +37,7 @@ std::set<Edge> edges(const ContactStateGraph& g) {
 // the CF's forced zeros), each witness path re-verified from its data.
 void expect_certified_graph_rechecks(const ContactStateGraph& g) {
   std::map<int, ConstraintSystem> systems;
-  for (const auto& s : g.states) {
-    ASSERT_TRUE(s.certificate.has_value()) << to_string(s.cf);
-    const StateCertificate& c = *s.certificate;
+  auto expect_certifies = [&](const ContactState& s, const StateCertificate& c) {
     ConstraintSystem sys(g.scene, s.cf);
     if (c.kind == StateCertificate::Kind::Exact) {
       const Classification cl = classify_exact(g.scene, Configuration::from_vertices(g.scene.chain, c.exact_vertices));
@@ -56,12 +54,31 @@ void expect_certified_graph_rechecks(const ContactStateGraph& g) {
     }
     EXPECT_EQ(s.dimension, sys.dimension());
     systems.emplace(s.id, std::move(sys));
+  };
+  for (const auto& s : g.states) {
+    ASSERT_TRUE(s.certificate.has_value()) << to_string(s.cf);
+    expect_certifies(s, *s.certificate);
+    for (const auto& r : s.representatives) {
+      ASSERT_TRUE(r.certificate.has_value()) << to_string(s.cf);
+      expect_certifies(s, *r.certificate);
+    }
   }
   for (const auto& t : g.transitions) {
+    if (t.reverse_of >= 0) {
+      // Certified as the opposite motion run backwards: that one goes the
+      // other way and has its own witness (re-checked in its turn).
+      ASSERT_LT(std::size_t(t.reverse_of), g.transitions.size());
+      const Transition& r = g.transitions[std::size_t(t.reverse_of)];
+      EXPECT_TRUE(r.from == t.to && r.to == t.from && r.reverse_of < 0 && r.witness.has_value()) << t.id;
+      continue;
+    }
     ASSERT_TRUE(t.certified && t.witness.has_value()) << t.id;
     const ContactState& from = g.states[t.from];
-    const WitnessCheck w = recheck_witness(g.scene, StateAnchor{&*from.certificate, &systems.at(from.id)},
-                                           g.states[t.to].cf, *t.witness);
+    ASSERT_GE(t.from_representative, 0);
+    ASSERT_LE(std::size_t(t.from_representative), from.representatives.size());
+    const StateCertificate& start =
+        t.from_representative == 0 ? *from.certificate : *from.representatives[std::size_t(t.from_representative - 1)].certificate;
+    const WitnessCheck w = recheck_witness(g.scene, StateAnchor{&start, &systems.at(from.id)}, g.states[t.to].cf, *t.witness);
     EXPECT_TRUE(w.ok) << to_string(from.cf) << " -> " << to_string(g.states[t.to].cf) << ": " << w.failure;
   }
 }

@@ -5,7 +5,10 @@
 //
 // A state is identified by its CF: one node may stand for several
 // CF-connected regions of configurations (the paper's contact state is one
-// region; telling regions apart needs a connectivity test we do not do).
+// region). A state keeps its own certified configuration (representative 0)
+// and further ones the search found but could not join to the others by a
+// CF-compliant route (another region, as far as the search can tell); each
+// is expanded again with the hypotheses not yet found valid from the state.
 
 #include <array>
 #include <functional>
@@ -18,6 +21,12 @@
 
 namespace csgen {
 
+// A certified configuration of a state's CF.
+struct Representative {
+  std::optional<StateCertificate> certificate;  // certified mode
+  std::vector<std::array<double, 2>> vertices;  // float view
+};
+
 struct ContactState {
   int id = 0;
   ContactFormation cf;
@@ -26,6 +35,8 @@ struct ContactState {
   int found_from_seed = -1;  // index of the seed whose BFS reached it first
   std::optional<StateCertificate> certificate;     // certified mode
   std::vector<std::array<double, 2>> vertices;    // float view of the representative configuration
+  // Representatives 1, 2, ... (0 is certificate / vertices above).
+  std::vector<Representative> representatives;
 };
 
 struct Transition {
@@ -36,6 +47,11 @@ struct Transition {
   std::optional<WitnessPath> witness;     // certified mode
   std::vector<std::vector<double>> samples;  // a few configurations along the path, for drawing
   bool certified = false;                 // false: float-only, or kept uncertified on request
+  int from_representative = 0;            // the representative of `from` its witness starts at (-1: reverse_of)
+  // >= 0: certified as that transition (from `to` to `from`) run backwards:
+  // its witness, read from s = 1 to 0, is this motion (an arrival into `to`
+  // from wherever that departure ended in `from`'s CF). No witness of its own.
+  int reverse_of = -1;
   std::string kind() const { return to_string(assignment.direction); }
   std::string motion() const;             // "v0-e0 -> v0-v0 (category 7); keep v1-e1; ..."
   std::vector<int> categories() const;
@@ -54,6 +70,10 @@ struct GraphStats {
   std::uint64_t uncertified = 0;        // numeric motion found, certification failed
   std::uint64_t state_certificate_failed = 0;  // valid motion, but the new state's certificate failed
   std::uint64_t found_by_reverse_end = 0;  // of the valid: found by the reverse pass (from where the opposite motion ended)
+  std::uint64_t retried = 0;            // hypotheses checked again from another representative
+  std::uint64_t found_from_other_representative = 0;  // of the valid: found only from a representative other than 0
+  std::uint64_t found_by_reversal = 0;  // of the valid: certified as the opposite departure run backwards
+  std::uint64_t representatives = 0;    // representatives beyond each state's own
   std::uint64_t states = 0, transitions = 0;
   std::map<std::size_t, std::uint64_t> states_by_cardinality;
   std::map<std::string, std::uint64_t> found_by_variant;
@@ -95,6 +115,9 @@ struct GenerateOptions {
   bool keep_uncertified = false;  // keep uncertified transitions (marked) instead of leaving them out
   std::uint64_t seed = 1;      // random seed of searches
   std::size_t max_states = 100000;
+  int max_representatives = 4;  // per state, its own included
+  int samples_per_state = 6;    // float configurations of each new state's CF looked at for other regions
+  bool reverse_arrivals = true; // failed arrivals into CFs that are no state: certify the CF, search the opposite departure
   std::function<void(const GenerateProgress&)> progress;  // called now and then
   // Called for every hypothesis checked, in BFS order (for --log).
   std::function<void(const ContactState& from, const ContactFormation& to, const TransitionOutcome&)> on_outcome;
@@ -103,10 +126,17 @@ struct GenerateOptions {
 // BFS from each seed (paper §V): certify the seed state, hypothesise its LN
 // CFs, check each with the transition search, add each valid one (a new state
 // gets its own certificate), continue until no new state appears; subgraphs
-// of several seeds merge. With auto_seeds, after the scene's seeds every
-// hypothesised CF of the highest cardinality found that survives the rules
-// (all CFs of that many PCs, pruned) and is not yet a state is certified by
-// search and, if realizable, seeds another BFS.
+// of several seeds merge. Beyond the paper, for completeness: each state
+// gathers further representatives (where motions arrived, and float samples
+// of its CF) that no CF-compliant route joins to the ones it has, and tries
+// its failed hypotheses again from each; a missing reverse is searched from
+// where the opposite motion ended; and a failed arrival into a CF that is no
+// state is tried the other way: the CF certified near where the search
+// ended, the opposite departure searched from there, and the arrival
+// recorded as that departure run backwards. With auto_seeds, after the
+// scene's seeds every hypothesised CF of the highest cardinality found that
+// survives the rules (all CFs of that many PCs, pruned) and is not yet a
+// state is certified by search and, if realizable, seeds another BFS.
 ContactStateGraph generate_graph(const Scene& scene, const GenerateOptions& options = {});
 
 }  // namespace csgen

@@ -35,9 +35,10 @@ inline PointRef vertex_b(std::size_t j) { return PointRef::b(j); }
 // x lies in the open segment (a, b).
 template <class S>
 Tri in_open_segment(const S& s, PointRef x, PointRef a, PointRef b) {
-  if (s.excludes_open_segment(x, a, b)) return Tri::False;
   Tri on_line = sign_is(s.orientation(a, b, x), Sign::Zero);
-  return tri_and_then(on_line, [&] { return sign_is(s.dot(x, a, b), Sign::Negative); });
+  const Tri in = tri_and_then(on_line, [&] { return sign_is(s.dot(x, a, b), Sign::Negative); });
+  // (Asked only when the signs cannot tell: it costs more than they do.)
+  return in == Tri::Unknown && s.excludes_open_segment(x, a, b) ? Tri::False : in;
 }
 
 // Given that x lies on the line through a and b: x lies in the closed segment [a, b].
@@ -192,12 +193,12 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
     return out.result == Tri::True;
   };
   for (std::size_t i = 0; i < m; ++i) {
-    if (s.separates(i, p, q)) continue;
     Tri crosses = strictly_opposite(s.orientation(vertex_a(i), vertex_a(poly.next(i)), p),
                                     s.orientation(vertex_a(i), vertex_a(poly.next(i)), q));
     crosses = tri_and_then(crosses, [&] {
       return strictly_opposite(s.orientation(p, q, vertex_a(i)), s.orientation(p, q, vertex_a(poly.next(i))));
     });
+    if (crosses == Tri::Unknown && s.separates(i, p, q)) crosses = Tri::False;
     if (consider(crosses, Penetration::Kind::CrossesEdge, static_cast<int>(i), -1)) return out;
   }
   for (std::size_t i = 0; i < m; ++i) {

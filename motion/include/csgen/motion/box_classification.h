@@ -47,9 +47,12 @@ Classification classify_near_point(const Scene& scene, const IncidenceStructure&
 // form with `velocity`, an enclosure of q'(s) over the piece (variables in
 // the order x0, y0, x1, ...). side = +1: the end is at s = 1 (the piece's
 // configurations come before it); side = -1: at s = 0 (they come after it).
+// `exact_end`, when given, is the chain's configuration at that end known
+// exactly (a departure leaving an exact state at once): predicates that
+// vanish there without being forced by `end` get the mean value form too.
 BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& incidences,
                                           const DoubleBox& box, const IncidenceStructure& end, const DoubleBox& velocity,
-                                          int side);
+                                          int side, const std::vector<ExactPoint>* exact_end = nullptr);
 
 // Whether the incidences of `cf` hold at a configuration inside `box`
 // wherever the equations of `forced` do (DESIGN §5, changes whose rows are

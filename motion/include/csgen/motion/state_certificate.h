@@ -73,6 +73,13 @@ CertifyResult certify_near(const Scene& scene, const ConstraintSystem& system, c
 std::optional<Configuration> find_exact_configuration(const Scene& scene, const ContactFormation& cf,
                                                       const std::vector<double>& q);
 
+// Float configurations of the CF (free, with exactly that CF on a tiny
+// box), from the search's candidate generator: up to `count` of them from
+// at most `attempts` candidates. Other regions of a state's CF are looked
+// for among them.
+std::vector<std::vector<double>> sample_float_states(const Scene& scene, const ContactFormation& cf, int count, int attempts,
+                                                     std::uint64_t seed);
+
 // The float-only counterpart of certify_state (no certificate): a
 // configuration with the CF's incidences whose classification (a tiny box
 // around it) gives the CF and freedom; from the guess, else by search.

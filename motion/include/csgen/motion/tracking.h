@@ -3,6 +3,7 @@
 // hypotheses before anything is certified. Every check here is a guide; the
 // certified pieces decide.
 
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -73,6 +74,18 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& system,
 // size) projected back onto the CF, kept only while CF and freeness hold.
 std::vector<double> random_walk(const Scene& scene, const ConstraintSystem& system, const std::vector<double>& q0,
                                 double scene_size, int steps, double step, unsigned seed);
+
+// A CF-compliant route between two configurations of one CF, found
+// numerically: points along the straight line between them, at most `step`
+// of the scene's size apart, each projected onto the CF's manifold, with the
+// CF and freeness at every point and no jump between consecutive ones. The
+// route's last point is `to` projected. A guide for the search (two
+// representatives it joins are taken as one region; certified joins are
+// witness paths); nullopt when this simple route fails.
+std::optional<std::vector<std::vector<double>>> compliant_route(const Scene& scene, const ConstraintSystem& system,
+                                                                const std::vector<double>& from,
+                                                                const std::vector<double>& to, double scene_size,
+                                                                double step = 0.02);
 
 // A length scale of the scene: the larger of A's diameter and the chain's length.
 double scene_size(const Scene& scene);

@@ -58,6 +58,11 @@ struct TransitionOptions {
   double departure_step = 2e-3;  // how far a departure moves, as a fraction of the scene's size
   unsigned seed = 1;             // for the random approach walks (deterministic)
   bool try_variants = true;      // wiggles and approaches after the direct attempt
+  // The random CF-compliant walks and the wiggle among them (off where
+  // another representative of the state stands in for a random start: on
+  // the paper example they found 5 % of what the retries found, at half
+  // their cost).
+  bool random_approaches = true;
   // Known configurations of CF_i to start from, e.g. where a transition from
   // CF_j into CF_i ended (its reverse is the motion sought). When set, only
   // the "reverse-end" variants run: a CF_i-compliant approach from the
