@@ -70,7 +70,7 @@ int run_generate(const GenerateCliOptions& o) {
   ContactStateGraph g = generate_graph(scene, go);
   if (!o.log.empty()) write_text_file(o.log, log);
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
-  if (!o.output.empty()) write_text_file(o.output, graph_file_text(g, o.threads));
+  if (!o.output.empty()) write_graph_file(o.output, g, o.threads);
   if (!o.graphml.empty()) write_text_file(o.graphml, graph_to_graphml(g));
   if (!o.dot.empty()) write_text_file(o.dot, graph_to_dot(g));
   if (!o.quiet) {

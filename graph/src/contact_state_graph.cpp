@@ -140,7 +140,7 @@ class GraphBuilder {
   // --- phases
   void try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess, bool automatic,
                 int budget);
-  void expand(WorkItem item);
+  void expand_batch(const std::vector<WorkItem>& batch);
   void run_bfs();
   void auto_seeds();
   void reverse_pass();
@@ -305,82 +305,121 @@ void GraphBuilder::try_seed(const ContactFormation& cf, std::optional<std::vecto
   }
 }
 
-// One work item: the state's hypotheses from one of its representatives (all
-// of them from the first; from a further one those that failed so far), in
-// parallel, merged in hypothesis order (the same graph whatever the thread
-// count). The first expansion also looks at float samples of the CF for
-// configurations no route joins to the first representative.
-void GraphBuilder::expand(WorkItem item) {
-  const int id = item.node;
-  const bool first = item.rep == 0;
-  if (first) {
-    Node& node = nodes_[std::size_t(id)];
-    const auto t_h = Clock::now();
-    node.hypotheses = hypothesize(scene_, node.state.cf);
-    st_.seconds_hypothesize += since(t_h);
-    const HypothesisReport& h = *node.hypotheses;
-    st_.raw_combinations += h.raw_assignments;
-    st_.candidates += h.candidates;
-    for (std::size_t r = 0; r < 10; ++r) st_.rule_pruned[r] += h.removed_by_rule[r];
-    st_.hypothesized += h.hypotheses.size();
-    hypothesized_cfs_.insert(h.hypotheses.begin(), h.hypotheses.end());
-  }
-  const Node& node = nodes_[std::size_t(id)];
-  std::vector<ContactFormation> todo;
-  std::size_t already = 0;  // (first expansion) hypotheses some earlier motion already settled
-  for (const auto& to : node.hypotheses->hypotheses) {
-    if (node.reached.count(to)) {
-      already += first;
-      continue;
+// A batch of work items (the whole frontier): each state's hypotheses from
+// one of its representatives (all of them from the first; from a further one
+// those that failed so far), and, at a state's first expansion, float samples
+// of its CF that no route joins to its first representative. The numeric work
+// runs on all threads across the batch; everything that decides what the
+// graph becomes (which result makes a new state, which configuration becomes
+// a representative) is settled in batch order, so the graph is the same
+// whatever the thread count.
+void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
+  struct Task {
+    std::size_t item;
+    ContactFormation to;  // (a sampling task: empty)
+    bool sampling = false;
+  };
+  std::vector<Task> tasks;
+  for (std::size_t b = 0; b < batch.size(); ++b) {
+    const WorkItem& item = batch[b];
+    Node& node = nodes_[std::size_t(item.node)];
+    if (item.rep == 0) {
+      const auto t_h = Clock::now();
+      node.hypotheses = hypothesize(scene_, node.state.cf);
+      st_.seconds_hypothesize += since(t_h);
+      const HypothesisReport& h = *node.hypotheses;
+      st_.raw_combinations += h.raw_assignments;
+      st_.candidates += h.candidates;
+      for (std::size_t r = 0; r < 10; ++r) st_.rule_pruned[r] += h.removed_by_rule[r];
+      st_.hypothesized += h.hypotheses.size();
+      hypothesized_cfs_.insert(h.hypotheses.begin(), h.hypotheses.end());
+      if (options_.samples_per_state > 0 && options_.max_representatives > 1) tasks.push_back({b, {}, true});
     }
-    if (first || failed_.count({id, to})) todo.push_back(to);
+    for (const auto& to : node.hypotheses->hypotheses) {
+      if (node.reached.count(to)) {
+        // (settled before this expansion: counted as valid now, see reverse_arrivals)
+        if (item.rep == 0) ++st_.geometrically_valid;
+        continue;
+      }
+      if (item.rep == 0 || failed_.count({item.node, to})) tasks.push_back({b, to});
+    }
   }
-  st_.geometrically_valid += already;  // (counted when they were added as someone's reverse)
-  const bool sample = first && options_.samples_per_state > 0 && options_.max_representatives > 1;
-  std::vector<HypothesisResult> results(todo.size());
-  std::vector<std::vector<double>> samples;  // not joined to the first representative
-  TransitionOptions to_opts;
-  to_opts.certify = options_.certify;
-  to_opts.seed = unsigned(options_.seed);
-  to_opts.random_approaches = first;  // (a further representative is itself another start)
+  std::vector<HypothesisResult> results(tasks.size());
+  std::vector<std::vector<std::vector<double>>> samples(batch.size());  // not joined to the first representative
+  auto options_for = [&](const WorkItem& item) {
+    TransitionOptions o;
+    o.certify = options_.certify;
+    o.seed = unsigned(options_.seed);
+    o.random_approaches = item.rep == 0;  // (a further representative is itself another start)
+    return o;
+  };
+  // The searches, in parallel over the whole batch.
   const auto t_t = Clock::now();
-  parallel_for(todo.size() + (sample ? 1 : 0), [&](std::size_t k) {
-    if (k == todo.size()) {
+  parallel_for(tasks.size(), [&](std::size_t k) {
+    const Task& task = tasks[k];
+    const WorkItem& item = batch[task.item];
+    const Node& node = nodes_[std::size_t(item.node)];
+    if (task.sampling) {
       for (auto& q : sample_float_states(scene_, node.state.cf, options_.samples_per_state, 4 * options_.samples_per_state,
-                                         options_.seed * 7919u + unsigned(id)))
-        if (!joins_any(node, q, 0)) samples.push_back(std::move(q));
+                                         options_.seed * 7919u + unsigned(item.node)))
+        if (!joins_any(node, q, 0)) samples[task.item].push_back(std::move(q));
       return;
     }
     HypothesisResult& res = results[k];
-    res.to = todo[k];
+    res.to = task.to;
     StateCertificate float_cert;
-    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, to_opts);
-    if (res.outcome.status != TransitionOutcome::Status::Valid) return;
-    const auto t_s = Clock::now();
-    // Where the motion ended (just past the CF's boundary), walked to a
-    // typical configuration of the CF: the new state's representative, or
-    // perhaps another region of a state.
-    const int target = find_node(res.to);  // (the nodes do not change while workers run)
+    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, options_for(item));
+  });
+  st_.seconds_transitions += since(t_t);
+  // Where each valid motion leads, in batch order: a state there already,
+  // a CF that the first motion reaching it in this batch makes a state, or
+  // one that an earlier motion of the batch makes a state.
+  enum class Role { None, Existing, Creates, Joins };
+  std::vector<Role> role(tasks.size(), Role::None);
+  std::map<ContactFormation, std::size_t> creator;
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    if (tasks[k].sampling || results[k].outcome.status != TransitionOutcome::Status::Valid) continue;
+    if (find_node(results[k].to) >= 0) role[k] = Role::Existing;
+    else role[k] = creator.emplace(results[k].to, k).second ? Role::Creates : Role::Joins;
+  }
+  // Where the motions ended, walked to typical configurations of their CFs:
+  // the new states' representatives (certified), and candidates for further
+  // representatives of states that were there (checked against theirs).
+  const auto t_s = Clock::now();
+  parallel_for(tasks.size(), [&](std::size_t k) {
+    if (role[k] == Role::None) return;
+    HypothesisResult& res = results[k];
+    const WorkItem& item = batch[tasks[k].item];
+    const int target = find_node(res.to);
     const ConstraintSystem sys_j = target >= 0 ? nodes_[std::size_t(target)].system : ConstraintSystem(scene_, res.to);
     res.typical = random_walk(scene_, sys_j, res.outcome.endpoint_float, size_, 6, 0.03,
-                              unsigned(options_.seed) * 104729u + unsigned(k) + 7u * unsigned(item.rep));
-    if (target < 0) {
+                              unsigned(options_.seed) * 104729u + unsigned(k) + 7919u * unsigned(item.node) + 7u * unsigned(item.rep));
+    if (role[k] == Role::Creates) {
       res.new_state = certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure);
-    } else {
+    } else if (role[k] == Role::Existing) {
       const Node& t = nodes_[std::size_t(target)];
       res.reps_seen = t.reps.size();
       res.joined = int(t.reps.size()) >= options_.max_representatives || joins_any(t, res.typical, 0);
     }
-    res.seconds_states = since(t_s);
   });
-  st_.seconds_transitions += since(t_t);
+  st_.seconds_states += since(t_s);
+  // The graph, in batch order.
   std::vector<Candidate> candidates;
-  for (auto& res : results) {
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    const WorkItem& item = batch[tasks[k].item];
+    const int id = item.node;
+    const bool first = item.rep == 0;
+    if (tasks[k].sampling) {
+      for (auto& q : samples[tasks[k].item]) candidates.push_back({id, std::move(q), 1});
+      continue;
+    }
+    HypothesisResult& res = results[k];
+    // (Another representative's retry earlier in this batch found it: one
+    // motion is enough, and this retry does not count.)
+    if (!first && !failed_.count({id, res.to})) continue;
     ++checked_;
     const TransitionOutcome& o = res.outcome;
-    if (std::getenv("CSGEN_DEBUG_TIMES")) std::fprintf(stderr, "T %d %d %.6f %s\n", int(o.status), item.rep, o.seconds, o.reason.substr(0, 60).c_str());
     if (options_.on_outcome) options_.on_outcome(nodes_[std::size_t(id)].state, res.to, o);
-    st_.seconds_states += res.seconds_states;
     if (!first) ++st_.retried;
     const bool mixed = o.reason.find("passes through another CF") != std::string::npos;
     const bool valid = o.status == TransitionOutcome::Status::Valid ||
@@ -401,14 +440,20 @@ void GraphBuilder::expand(WorkItem item) {
     }
     if (!first) {
       // Recounted: from the first representative it was rejected or uncertified.
-      const Failure was = failed_.at({id, res.to});
-      if (was.status == TransitionOutcome::Status::Rejected) --st_.rejected;
+      auto was = failed_.find({id, res.to});
+      if (was->second.status == TransitionOutcome::Status::Rejected) --st_.rejected;
       else --st_.uncertified;
       ++st_.found_from_other_representative;
-      failed_.erase({id, res.to});
+      failed_.erase(was);
     }
     int to = find_node(res.to);
     if (to < 0) {
+      // The first motion of the batch into this CF (or a later one, when the
+      // earlier one's certification failed: certified here, in order).
+      if (role[k] != Role::Creates && options_.certify) {
+        const ConstraintSystem sys_j(scene_, res.to);
+        res.new_state = certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure);
+      }
       if (options_.certify && !res.new_state) {
         ++st_.state_certificate_failed;
         continue;
@@ -416,26 +461,35 @@ void GraphBuilder::expand(WorkItem item) {
       if (nodes_.size() >= options_.max_states) continue;
       to = add_node(res.to, res.new_state ? std::move(*res.new_state) : Rep{std::nullopt, res.typical},
                     nodes_[std::size_t(id)].state.found_from_seed, false);
-    } else if (!res.joined) {
-      candidates.push_back({to, res.typical, res.reps_seen});
+    } else if (role[k] == Role::Joins || !res.joined) {
+      candidates.push_back({to, res.typical, role[k] == Role::Joins ? 0 : res.reps_seen});
     }
     add_transition(id, to, item.rep, o);
   }
-  for (auto& q : samples) candidates.push_back({id, std::move(q), 1});
-  // Candidates for further representatives, in order: checked against the
-  // representatives added since the workers looked (rarely any), certified.
-  for (Candidate& c : candidates) {
-    const Node& n = nodes_[std::size_t(c.node)];
-    if (int(n.reps.size()) >= options_.max_representatives || joins_any(n, c.q, c.checked_reps)) continue;
-    add_representative(c.node, c.q);
+  // Candidates for further representatives: whether a route joins each to
+  // the representatives its state had (in parallel), then, in order, the
+  // rest certified and added while there is room.
+  std::vector<char> joined(candidates.size(), 0);
+  std::map<int, std::size_t> reps_at_check;  // each state's representatives when `joined` is computed
+  for (const Candidate& c : candidates) reps_at_check.emplace(c.node, nodes_[std::size_t(c.node)].reps.size());
+  parallel_for(candidates.size(), [&](std::size_t c) {
+    const Node& n = nodes_[std::size_t(candidates[c].node)];
+    joined[c] = int(n.reps.size()) >= options_.max_representatives || joins_any(n, candidates[c].q, candidates[c].checked_reps);
+  });
+  for (std::size_t c = 0; c < candidates.size(); ++c) {
+    if (joined[c]) continue;
+    const Node& n = nodes_[std::size_t(candidates[c].node)];
+    if (int(n.reps.size()) >= options_.max_representatives || joins_any(n, candidates[c].q, reps_at_check[candidates[c].node]))
+      continue;
+    add_representative(candidates[c].node, candidates[c].q);
   }
 }
 
 void GraphBuilder::run_bfs() {
   while (!frontier_.empty()) {
-    const WorkItem item = frontier_.front();
-    frontier_.pop_front();
-    expand(item);
+    const std::vector<WorkItem> batch(frontier_.begin(), frontier_.end());
+    frontier_.clear();
+    expand_batch(batch);
     if (options_.progress) options_.progress({nodes_.size(), frontier_.size(), checked_, since(t_total_)});
   }
 }

@@ -79,7 +79,7 @@ void append_numbers(std::string& out, const std::vector<double>& v) {
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (i) out += ',';
     out += '"';
-    out += to_exact_string(v[i]);
+    append_exact_string(out, v[i]);
     out += '"';
   }
   out += ']';
@@ -89,7 +89,11 @@ void append_box(std::string& out, const DoubleBox& b) {
   out += '[';
   for (std::size_t i = 0; i < b.size(); ++i) {
     if (i) out += ',';
-    out += "[\"" + to_exact_string(b.lo[i]) + "\",\"" + to_exact_string(b.hi[i]) + "\"]";
+    out += "[\"";
+    append_exact_string(out, b.lo[i]);
+    out += "\",\"";
+    append_exact_string(out, b.hi[i]);
+    out += "\"]";
   }
   out += ']';
 }
@@ -100,7 +104,11 @@ void append_box(std::string& out, const DoubleBox& b) {
 // checks that its own K and q' lie in these. Written by hand: the pieces are
 // most of a graph file, and a JSON tree of them costs more than the search.
 void append_piece(std::string& out, const CertifiedPiece& p) {
-  out += "{\"s\":[\"" + to_exact_string(p.tube.s_lo) + "\",\"" + to_exact_string(p.tube.s_hi) + "\"],\"centre\":";
+  out += "{\"s\":[\"";
+  append_exact_string(out, p.tube.s_lo);
+  out += "\",\"";
+  append_exact_string(out, p.tube.s_hi);
+  out += "\"],\"centre\":";
   append_numbers(out, p.tube.centre);
   out += ",\"tangent\":";
   append_numbers(out, p.tube.tangent);
@@ -217,58 +225,74 @@ json stats_to_json(const GraphStats& st) {
 namespace {
 
 // Each transition's line: its JSON with the witness spliced in as text.
-// Independent of each other, so built on several threads (the witnesses are
-// most of the file: 100 MB for the paper example).
-std::vector<std::string> transition_lines(const ContactStateGraph& graph, const json& items, int threads) {
-  std::vector<std::string> lines(items.size());
-  std::atomic<std::size_t> next{0};
-  auto work = [&] {
-    for (std::size_t i; (i = next++) < lines.size();) {
-      std::string item = items[i].dump();
-      if (graph.transitions[i].witness) {
-        item.pop_back();  // the closing brace
-        item += ",\"certificate\":";
-        append_witness(item, *graph.transitions[i].witness);
-        item += '}';
+std::string transition_line(const ContactStateGraph& graph, const json& item_json, std::size_t i) {
+  std::string item = item_json.dump();
+  if (graph.transitions[i].witness) {
+    item.pop_back();  // the closing brace
+    item += ",\"certificate\":";
+    append_witness(item, *graph.transitions[i].witness);
+    item += '}';
+  }
+  return item;
+}
+
+// The JSON of graph_to_json without the witnesses, which are spliced in as
+// text (one transition per line), written to `out` as it is made: the
+// transitions' lines in chunks built on several threads (the witnesses are
+// most of the file, 200 MB for the paper example), so that neither the whole
+// text nor all its lines are ever held at once.
+void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads) {
+  const json g = graph_to_json(graph, /*with_witnesses=*/false);
+  out << "{\n";
+  bool first_key = true;
+  for (auto it = g.begin(); it != g.end(); ++it) {
+    if (!first_key) out << ",\n";
+    first_key = false;
+    out << " " << json(it.key()).dump() << ": ";
+    if (it.key() == "transitions") {
+      out << "[";
+      const std::size_t count = it->size(), chunk = 256;
+      std::vector<std::string> lines(chunk);
+      for (std::size_t begin = 0; begin < count; begin += chunk) {
+        const std::size_t n = std::min(chunk, count - begin);
+        std::atomic<std::size_t> next{0};
+        auto work = [&] {
+          for (std::size_t k; (k = next++) < n;) lines[k] = transition_line(graph, (*it)[begin + k], begin + k);
+        };
+        std::vector<std::thread> helpers;
+        for (int t = 1; t < std::max(1, threads) && std::size_t(t) < n; ++t) helpers.emplace_back(work);
+        work();
+        for (auto& h : helpers) h.join();
+        for (std::size_t k = 0; k < n; ++k) {
+          out << (begin + k ? ",\n  " : "\n  ") << lines[k];
+          std::string().swap(lines[k]);
+        }
       }
-      lines[i] = std::move(item);
+      out << (count == 0 ? "]" : "\n ]");
+    } else if (it.key() == "states") {
+      out << "[";
+      for (std::size_t i = 0; i < it->size(); ++i) out << (i ? ",\n  " : "\n  ") << (*it)[i].dump();
+      out << (it->empty() ? "]" : "\n ]");
+    } else {
+      std::string block = it->dump(1);
+      // Indent the nested block by one more space so it sits under its key.
+      for (std::size_t p = 0; (p = block.find('\n', p)) != std::string::npos; p += 2) block.insert(p + 1, " ");
+      out << block;
     }
-  };
-  std::vector<std::thread> helpers;
-  for (int t = 1; t < threads; ++t) helpers.emplace_back(work);
-  work();
-  for (auto& h : helpers) h.join();
-  return lines;
+  }
+  out << "\n}\n";
 }
 
 }  // namespace
 
 std::string graph_file_text(const ContactStateGraph& graph, int threads) {
-  // The JSON of graph_to_json without the witnesses, which are spliced in
-  // as text (one transition per line).
-  const json g = graph_to_json(graph, /*with_witnesses=*/false);
-  const std::vector<std::string> transitions = transition_lines(graph, g["transitions"], std::max(1, threads));
-  std::string out = "{\n";
-  bool first_key = true;
-  for (auto it = g.begin(); it != g.end(); ++it) {
-    if (!first_key) out += ",\n";
-    first_key = false;
-    out += " " + json(it.key()).dump() + ": ";
-    if (it.key() == "states" || it.key() == "transitions") {
-      out += "[";
-      for (std::size_t i = 0; i < it->size(); ++i) {
-        out += i ? ",\n  " : "\n  ";
-        out += it.key() == "transitions" ? transitions[i] : (*it)[i].dump();
-      }
-      out += it->empty() ? "]" : "\n ]";
-    } else {
-      std::string block = it->dump(1);
-      // Indent the nested block by one more space so it sits under its key.
-      for (std::size_t p = 0; (p = block.find('\n', p)) != std::string::npos; p += 2) block.insert(p + 1, " ");
-      out += block;
-    }
-  }
-  return out + "\n}\n";
+  std::ostringstream out;
+  write_graph(out, graph, threads);
+  return out.str();
+}
+
+void write_graph_file(const std::string& path, const ContactStateGraph& graph, int threads) {
+  write_file_atomically(path, [&](std::ostream& out) { write_graph(out, graph, threads); });
 }
 
 json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
@@ -317,12 +341,18 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
   return j;
 }
 
-void write_text_file(const std::string& path, const std::string& text) {
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write) {
   const std::string tmp = path + ".tmp-csgen";
   {
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw InputError(path, "", "cannot write file");
-    out << text;
+    try {
+      write(out);
+    } catch (...) {
+      out.close();
+      std::remove(tmp.c_str());
+      throw;
+    }
     if (!out.flush()) {
       std::remove(tmp.c_str());
       throw InputError(path, "", "cannot write file");
@@ -332,6 +362,10 @@ void write_text_file(const std::string& path, const std::string& text) {
     std::remove(tmp.c_str());
     throw InputError(path, "", "cannot write file");
   }
+}
+
+void write_text_file(const std::string& path, const std::string& text) {
+  write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
 std::string graph_to_graphml(const ContactStateGraph& g) {

@@ -1,5 +1,7 @@
 #include "csgen/kernel/rational.h"
 
+#include <cstring>
+
 #include <cctype>
 #include <cmath>
 #include <cstdint>
@@ -182,47 +184,92 @@ std::string to_exact_string(const Rational& q) {
 }
 
 namespace {
-std::string u128_to_string(unsigned __int128 v) {
-  if (v == 0) return "0";
-  char buf[48];
+// The decimal digits of v into buf (no terminator); returns their count.
+int u128_digits(unsigned __int128 v, char* buf) {
+  char tmp[48];
   int i = 48;
-  while (v > 0) {
-    buf[--i] = char('0' + int(v % 10));
+  do {
+    tmp[--i] = char('0' + int(v % 10));
     v /= 10;
-  }
-  return std::string(buf + i, buf + 48);
+  } while (v > 0);
+  std::memcpy(buf, tmp + i, std::size_t(48 - i));
+  return 48 - i;
 }
 }  // namespace
 
-std::string to_exact_string(double v) {
+void append_exact_string(std::string& out, double v) {
   if (!std::isfinite(v)) throw std::invalid_argument("to_exact_string: not a finite number");
-  if (v == 0) return "0";
+  if (v == 0) {
+    out += '0';
+    return;
+  }
   int e = 0;
   // v = m 2^(e - 53) with |m| < 2^53 an integer; strip m's factors of two.
   std::int64_t m = static_cast<std::int64_t>(std::ldexp(std::frexp(v, &e), 53));
   e -= 53;
-  while (m % 2 == 0) {
-    m /= 2;
-    ++e;
-  }
+  const int tz = __builtin_ctzll(static_cast<unsigned long long>(m < 0 ? -m : m));
+  m >>= tz;  // (arithmetic shift: exact, m is a multiple of 2^tz)
+  e += tz;
   const bool negative = m < 0;
   const std::uint64_t um = negative ? std::uint64_t(-m) : std::uint64_t(m);
-  const std::string sign = negative ? "-" : "";
+  char buf[96];
+  int len = 0;
+  if (negative) buf[len++] = '-';
   if (e >= 0) {
-    if (e <= 10) return sign + std::to_string(um << e);
-    return to_exact_string(rational_from_double(v));
+    if (e > 10) {
+      out += to_exact_string(rational_from_double(v));
+      return;
+    }
+    len += u128_digits(um << e, buf + len);
+    out.append(buf, std::size_t(len));
+    return;
   }
   const int k = -e;
-  if (k > 63) return to_exact_string(rational_from_double(v));  // (rare: tiny values)
-  const std::string fraction = sign + std::to_string(um) + "/" + std::to_string(std::uint64_t(1) << k);
-  if (k > 22) return fraction;
-  // m / 2^k = m 5^k / 10^k, and m 5^k < 2^53 5^22 < 2^105 fits in 128 bits.
-  unsigned __int128 scaled = um;
-  for (int i = 0; i < k; ++i) scaled *= 5;
-  std::string digits = u128_to_string(scaled);
-  if (digits.size() <= std::size_t(k)) digits = std::string(std::size_t(k) - digits.size() + 1, '0') + digits;
-  const std::string decimal = sign + digits.substr(0, digits.size() - k) + "." + digits.substr(digits.size() - k);
-  return decimal.size() <= fraction.size() ? decimal : fraction;
+  if (k > 63) {
+    out += to_exact_string(rational_from_double(v));  // (rare: tiny values)
+    return;
+  }
+  // m / 2^k as a fraction, or m 5^k / 10^k as a decimal when that is no
+  // longer (m 5^k < 2^53 5^22 < 2^105 fits in 128 bits for k <= 22).
+  const int sign_len = len;
+  len += u128_digits(um, buf + len);
+  buf[len++] = '/';
+  len += u128_digits(std::uint64_t(1) << k, buf + len);
+  const int fraction_len = len;
+  if (k <= 22) {
+    unsigned __int128 scaled = um;
+    for (int i = 0; i < k; ++i) scaled *= 5;
+    char digits[48];
+    const int nd = u128_digits(scaled, digits);
+    // sign, integer part (at least one digit), '.', k fraction digits
+    const int int_digits = nd > k ? nd - k : 1;
+    const int decimal_len = sign_len + int_digits + 1 + k;
+    if (decimal_len <= fraction_len) {
+      char dec[96];
+      int d = 0;
+      if (negative) dec[d++] = '-';
+      if (nd > k) {
+        std::memcpy(dec + d, digits, std::size_t(nd - k));
+        d += nd - k;
+      } else {
+        dec[d++] = '0';
+      }
+      dec[d++] = '.';
+      for (int z = 0; z < k - nd; ++z) dec[d++] = '0';
+      const int from = nd > k ? nd - k : 0;
+      std::memcpy(dec + d, digits + from, std::size_t(nd - from));
+      d += nd - from;
+      out.append(dec, std::size_t(d));
+      return;
+    }
+  }
+  out.append(buf, std::size_t(fraction_len));
+}
+
+std::string to_exact_string(double v) {
+  std::string out;
+  append_exact_string(out, v);
+  return out;
 }
 
 std::string to_decimal_string(const Rational& q, int digits) {

@@ -22,12 +22,15 @@ struct NumberOps<Interval> {
     return Interval(to_interval(lo).inf(), to_interval(hi).sup());
   }
   static MpfiInterval to_mpfi(const Interval& v) { return MpfiInterval(v.inf(), v.sup(), 64); }
+  static bool certainly_less(const Interval& a, const Interval& b) { return a.sup() < b.inf(); }
 };
 template <>
 struct NumberOps<MpfiInterval> {
   static MpfiInterval make(const Rational& q, int bits) { return MpfiInterval(q, bits); }
   static MpfiInterval hull(const Rational& lo, const Rational& hi, int bits) { return MpfiInterval(lo, hi, bits); }
   static MpfiInterval to_mpfi(const MpfiInterval& v) { return v; }
+  // (upper() rounds up, lower() down: a strict comparison of them is safe)
+  static bool certainly_less(const MpfiInterval& a, const MpfiInterval& b) { return a.upper() < b.lower(); }
 };
 
 // The changing end of a path piece: predicates that vanish there (forced by
@@ -163,6 +166,18 @@ class BoxSigns {
       }
     }
     return false;
+  }
+
+  // The closed segments [a, b] and [c, d] have bounding boxes certainly
+  // apart along x or y.
+  bool apart(PointRef a, PointRef b, PointRef c, PointRef d) const {
+    const Point2<NT> &A = at(a), &B = at(b), &C = at(c), &D = at(d);
+    auto below = [](const NT& a1, const NT& a2, const NT& b1, const NT& b2) {
+      return NumberOps<NT>::certainly_less(a1, b1) && NumberOps<NT>::certainly_less(a1, b2) &&
+             NumberOps<NT>::certainly_less(a2, b1) && NumberOps<NT>::certainly_less(a2, b2);
+    };
+    return below(A.x, B.x, C.x, D.x) || below(C.x, D.x, A.x, B.x) || below(A.y, B.y, C.y, D.y) ||
+           below(C.y, D.y, A.y, B.y);
   }
 
   Tri coincide(PointRef p, PointRef q) const {

@@ -174,14 +174,14 @@ ContactFormation with_changes(const ChangeAssignment& a, const std::vector<std::
   return ContactFormation(pcs);
 }
 
-std::optional<std::vector<std::size_t>> driving_changes(const Scene& scene, const ContactFormation& cf_i,
-                                                        const ContactFormation& cf_j, const ChangeAssignment& a,
+std::optional<std::vector<std::size_t>> driving_changes(const Scene& scene, const ConstraintSystem& sys_i,
+                                                        const ConstraintSystem& sys_j, const ChangeAssignment& a,
                                                         std::string& why) {
   std::vector<std::size_t> ups;
   for (std::size_t k = 0; k < a.changes.size(); ++k)
     if (a.changes[k].up()) ups.push_back(k);
-  const int dim_j = ConstraintSystem(scene, cf_j).dimension();
-  const int lost = ConstraintSystem(scene, cf_i).dimension() - dim_j;
+  const int dim_j = sys_j.dimension();
+  const int lost = sys_i.dimension() - dim_j;
   if (lost <= 0) {
     why = "CF_j's manifold has as many dimensions as CF_i's (" + std::to_string(dim_j) + "): no arrival reaches it";
     return std::nullopt;

@@ -79,11 +79,16 @@ FloatCheck check_configuration(const Scene& scene, const IncidenceStructure& str
 }
 
 TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std::vector<double>& q0) {
-  TrackResult r;
-  const std::size_t n = q0.size();
   const IncidenceStructure holds(scene, seg.holds);
   std::optional<IncidenceStructure> end;
   if (seg.end_cf) end.emplace(scene, *seg.end_cf);
+  return track_segment(scene, seg, q0, holds, end ? &*end : nullptr);
+}
+
+TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std::vector<double>& q0,
+                          const IncidenceStructure& holds, const IncidenceStructure* end) {
+  TrackResult r;
+  const std::size_t n = q0.size();
   double scale = 1;
   for (double v : q0) scale = std::max(scale, std::fabs(v));
   std::vector<double> q = q0;

@@ -284,7 +284,7 @@ double short_radius(double r) { return short_outward(r, +1, 3); }
 // is computed and stored (generation) or recomputed and checked against
 // the stored one (re-checking), then used as stored.
 std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
-                           const std::optional<IncidenceStructure>& end, const std::vector<double>& Y,
+                           const IncidenceStructure* end, const std::vector<double>& Y,
                            CertifiedPiece& piece, bool check_stored_velocity = false,
                            const std::vector<ExactPoint>* exact_end = nullptr) {
   const DoubleBox hull = tube_hull(piece.tube);
@@ -372,8 +372,18 @@ bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& 
   return Y && krawczyk_test_double(g1, box, centre, *Y).passed;
 }
 
-SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg, const TrackResult& track,
-                                     const StartKnowledge& start, int depth) {
+// The incidence structures of a path's two CFs, CF_i's and CF_j's (built
+// once per search).
+struct PathStructures {
+  const ConstraintSystem& sys_i;
+  const ConstraintSystem& sys_j;
+  const IncidenceStructure& of(const ContactFormation& cf) const {
+    return cf == sys_i.cf() ? sys_i.incidences() : sys_j.incidences();
+  }
+};
+
+SegmentCertification certify_segment(const Scene& scene, const PathStructures& structures, const PathSegment& seg,
+                                     const TrackResult& track, const StartKnowledge& start, int depth) {
   SegmentCertification out;
   out.certified.segment = seg;
   out.certified.pieces.reserve(64);
@@ -381,9 +391,8 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
   // A departure from an exact point (an exact state left at once): its
   // configuration at s = 0 is known exactly.
   const std::optional<std::vector<ExactPoint>> exact_start = exact_departure_start(seg, start);
-  const IncidenceStructure holds(scene, seg.holds);
-  std::optional<IncidenceStructure> end;
-  if (seg.end_cf) end.emplace(scene, *seg.end_cf);
+  const IncidenceStructure& holds = structures.of(seg.holds);
+  const IncidenceStructure* end = seg.end_cf ? &structures.of(*seg.end_cf) : nullptr;
   double scale = 1;
   for (const auto& q : track.q)
     for (double v : q) scale = std::max(scale, std::fabs(v));
@@ -559,7 +568,9 @@ SegmentCertification certify_segment(const Scene& scene, const PathSegment& seg,
 // thousands of pieces: the paper example's file 34 % larger).
 constexpr int kSearchDepth = 16, kGrazingDepth = 24;
 
-CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const PathCandidate& cand, int depth) {
+CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const ConstraintSystem& sys_j,
+                               const PathCandidate& cand, int depth) {
+  const PathStructures structures{*from.system, sys_j};
   CertifyPathResult out;
   StartKnowledge start;
   if (from.certificate->kind == StateCertificate::Kind::Exact) {
@@ -581,7 +592,7 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
     start.box_has_unique_zero = true;
   }
   for (std::size_t k = 0; k < cand.segments.size(); ++k) {
-    SegmentCertification sc = certify_segment(scene, cand.segments[k], cand.tracks[k], start, depth);
+    SegmentCertification sc = certify_segment(scene, structures, cand.segments[k], cand.tracks[k], start, depth);
     if (!sc.ok) {
       out.reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + sc.reason;
       return out;
@@ -599,7 +610,7 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
   // The endpoint: a certified configuration of CF_j.
   const PathSegment& last = cand.segments.back();
   const ContactFormation cf_end = last.end_side > 0 ? *last.end_cf : last.holds;
-  const IncidenceStructure end_structure(scene, cf_end);
+  const IncidenceStructure& end_structure = structures.of(cf_end);
   Box endpoint = *start.box;
   BoxClassification bc = classify_box_double(scene, end_structure, endpoint);
   if (!bc.classification.decided) {
@@ -651,7 +662,8 @@ bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reaso
   std::vector<double> q = ctx.q_start;
   cand.tracks.clear();
   for (std::size_t k = 0; k < cand.segments.size(); ++k) {
-    TrackResult tr = track_segment(ctx.scene, cand.segments[k], q);
+    const PathSegment& seg = cand.segments[k];
+    TrackResult tr = track_segment(ctx.scene, seg, q, ctx.incidences(seg.holds), seg.end_cf ? &ctx.incidences(*seg.end_cf) : nullptr);
     if (!tr.reached) {
       reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + tr.stop_reason;
       return false;
@@ -1059,7 +1071,7 @@ int gradient_rank(const std::vector<QuadraticPolynomial>& rows, const std::vecto
 std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, const std::vector<std::vector<double>>& approach,
                                                    std::string& reason) {
   const ConstraintSystem& sys_i = *ctx.from.system;
-  const ConstraintSystem sys_j(ctx.scene, ctx.cf_j);
+  const ConstraintSystem& sys_j = ctx.sys_j;
   PreparedDeparture prep;
   std::vector<PreparedDeparture::Progress>& progress = prep.progress;
   // Changes before removals: when rows must be dropped as redundant (below),
@@ -1172,7 +1184,8 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
   out = prep.approach;
   out.segments.push_back(departure_segment(ctx, prep, signs));
   const std::vector<double>& q0 = out.tracks.empty() ? ctx.q_start : out.tracks.back().q.back();
-  TrackResult tr = track_segment(ctx.scene, out.segments.back(), q0);
+  const PathSegment& seg = out.segments.back();
+  TrackResult tr = track_segment(ctx.scene, seg, q0, ctx.incidences(seg.holds), seg.end_cf ? &ctx.incidences(*seg.end_cf) : nullptr);
   if (!tr.reached) {
     reason = "departure segment " + std::to_string(out.segments.size() - 1) + ": " + tr.stop_reason;
     return false;
@@ -1262,7 +1275,7 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
       // The stored image must hold K; chaining then uses the stored image.
       if (!box_inside(pr.image, piece.image)) return fail(pw + ": the stored enclosure does not hold K");
       if (!chains_into(start, tube, piece.image)) return fail(pw + ": does not chain with what precedes it");
-      std::string problem = classify_piece(scene, cs.segment, holds, end, *Y, piece, /*check_stored_velocity=*/true,
+      std::string problem = classify_piece(scene, cs.segment, holds, end ? &*end : nullptr, *Y, piece, /*check_stored_velocity=*/true,
                                            exact_start ? &*exact_start : nullptr);
       if (!problem.empty()) return fail(pw + ": " + problem);
       start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, piece.image, tube.s_hi)};
@@ -1363,7 +1376,7 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
     return o;
   }
   const auto t_cert = std::chrono::steady_clock::now();
-  CertifyPathResult cp = certify_path(ctx.scene, ctx.from, *cand, kSearchDepth);
+  CertifyPathResult cp = certify_path(ctx.scene, ctx.from, ctx.sys_j, *cand, kSearchDepth);
   const double certified = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
   stats.seconds_certify += certified;
   tally.seconds += certified;
@@ -1387,11 +1400,12 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
 
 // The uncertified outcome's path once more with pieces down to
 // kGrazingDepth, when what failed was an undecided predicate.
-bool certify_grazing(const Scene& scene, const StateAnchor& from, const PathCandidate& path, TransitionOutcome& o) {
+bool certify_grazing(const Scene& scene, const StateAnchor& from, const ConstraintSystem& sys_j, const PathCandidate& path,
+                     TransitionOutcome& o) {
   if (o.reason.find("undecided:") == std::string::npos) return false;
   TransitionStats& stats = transition_stats();
   const auto t_cert = std::chrono::steady_clock::now();
-  CertifyPathResult cp = certify_path(scene, from, path, kGrazingDepth);
+  CertifyPathResult cp = certify_path(scene, from, sys_j, path, kGrazingDepth);
   const double certified = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_cert).count();
   stats.seconds_certify += certified;
   stats.pieces += cp.pieces;
@@ -1436,16 +1450,17 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   std::optional<TransitionOutcome> uncertified;
   std::optional<PathCandidate> uncertified_path;
   std::string rejection;
+  const ConstraintSystem sys_j(scene, to_cf);
   for (const auto& a : assignments) {
     if (a.direction == ChangeAssignment::Direction::Mixed) {
       ++transition_stats().mixed;
       rejection = "mixes changes that gain and lose constraints: the motion passes through another CF";
       continue;
     }
-    SearchContext ctx{scene, from, cf_i, to_cf, a, options, scene_size(scene), start_configuration(from)};
+    SearchContext ctx{scene, from, cf_i, to_cf, a, options, sys_j, scene_size(scene), start_configuration(from)};
     if (a.direction == ChangeAssignment::Direction::Arrival) {
       std::string why;
-      std::optional<std::vector<std::size_t>> driving = driving_changes(scene, cf_i, to_cf, a, why);
+      std::optional<std::vector<std::size_t>> driving = driving_changes(scene, *from.system, sys_j, a, why);
       if (!driving) {
         if (rejection.empty()) rejection = "no motion found; " + why;
         continue;
@@ -1476,7 +1491,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     if (rejection.empty()) rejection = "no motion found; " + first_reason;
   }
   if (uncertified) {
-    if (uncertified_path) certify_grazing(scene, from, *uncertified_path, *uncertified);
+    if (uncertified_path) certify_grazing(scene, from, sys_j, *uncertified_path, *uncertified);
     return finish(*uncertified);
   }
   out.status = TransitionOutcome::Status::Rejected;

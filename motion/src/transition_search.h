@@ -31,6 +31,7 @@ struct SearchContext {
   const ContactFormation& cf_j;
   const ChangeAssignment& assignment;
   const TransitionOptions& options;
+  const ConstraintSystem& sys_j;  // CF_j's (built once per search)
   double size;
   std::vector<double> q_start;
   // Arrivals: the changes whose progress rows drive the motion (indices into
@@ -38,6 +39,11 @@ struct SearchContext {
   std::vector<std::size_t> driving = {};
   // When not every change drives: the CF the driving changes alone give.
   std::optional<ContactFormation> driven_cf = {};
+
+  // The incidence structure of CF_i or CF_j (segments hold one of them).
+  const IncidenceStructure& incidences(const ContactFormation& cf) const {
+    return cf == cf_i ? from.system->incidences() : sys_j.incidences();
+  }
 };
 
 // A candidate path, built on demand.

@@ -38,8 +38,10 @@ TEST(CertifyState, ThePapersSeedFromItsGuess) {
   // The box contains the snapped guess: within 0.01 of (3.359, 3.782).
   EXPECT_NEAR(c.vertices_float[0][0], 3.359, 0.01);
   EXPECT_NEAR(c.vertices_float[0][1], 3.782, 0.01);
-  // Every predicate was decided: 3 incidences forced zero, the rest strict.
-  EXPECT_GT(c.predicates.interval, 100u);
+  // Every predicate was decided: 3 incidences forced zero, the rest strict
+  // over the box (pairs whose bounding boxes are apart need no sign at all).
+  EXPECT_EQ(c.predicates.undecided, 0u);
+  EXPECT_GT(c.predicates.interval, 0u);
   EXPECT_GE(c.predicates.from_equations, 3u);
 }
 

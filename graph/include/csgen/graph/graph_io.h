@@ -4,6 +4,8 @@
 
 #include <nlohmann/json_fwd.hpp>
 
+#include <functional>
+#include <iosfwd>
 #include <string>
 
 #include "csgen/graph/contact_state_graph.h"
@@ -23,6 +25,11 @@ std::string graph_file_text(const ContactStateGraph& graph, int threads = 1);
 // Writes atomically (a temporary file renamed into place), so a failure
 // leaves no partial output. Throws InputError naming the file.
 void write_text_file(const std::string& path, const std::string& text);
+// The same with the text written by `write` as it is made.
+void write_file_atomically(const std::string& path, const std::function<void(std::ostream&)>& write);
+// graph_file_text streamed into `path` (atomically): the paper example's
+// 200 MB never held as one string.
+void write_graph_file(const std::string& path, const ContactStateGraph& graph, int threads = 1);
 
 std::string graph_to_graphml(const ContactStateGraph& graph);
 std::string graph_to_dot(const ContactStateGraph& graph);

@@ -14,6 +14,10 @@
 //        true only when x cannot lie in the open segment (a, b) whatever the
 //        signs say (the box source: x is held on a line through a but not b,
 //        and two lines meet only at a); the exact source never needs it.
+//   bool apart(PointRef a, PointRef b, PointRef c, PointRef d) const;
+//        true only when the closed segments [a, b] and [c, d] (a == b: a
+//        point) certainly share no point: their bounding boxes are apart
+//        (a cheap filter before the signs); the exact source never needs it.
 //   bool separates(std::size_t edge, PointRef p, PointRef q) const;
 //        true only when A's edge and the link [p, q] cannot cross properly
 //        whatever the signs say (the box source: an end of the link is held
@@ -193,6 +197,7 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
     return out.result == Tri::True;
   };
   for (std::size_t i = 0; i < m; ++i) {
+    if (s.apart(vertex_a(i), vertex_a(poly.next(i)), p, q)) continue;
     Tri crosses = strictly_opposite(s.orientation(vertex_a(i), vertex_a(poly.next(i)), p),
                                     s.orientation(vertex_a(i), vertex_a(poly.next(i)), q));
     crosses = tri_and_then(crosses, [&] {
@@ -202,6 +207,7 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
     if (consider(crosses, Penetration::Kind::CrossesEdge, static_cast<int>(i), -1)) return out;
   }
   for (std::size_t i = 0; i < m; ++i) {
+    if (s.apart(vertex_a(i), vertex_a(i), p, q)) continue;
     Tri inside_link = in_open_segment(s, vertex_a(i), p, q);
     touches = tri_or(touches, inside_link);
     Tri enters = tri_and_then(inside_link, [&] {
@@ -213,6 +219,7 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
     const std::size_t jx = end == 0 ? jp : jq;
     const PointRef x = end == 0 ? p : q, y = end == 0 ? q : p;
     for (std::size_t i = 0; i < m; ++i) {
+      if (s.apart(vertex_a(i), vertex_a(poly.next(i)), x, x)) continue;  // (nor at vertex i: it bounds the edge)
       Tri on_edge = in_open_segment(s, x, vertex_a(i), vertex_a(poly.next(i)));
       touches = tri_or(touches, on_edge);
       Tri inward = tri_and_then(on_edge, [&] { return interior_side_of_edge(s, i, y); });

@@ -51,6 +51,7 @@ class ExactSigns {
   // Exact signs decide every segment test themselves.
   bool excludes_open_segment(PointRef, PointRef, PointRef) const { return false; }
   bool separates(std::size_t, PointRef, PointRef) const { return false; }
+  bool apart(PointRef, PointRef, PointRef, PointRef) const { return false; }
   // sign of (theta_j - degrees), theta_j in (-180, 180] the turn at joint vj
   Sign joint_turn_minus(std::size_t joint, const Rational& degrees) const;
 

@@ -38,6 +38,8 @@ std::string to_exact_string(const Rational& q);
 // fraction m/2^k ("0.375", "7563057512069/2251799813685248"); a fast path
 // for certificates that hold many doubles. Throws on NaN or infinity.
 std::string to_exact_string(double v);
+// The same appended to `out` (no temporary strings: graph files hold millions).
+void append_exact_string(std::string& out, double v);
 
 // Rounded decimal with `digits` digits after the point, for people to read.
 std::string to_decimal_string(const Rational& q, int digits);

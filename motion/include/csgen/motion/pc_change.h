@@ -13,6 +13,7 @@
 #include <string>
 #include <vector>
 
+#include "csgen/motion/constraint_system.h"
 #include "csgen/motion/polynomial.h"
 #include "csgen/topology/contact_formation.h"
 
@@ -71,8 +72,8 @@ ArrivalProgress arrival_progress(const Scene& scene, const PcChange& change);
 // CF_i with only the given changes made (indices into a.changes; the other
 // changes' PCs as they were, removals made).
 ContactFormation with_changes(const ChangeAssignment& a, const std::vector<std::size_t>& applied);
-std::optional<std::vector<std::size_t>> driving_changes(const Scene& scene, const ContactFormation& cf_i,
-                                                        const ContactFormation& cf_j, const ChangeAssignment& a,
+std::optional<std::vector<std::size_t>> driving_changes(const Scene& scene, const ConstraintSystem& sys_i,
+                                                        const ConstraintSystem& sys_j, const ChangeAssignment& a,
                                                         std::string& why);
 
 // Where a turn (categories 1 and 3) pivots, as a function of the

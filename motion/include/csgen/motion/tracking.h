@@ -36,6 +36,10 @@ struct TrackResult {
 // configuration must have `holds` on (0, 1) (and at s = 0 unless the segment is
 // a departure), and the end CF at its changing end.
 TrackResult track_segment(const Scene& scene, const PathSegment& segment, const std::vector<double>& q0);
+// The same with the incidence structures of segment.holds and segment.end_cf
+// given (built once per search, not per segment).
+TrackResult track_segment(const Scene& scene, const PathSegment& segment, const std::vector<double>& q0,
+                          const IncidenceStructure& holds, const IncidenceStructure* end);
 
 // A numeric arrival path inside CF_i's manifold (DESIGN §7): Gauss-Newton
 // steps in the tangent space that reduce the progress residuals phi - target,

@@ -103,22 +103,28 @@ Classification classify(const S& s, ClassifyScope scope = ClassifyScope::Full) {
     if (t == Tri::True) out.touching.push_back(pc);
     if (t == Tri::Unknown) maybe.push_back(pc);
   };
+  // (Pairs whose bounding boxes are apart touch not: the sources's cheap
+  // filter, before any sign.)
   for (std::size_t i = 0; i < m; ++i) {
+    const PointRef a = vertex_a(i);
     for (std::size_t j = 0; j <= n; ++j) {
-      record({Element::vertex(int(i)), Element::vertex(int(j))}, s.coincide(vertex_a(i), vertex_b(j)));
+      if (s.apart(a, a, vertex_b(j), vertex_b(j))) continue;
+      record({Element::vertex(int(i)), Element::vertex(int(j))}, s.coincide(a, vertex_b(j)));
     }
     for (std::size_t k = 0; k < n; ++k) {
-      record({Element::vertex(int(i)), Element::edge(int(k))}, in_open_segment(s, vertex_a(i), vertex_b(k), vertex_b(k + 1)));
+      if (s.apart(a, a, vertex_b(k), vertex_b(k + 1))) continue;
+      record({Element::vertex(int(i)), Element::edge(int(k))}, in_open_segment(s, a, vertex_b(k), vertex_b(k + 1)));
     }
   }
   for (std::size_t i = 0; i < m; ++i) {
+    const PointRef a0 = vertex_a(i), a1 = vertex_a(poly.next(i));
     for (std::size_t j = 0; j <= n; ++j) {
-      record({Element::edge(int(i)), Element::vertex(int(j))},
-             in_open_segment(s, vertex_b(j), vertex_a(i), vertex_a(poly.next(i))));
+      if (s.apart(a0, a1, vertex_b(j), vertex_b(j))) continue;
+      record({Element::edge(int(i)), Element::vertex(int(j))}, in_open_segment(s, vertex_b(j), a0, a1));
     }
     for (std::size_t k = 0; k < n; ++k) {
-      record({Element::edge(int(i)), Element::edge(int(k))},
-             collinear_overlap(s, vertex_a(i), vertex_a(poly.next(i)), vertex_b(k), vertex_b(k + 1)));
+      if (s.apart(a0, a1, vertex_b(k), vertex_b(k + 1))) continue;
+      record({Element::edge(int(i)), Element::edge(int(k))}, collinear_overlap(s, a0, a1, vertex_b(k), vertex_b(k + 1)));
     }
   }
   std::sort(out.touching.begin(), out.touching.end());
