@@ -20,7 +20,7 @@ struct CertifyCliOptions {
   std::string cf;
   std::string guess;
   std::uint64_t seed = 1;
-  int max_candidates = 400;
+  int max_candidates = CertifyOptions{}.max_candidates;
   bool json = false;
   bool no_exact = false;
   bool search = false;

@@ -12,6 +12,7 @@
 #include <memory>
 
 #include "commands.h"
+#include "csgen/kernel/input_error.h"
 #include "csgen/graph/graph_io.h"
 
 namespace csgen::cli {
@@ -68,8 +69,19 @@ int run_generate(const GenerateCliOptions& o) {
     };
   }
   ContactStateGraph g = generate_graph(scene, go);
-  if (!o.log.empty()) write_text_file(o.log, log);
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
+  // A seed that cannot be certified: a warning when others made states, and
+  // bad input (nothing written) when no state came of any seed.
+  const std::string file = o.scene.empty() ? "paper" : o.scene;
+  for (const auto& seed : g.stats.seeds) {
+    if (seed.certified || seed.automatic) continue;
+    const std::string what = seed.place + " " + seed.cf + ": not certified: " + seed.reason;
+    if (g.states.empty())
+      throw InputError(file, seed.place, seed.cf + " is not certified: " + seed.reason + " (give a guess, or check that the CF is realizable)");
+    std::fprintf(stderr, "csgen: warning: %s: %s\n", file.c_str(), what.c_str());
+  }
+  if (g.states.empty()) throw InputError(file, "seeds", "no seed to start from (add seeds, or --auto-seeds)");
+  if (!o.log.empty()) write_text_file(o.log, log);
   if (!o.output.empty()) write_graph_file(o.output, g, o.threads);
   if (!o.graphml.empty()) write_text_file(o.graphml, graph_to_graphml(g));
   if (!o.dot.empty()) write_text_file(o.dot, graph_to_dot(g));

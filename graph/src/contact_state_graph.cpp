@@ -139,7 +139,7 @@ class GraphBuilder {
 
   // --- phases
   void try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess, bool automatic,
-                int budget);
+                int budget, const std::string& place = "");
   void expand_batch(const std::vector<WorkItem>& batch);
   void run_bfs();
   void auto_seeds();
@@ -270,9 +270,10 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
 }
 
 void GraphBuilder::try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess,
-                            bool automatic, int budget) {
+                            bool automatic, int budget, const std::string& place) {
   GraphStats::SeedInfo info;
   info.cf = to_string(cf);
+  info.place = place;
   info.automatic = automatic;
   const int existing = find_node(cf);
   if (existing >= 0) {
@@ -698,7 +699,9 @@ ContactStateGraph GraphBuilder::finish() {
 
 ContactStateGraph GraphBuilder::run() {
   const auto t_seeds = Clock::now();
-  for (const auto& seed : parse_seeds(scene_)) try_seed(seed.cf, seed.spec->guess, false, 400);
+  // (A seed without a guess is searched for longer than the automatic seeds:
+  // each candidate that fails the float check costs microseconds.)
+  for (const auto& seed : parse_seeds(scene_)) try_seed(seed.cf, seed.spec->guess, false, CertifyOptions{}.max_candidates, seed.spec->place);
   st_.seconds_seeds += since(t_seeds);
   run_bfs();
   if (options_.auto_seeds) auto_seeds();

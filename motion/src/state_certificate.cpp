@@ -4,7 +4,10 @@
 #include <cmath>
 #include <map>
 #include <numeric>
+#include <cctype>
 #include <random>
+#include <cstdio>
+#include <cstdlib>
 
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
@@ -411,7 +414,126 @@ class CandidateGenerator {
     }
   }
 
+  // A candidate: on odd attempts for CFs of several PCs, the raw chain
+  // moved onto every contact with each contact point held inside its
+  // element (DESIGN §6's seeds without a guess; a long chain's raw candidate
+  // projected onto the CF's equations alone lands with some vertex on an
+  // element's line but outside it, and loses that contact).
   std::vector<double> next(int attempt) {
+    std::vector<double> q = raw(attempt);
+    if (cf_.cardinality() >= 2 && attempt % 2 == 1) return contacts_inside(std::move(q));
+    return q;
+  }
+
+ private:
+  // The chain moved onto the CF's contacts with each contact point at a
+  // chosen place inside its element: A's vertex a on link k at
+  // p_k + t (p(k+1) - p_k), chain vertex j on edge e at e0 + u (e1 - e0), a
+  // line contact with its first end at such a place and the other on the
+  // edge's line, every t and u drawn from (0.2, 0.8); minimum-norm Newton
+  // steps from q on that system (link lengths kept). When that asks too
+  // much (fewer freedoms than the places fix), the places are left free.
+  // (A guide: the candidate is certified, or not, as any other.)
+  std::vector<double> contacts_inside(const std::vector<double>& q) {
+    std::vector<double> solved = contact_solve(q, false);
+    if (solved.empty()) solved = contact_solve(q, true);
+    return solved.empty() ? q : solved;
+  }
+
+  std::vector<double> contact_solve(const std::vector<double>& q, bool free_places) {
+    const Polygon& poly = scene_.polygon;
+    const std::size_t n = scene_.chain.links();
+    std::vector<double> x = q;
+    std::vector<QuadraticPolynomial> eqs;
+    for (std::size_t k = 0; k < n; ++k) {
+      QuadraticPolynomial len;
+      for (int c : {0, 1}) {
+        const int a = int(2 * k) + c, b = int(2 * k + 2) + c;
+        len.add_quadratic(a, a, Rational(1));
+        len.add_quadratic(b, b, Rational(1));
+        len.add_quadratic(a, b, Rational(-2));
+      }
+      len.add_constant(-scene_.chain.length_squared(k));
+      eqs.push_back(std::move(len));
+    }
+    std::uniform_real_distribution<double> inside(0.2, 0.8);
+    // A place along an element: a fixed rational, or a further unknown.
+    struct Place {
+      int var = -1;
+      Rational value;
+    };
+    auto place = [&]() {
+      const double v = inside(rng_);
+      if (!free_places) return Place{-1, approximate_rational(v, 1e-3)};
+      x.push_back(v);
+      return Place{int(x.size()) - 1, Rational(0)};
+    };
+    // chain vertex j (coordinate c) = e0 + place * (e1 - e0)
+    auto chain_on_edge = [&](std::size_t j, std::size_t e, const Place& u) {
+      const ExactPoint &e0 = poly.vertex(e), &e1 = poly.vertex(poly.next(e));
+      for (int c : {0, 1}) {
+        const Rational d = c ? e1.y - e0.y : e1.x - e0.x;
+        QuadraticPolynomial f;
+        f.add_linear(int(2 * j) + c, Rational(1));
+        f.add_constant(-(c ? e0.y : e0.x));
+        if (u.var >= 0) f.add_linear(u.var, -d);
+        else f.add_constant(-u.value * d);
+        eqs.push_back(std::move(f));
+      }
+    };
+    for (const auto& pc : cf_) {
+      const std::size_t ia = std::size_t(pc.a.index), ib = std::size_t(pc.b.index);
+      switch (pc.type()) {
+        case PrincipalContact::Type::VV:
+          for (int c : {0, 1}) {
+            QuadraticPolynomial f;
+            f.add_linear(int(2 * ib) + c, Rational(1));
+            f.add_constant(-(c ? poly.vertex(ia).y : poly.vertex(ia).x));
+            eqs.push_back(std::move(f));
+          }
+          break;
+        case PrincipalContact::Type::VE: {
+          const Place t = place();
+          for (int c : {0, 1}) {
+            const int lo = int(2 * ib) + c, hi = int(2 * ib + 2) + c;
+            QuadraticPolynomial f;  // a - p_k - t (p(k+1) - p_k)
+            f.add_constant(c ? poly.vertex(ia).y : poly.vertex(ia).x);
+            f.add_linear(lo, Rational(-1));
+            if (t.var >= 0) {
+              f.add_quadratic(t.var, hi, Rational(-1));
+              f.add_quadratic(t.var, lo, Rational(1));
+            } else {
+              f.add_linear(hi, -t.value);
+              f.add_linear(lo, t.value);
+            }
+            eqs.push_back(std::move(f));
+          }
+          break;
+        }
+        case PrincipalContact::Type::EV: chain_on_edge(ib, ia, place()); break;
+        case PrincipalContact::Type::EE: {
+          chain_on_edge(ib, ia, place());
+          // the other end on the edge's line: cross(e1 - e0, p(k+1) - e0)
+          const ExactPoint &e0 = poly.vertex(ia), &e1 = poly.vertex(poly.next(ia));
+          QuadraticPolynomial f;
+          f.add_linear(int(2 * ib + 3), e1.x - e0.x);
+          f.add_linear(int(2 * ib + 2), -(e1.y - e0.y));
+          f.add_constant(-(e1.x - e0.x) * e0.y + (e1.y - e0.y) * e0.x);
+          eqs.push_back(std::move(f));
+          break;
+        }
+      }
+    }
+    if (eqs.size() > x.size()) return {};
+    NewtonResult r = project_onto(eqs, x, 40);
+    if (!r.converged) return {};
+    // Free places must have stayed inside their elements.
+    for (std::size_t i = q.size(); i < r.q.size(); ++i)
+      if (!(r.q[i] > 0 && r.q[i] < 1)) return {};
+    return std::vector<double>(r.q.begin(), r.q.begin() + long(q.size()));
+  }
+
+  std::vector<double> raw(int attempt) {
     const Polygon& poly = scene_.polygon;
     const Chain& chain = scene_.chain;
     const std::size_t n = chain.links();
@@ -457,6 +579,34 @@ class CandidateGenerator {
     for (std::size_t k = fixed; k-- > 0;) {
       double phi = random_angle(v[k + 1]);
       const double l = to_double(chain.length(k));
+      v[k] = {v[k + 1][0] + l * std::cos(phi), v[k + 1][1] + l * std::sin(phi)};
+    }
+    return flatten(v);
+  }
+
+  // The chain's free tails (the links before its first contact element and
+  // after its last, which no PC holds) drawn again in random directions:
+  // every contact is kept, so a candidate that failed only because a tail
+  // entered A or touched something gets another chance at no cost to the
+  // contacts. Empty when the CF holds both end vertices' links.
+ public:
+  std::vector<double> redraw_tails(const std::vector<double>& q) {
+    const std::size_t n = scene_.chain.links();
+    std::size_t first = n, last = 0;  // chain vertices bounding the held part
+    for (const auto& pc : cf_) {
+      const std::size_t b = std::size_t(pc.b.index);
+      first = std::min(first, b);
+      last = std::max(last, pc.b.is_vertex() ? b : b + 1);
+    }
+    if (first == 0 && last == n) return {};
+    std::vector<std::array<double, 2>> v(n + 1);
+    for (std::size_t k = 0; k <= n; ++k) v[k] = {q[2 * k], q[2 * k + 1]};
+    for (std::size_t k = last; k < n; ++k) {
+      const double phi = random_angle(v[k]), l = to_double(scene_.chain.length(k));
+      v[k + 1] = {v[k][0] + l * std::cos(phi), v[k][1] + l * std::sin(phi)};
+    }
+    for (std::size_t k = first; k-- > 0;) {
+      const double phi = random_angle(v[k + 1]), l = to_double(scene_.chain.length(k));
       v[k] = {v[k + 1][0] + l * std::cos(phi), v[k + 1][1] + l * std::sin(phi)};
     }
     return flatten(v);
@@ -523,25 +673,55 @@ CertifyResult certify_state(const Scene& scene, const ContactFormation& cf, cons
     return certify_near(scene, sys, std::vector<double>(sys.variable_count(), 0.0), false, 0);  // reports why
   }
   CandidateGenerator gen(scene, cf, options.seed);
-  std::map<std::string, int> reasons;
+  constexpr int kTailRedraws = 8;  // per candidate; a float check each
+  // Failures grouped by their kind (numbers dropped), each with its first
+  // example as the words reported.
+  std::map<std::string, std::pair<int, std::string>> reasons;
+  auto count = [&](const std::string& why) {
+    std::string key = why;
+    for (char& ch : key)
+      if (std::isdigit(static_cast<unsigned char>(ch))) ch = '#';
+    auto& [n, example] = reasons[key];
+    if (n++ == 0) example = why;
+  };
+  const std::vector<QuadraticPolynomial> eqs = polys(sys);
   for (int attempt = 0; attempt < options.max_candidates; ++attempt) {
-    CertifyResult r = certify_near(scene, sys, gen.next(attempt), options.prefer_exact, options.max_bits,
+    // The float check first: a candidate with another CF, a penetration or
+    // a predicate vanishing where nothing forces it (which no precision
+    // decides, at great cost in MPFI) is passed over at once.
+    NewtonResult proj = project_onto(eqs, gen.next(attempt));
+    if (!proj.converged) {
+      count("Gauss-Newton found no configuration with the CF's incidences near the candidate");
+      continue;
+    }
+    FloatCheck check = check_configuration(scene, sys.incidences(), cf, proj.q);
+    for (int redraw = 0; !check.ok && redraw < kTailRedraws; ++redraw) {
+      std::vector<double> q = gen.redraw_tails(proj.q);
+      if (q.empty()) break;
+      FloatCheck again = check_configuration(scene, sys.incidences(), cf, q);
+      if (again.ok) {
+        proj.q = std::move(q);
+        check = std::move(again);
+      }
+    }
+    if (!check.ok) {
+      count("the configuration found has " + check.problem);
+      continue;
+    }
+    CertifyResult r = certify_near(scene, sys, proj.q, options.prefer_exact, options.max_bits,
                                    /*move_after_refutation=*/false);
     if (r.certified) {
       r.candidates_tried = attempt + 1;
       return r;
     }
-    // Group failures by their kind (drop the numbers) to report the most common.
-    std::string key = r.reason.substr(0, r.reason.find('('));
-    ++reasons[key];
+    count(r.reason.substr(0, r.reason.find('(')));
   }
   auto most = std::max_element(reasons.begin(), reasons.end(),
-                               [](const auto& a, const auto& b) { return a.second < b.second; });
+                               [](const auto& a, const auto& b) { return a.second.first < b.second.first; });
   CertifyResult r;
   r.candidates_tried = options.max_candidates;
-  r.reason = "no certified configuration found in " + std::to_string(options.max_candidates) +
-             " candidates (seed " + std::to_string(options.seed) + "); most common failure (" +
-             std::to_string(most->second) + "x): " + most->first;
+  r.reason = "none of " + std::to_string(options.max_candidates) + " candidates (seed " + std::to_string(options.seed) +
+             ") certified; most often (" + std::to_string(most->second.first) + "x) " + most->second.second;
   return r;
 }
 

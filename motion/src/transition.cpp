@@ -1325,8 +1325,6 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
 std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why,
                                              std::optional<PathCandidate>& failed_path) {
   static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
-  static const std::string skip = std::getenv("CSGEN_SKIP_VARIANTS") ? std::getenv("CSGEN_SKIP_VARIANTS") : "";
-  if (!skip.empty() && ("," + skip + ",").find("," + variant_family(attempt.variant) + ",") != std::string::npos) return std::nullopt;
   VariantTally& tally = transition_stats().variants[variant_family(attempt.variant)];
   ++tally.tried;
   std::optional<TransitionOutcome> failed;  // the first candidate that tracked but did not certify

@@ -145,6 +145,29 @@ std::string slurp(const std::string& path) {
 }
 bool exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
 
+TEST(Cli, GenerateFromAnUnrealizableSeedIsABadInput) {
+  // The one-link chain with its ends on e0 and e1 of the triangle: every such
+  // segment is a chord of the convex triangle, inside A, so the seed
+  // {e0-v0, e1-v1} has no free configuration. Before issue 12 this wrote an
+  // empty graph with exit 0; now: one line naming the file and the seed,
+  // exit 2, no graph file.
+  const std::string dir = ::testing::TempDir() + "/csgen_bad_seed_" + std::to_string(getpid());
+  const std::string bad = dir + ".json", out = dir + ".graph.json";
+  {
+    FILE* f = std::fopen(bad.c_str(), "w");
+    std::fputs(R"({"polygon": {"vertices": [["0", "0"], ["6", "0"], ["2", "3"]]}, "chain": {"links": ["2.5"]},
+                   "seeds": [{"cf": ["e0-v0", "e1-v1"]}]})", f);
+    std::fclose(f);
+  }
+  CommandResult r = run("generate " + bad + " -q -o " + out);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_EQ(r.err.rfind("csgen: error: " + bad + ": seeds[0]: {e0-v0, e1-v1} is not certified: ", 0), 0u) << r.err;
+  EXPECT_NE(r.err.find("not free"), std::string::npos) << r.err;
+  EXPECT_FALSE(exists(out));
+  std::remove(bad.c_str());
+}
+
 TEST(Cli, RenderAConfigurationLabelsItsExactCf) {
   // The classify test's configuration: exactly {v3-e0, v5-e1}, joint v1 at "--".
   const std::string out = ::testing::TempDir() + "/csgen_render_" + std::to_string(getpid()) + ".svg";

@@ -59,6 +59,35 @@ TEST(CertifyState, ThePapersSeedWithoutAGuess) {
   EXPECT_EQ(again.certificate->centre, r.certificate->centre);
 }
 
+TEST(CertifyState, LongChainSeedsWithoutAGuess) {
+  // Issue 12's long chains: two and three PCs held by 5 to 8 links against
+  // non-convex gears and combs, no guess. Each contact's random place inside
+  // its element and the free tails drawn again keep the candidates from
+  // losing a contact or poking a tail into A (before: "the certified
+  // configuration has CF {v2-e4}, not {v0-e2, v2-e4}" after 400 tries).
+  // Dimension = (n + 2) - independent incidence rows:
+  //   gear, 6 links, {v0-e2, v2-e4}: 8 - 2 = 6;
+  //   gear, 8 links, {v0-e1, v2-e3, v4-e5}: 10 - 3 = 7;
+  //   comb, 5 links, {v3-e1, v6-e2, v7-e4}: 7 - 3 = 4;
+  //   comb, 7 links, {e2-e1, v6-e3}: 9 - (2 + 1) = 6 (an e-e holds two rows).
+  const std::vector<std::pair<std::string, int>> scenes = {
+      {"gear_six_links.json", 6}, {"gear_eight_links.json", 7}, {"comb_five_links.json", 4}, {"comb_seven_links.json", 6}};
+  for (const auto& [file, dimension] : scenes) {
+    const Scene s = scene(file);
+    ASSERT_EQ(s.seeds.size(), 1u);
+    ASSERT_FALSE(s.seeds[0].guess) << file;
+    const ContactFormation seed = parse_contact_formation(s.seeds[0].pcs, s, "", "");
+    for (std::uint64_t rng_seed : {1, 2, 3, 4, 5}) {
+      CertifyOptions o;
+      o.seed = rng_seed;
+      CertifyResult r = certify_state(s, seed, o);
+      ASSERT_TRUE(r.certified) << file << " seed " << rng_seed << ": " << r.reason;
+      EXPECT_EQ(r.certificate->dimension, dimension) << file;
+      EXPECT_LT(r.candidates_tried, o.max_candidates) << file;
+    }
+  }
+}
+
 TEST(CertifyState, SingleVertexVertexContactIsExactRational) {
   // segment_triangle, {v2-v0}: the link's end at the apex (2,3), pointing up
   // and away: rational directions exist, so the certificate is exact.

@@ -79,6 +79,7 @@ struct GraphStats {
   std::map<std::string, std::uint64_t> found_by_variant;
   struct SeedInfo {
     std::string cf;
+    std::string place;  // "seeds[k]" in the scene file ("" for automatic seeds)
     bool certified = false;
     std::string reason;
     std::uint64_t states_contributed = 0;

@@ -44,7 +44,7 @@ struct StateCertificate {
 struct CertifyOptions {
   std::optional<std::vector<std::array<double, 2>>> guess;  // chain vertices p0..pn
   std::uint64_t seed = 1;       // for the search without a guess (deterministic)
-  int max_candidates = 400;     // bound on that search
+  int max_candidates = 2000;    // bound on that search (a candidate failing the float check costs microseconds)
   bool prefer_exact = true;     // try an exact rational configuration first
   int max_bits = 512;           // MPFI escalation: 128, 256, 512
 };
