@@ -3,6 +3,9 @@
 # and 1 vs 2 threads, and `csgen verify` on the certified graph, REPS runs
 # each (default 5); prints the median wall time of each and the ratios
 # measured in this run. Usage: bench/generate.sh [csgen]
+# With BASELINE=path/to/an/older/csgen: first the certified paper run of
+# both binaries, alternately (so noise falls on both alike), with the ratio
+# of their medians and of their seconds per transition.
 set -eu
 CSGEN=${1:-build/csgen}
 REPS=${REPS:-5}
@@ -23,6 +26,29 @@ run() {  # label, args...
   median < "$TMP/$label" > "$TMP/$label.median"
   printf '%-28s median %6.2f s over %s runs\n' "$label" "$(cat "$TMP/$label.median")" "$REPS"
 }
+if [ -n "${BASELINE:-}" ]; then
+  for b in baseline current; do : > "$TMP/$b"; done
+  i=0
+  while [ $i -lt "$REPS" ]; do
+    for b in baseline current; do
+      bin=$CSGEN; [ $b = baseline ] && bin=$BASELINE
+      s=$(date +%s.%N)
+      "$bin" generate --threads 2 -q -o "$TMP/$b.json"
+      e=$(date +%s.%N)
+      awk -v e="$e" -v s="$s" 'BEGIN {print e - s}' >> "$TMP/$b"
+    done
+    i=$((i + 1))
+  done
+  for b in baseline current; do
+    t=$(median < "$TMP/$b")
+    n=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(len(d['states']), len(d['transitions']))" "$TMP/$b.json")
+    echo "$t $n" > "$TMP/$b.summary"
+    printf '%-28s median %6.2f s over %s runs; states, transitions: %s\n' "$b-2-threads" "$t" "$REPS" "$n"
+  done
+  read bt bs bn < "$TMP/baseline.summary"; read ct cs cn < "$TMP/current.summary"
+  awk -v bt="$bt" -v ct="$ct" -v bn="$bn" -v cn="$cn" 'BEGIN {
+    printf "current / baseline: %.2f (wall), %.2f (seconds per transition)\n", ct / bt, (ct / cn) / (bt / bn) }'
+fi
 run certified-1-thread --threads 1
 run certified-2-threads --threads 2
 run float-only-1-thread --float-only --threads 1

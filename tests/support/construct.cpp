@@ -209,4 +209,82 @@ Constructed build_from_recipe(const std::vector<int>& recipe) {
   return Constructed{make_scene(poly_pts, lengths), vs, how};
 }
 
+std::optional<std::vector<ExactPoint>> construct_on(const Scene& scene, const std::vector<int>& recipe, std::string* how) {
+  Cursor r(recipe);
+  const Polygon& poly = scene.polygon;
+  const std::size_t m = poly.size(), n = scene.chain.links();
+  auto len = [&](std::size_t k) -> const Rational& { return scene.chain.length(k); };
+  std::vector<ExactPoint> d(n);
+  for (auto& dk : d) dk = table_direction(r.next(kTangentCount));
+  std::string text;
+  // The anchor, affine in its place lambda: chain vertex `at` = base + lambda * along.
+  const int anchor = r.next(4);
+  std::size_t at = 0;
+  ExactPoint base, along{Rational(0), Rational(0)};
+  auto edge_vector = [&](std::size_t e) { return sub(poly.vertex(e + 1), poly.vertex(e)); };
+  switch (anchor) {
+    case 0:  // chain vertex at a vertex of A
+      at = std::size_t(r.next(int(n + 1)));
+      base = poly.vertex(std::size_t(r.next(int(m))));
+      text = "vertex " + std::to_string(at) + " at A's vertex";
+      break;
+    case 1: {  // chain vertex on an edge
+      at = std::size_t(r.next(int(n + 1)));
+      const std::size_t e = std::size_t(r.next(int(m)));
+      base = poly.vertex(e);
+      along = edge_vector(e);
+      text = "vertex " + std::to_string(at) + " on edge " + std::to_string(e);
+      break;
+    }
+    case 2: {  // a vertex of A on link k: p_k = a - lambda l_k d_k
+      const std::size_t k = std::size_t(r.next(int(n)));
+      at = k;
+      base = poly.vertex(std::size_t(r.next(int(m))));
+      along = {-len(k) * d[k].x, -len(k) * d[k].y};
+      text = "A's vertex on link " + std::to_string(k);
+      break;
+    }
+    default: {  // link k along edge e, either way, its start on the edge
+      const std::size_t k = std::size_t(r.next(int(n))), e = std::size_t(r.next(int(m)));
+      Rational l;
+      if (!is_rational_square(squared_distance(poly.vertex(e), poly.vertex(e + 1)), &l)) return std::nullopt;
+      d[k] = unit_towards(poly.vertex(e), poly.vertex(e + 1));
+      if (r.next(2) == 1) d[k] = {-d[k].x, -d[k].y};
+      at = k;
+      base = poly.vertex(e);
+      along = edge_vector(e);
+      text = "link " + std::to_string(k) + " along edge " + std::to_string(e);
+    }
+  }
+  auto vertices_at = [&](const Rational& lambda) {
+    std::vector<ExactPoint> v(n + 1);
+    v[at] = add(base, lambda, along);
+    for (std::size_t k = at; k < n; ++k) v[k + 1] = add(v[k], len(k), d[k]);
+    for (std::size_t k = at; k-- > 0;) v[k] = add(v[k + 1], -len(k), d[k]);
+    return v;
+  };
+  Rational lambda = q(1 + r.next(7), 8);
+  const int second = anchor == 0 ? 0 : r.next(3);
+  if (second != 0) {
+    // c(lambda) = c0 + lambda c1, linear: solve c = 0.
+    const std::vector<ExactPoint> v0 = vertices_at(Rational(0)), v1 = vertices_at(Rational(1));
+    Rational c0, c1;
+    if (second == 1) {  // chain vertex j on the line of edge e
+      const std::size_t j = std::size_t(r.next(int(n + 1))), e = std::size_t(r.next(int(m)));
+      c0 = orientation_det(poly.vertex(e), poly.vertex(e + 1), v0[j]);
+      c1 = orientation_det(poly.vertex(e), poly.vertex(e + 1), v1[j]) - c0;
+      text += ", vertex " + std::to_string(j) + " on the line of edge " + std::to_string(e);
+    } else {  // A's vertex a on the line of link k
+      const std::size_t k = std::size_t(r.next(int(n))), a = std::size_t(r.next(int(m)));
+      c0 = orientation_det(v0[k], v0[k + 1], poly.vertex(a));
+      c1 = orientation_det(v1[k], v1[k + 1], poly.vertex(a)) - c0;
+      text += ", A's vertex " + std::to_string(a) + " on the line of link " + std::to_string(k);
+    }
+    if (c1 == 0) return std::nullopt;
+    lambda = -c0 / c1;
+  }
+  if (how) *how = text;
+  return vertices_at(lambda);
+}
+
 }  // namespace csgen::testing

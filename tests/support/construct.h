@@ -38,6 +38,19 @@ struct Constructed {
 // Deterministic: the same recipe always builds the same case.
 Constructed build_from_recipe(const std::vector<int>& recipe);
 
+// A configuration of a given scene's chain (its link lengths), exact and
+// built to touch A: one anchor (a chain vertex at a vertex of A or on an
+// edge, a vertex of A on a link, a link along an edge) with its place along
+// the element either chosen or solved so that a second contact also holds
+// (a chain vertex on an edge's line, or a vertex of A on a link's line:
+// linear in that place, so still rational); link directions from a table of
+// rational unit vectors. nullopt when the recipe asks for something this
+// scene cannot give (an edge of irrational length, a parallel second
+// contact). Whether the result is free, and its CF, is for the caller to
+// classify.
+std::optional<std::vector<ExactPoint>> construct_on(const Scene& scene, const std::vector<int>& recipe,
+                                                    std::string* how = nullptr);
+
 // A scene from polygon vertices and link lengths (no seeds).
 Scene make_scene(const std::vector<ExactPoint>& polygon, const std::vector<Rational>& links,
                  std::vector<JointLimit> limits = {});
