@@ -13,6 +13,9 @@ add_library(csgen_motion
   src/tracking.cpp
   src/parametric_krawczyk.cpp
   src/transition.cpp
+  src/path_certification.cpp
+  src/path_candidates.cpp
+  src/compliant_join.cpp
   src/search_variants.cpp
 )
 target_include_directories(csgen_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)

@@ -19,6 +19,35 @@
 
 namespace csgen {
 
+std::vector<std::vector<int>> ContactState::regions() const {
+  const int k = int(representative_count());
+  std::vector<int> parent(static_cast<std::size_t>(k));
+  for (int r = 0; r < k; ++r) parent[std::size_t(r)] = r;
+  auto root = [&](int r) {
+    while (parent[std::size_t(r)] != r) r = parent[std::size_t(r)];
+    return r;
+  };
+  for (const auto& j : joins) {
+    const int a = root(j.from), b = root(j.to);
+    parent[std::size_t(std::max(a, b))] = std::min(a, b);  // (the smaller index is each group's root)
+  }
+  std::vector<std::vector<int>> out;
+  std::map<int, std::size_t> index;
+  for (int r = 0; r < k; ++r) {
+    auto [it, fresh] = index.emplace(root(r), out.size());
+    if (fresh) out.emplace_back();
+    out[it->second].push_back(r);
+  }
+  return out;
+}
+
+int ContactState::region_of(int representative) const {
+  const std::vector<std::vector<int>> rs = regions();
+  for (std::size_t g = 0; g < rs.size(); ++g)
+    if (std::find(rs[g].begin(), rs[g].end(), representative) != rs[g].end()) return int(g);
+  return -1;
+}
+
 std::string Transition::motion() const {
   std::string s;
   for (const auto& c : assignment.changes) s += (s.empty() ? "" : "; ") + describe(c);
@@ -143,6 +172,7 @@ class GraphBuilder {
   void expand_batch(const std::vector<WorkItem>& batch);
   void run_bfs();
   void auto_seeds();
+  void join_regions();
   void reverse_pass();
   bool reverse_arrivals();
   ContactStateGraph finish();
@@ -676,6 +706,47 @@ bool GraphBuilder::reverse_arrivals() {
   return added;
 }
 
+// Certified CF-compliant paths between each state's representatives (the
+// states in parallel, each state's pairs in a fixed order, so the result is
+// the same with any number of threads): representative b is joined to the
+// first earlier one of another region a path reaches.
+void GraphBuilder::join_regions() {
+  const auto t_joins = Clock::now();
+  std::vector<std::size_t> several;
+  for (std::size_t i = 0; i < nodes_.size(); ++i)
+    if (nodes_[i].reps.size() > 1) several.push_back(i);
+  std::vector<std::uint64_t> attempts(several.size(), 0);
+  parallel_for(several.size(), [&](std::size_t k) {
+    Node& n = nodes_[several[k]];
+    ContactState probe;  // regions so far
+    for (std::size_t r = 1; r < n.reps.size(); ++r) probe.representatives.emplace_back();
+    for (int b = 1; b < int(n.reps.size()); ++b) {
+      for (int a = 0; a < b; ++a) {
+        if (probe.region_of(a) == probe.region_of(b) || probe.regions()[std::size_t(probe.region_of(a))][0] != a) continue;
+        ++attempts[k];
+        ContactState::Join j{a, b, std::nullopt};
+        if (options_.certify) {
+          const JoinOutcome o = join_representatives(scene_, StateAnchor{&*n.reps[std::size_t(a)].certificate, &n.system},
+                                                     StateAnchor{&*n.reps[std::size_t(b)].certificate, &n.system},
+                                                     unsigned(options_.seed + std::uint64_t(b)));
+          if (!o.joined) continue;
+          j.witness = o.path;
+        } else if (!compliant_route(scene_, n.system, n.reps[std::size_t(a)].q, n.reps[std::size_t(b)].q, size_)) {
+          continue;
+        }
+        probe.joins.push_back(j);
+        n.state.joins.push_back(std::move(j));
+        break;
+      }
+    }
+  });
+  for (std::size_t k = 0; k < several.size(); ++k) {
+    st_.join_attempts += attempts[k];
+    st_.joins += nodes_[several[k]].state.joins.size();
+  }
+  st_.seconds_joins += since(t_joins);
+}
+
 ContactStateGraph GraphBuilder::finish() {
   for (auto& n : nodes_) {
     ContactState s = std::move(n.state);
@@ -709,6 +780,7 @@ ContactStateGraph GraphBuilder::run() {
   // each adds states only where the last one found some).
   for (int round = 0; round < 4 && options_.reverse_arrivals && reverse_arrivals(); ++round) run_bfs();
   reverse_pass();
+  join_regions();
   return finish();
 }
 

@@ -206,6 +206,8 @@ json stats_to_json(const GraphStats& st) {
           {"found_by_reversal", st.found_by_reversal},
           {"representatives", st.representatives},
           {"retried", st.retried},
+          {"join_attempts", st.join_attempts},
+          {"joins", st.joins},
           {"states", st.states},
           {"transitions", st.transitions},
           {"states_by_cardinality", by_card},
@@ -219,7 +221,7 @@ json stats_to_json(const GraphStats& st) {
                        {"seconds_search", st.search.seconds_search}, {"seconds_certify", st.search.seconds_certify}}},
           {"seconds", {{"seeds", st.seconds_seeds}, {"hypothesize", st.seconds_hypothesize},
                        {"transitions", st.seconds_transitions}, {"new_states", st.seconds_states},
-                       {"total", st.seconds_total}}}};
+                       {"joins", st.seconds_joins}, {"total", st.seconds_total}}}};
 }
 
 namespace {
@@ -233,6 +235,30 @@ std::string transition_line(const ContactStateGraph& graph, const json& item_jso
     append_witness(item, *graph.transitions[i].witness);
     item += '}';
   }
+  return item;
+}
+
+// Each state's line: its JSON with its joins' witnesses spliced in as text.
+std::string state_line(const ContactStateGraph& graph, const json& item_json, std::size_t i) {
+  const ContactState& st = graph.states[i];
+  if (st.joins.empty()) return item_json.dump();
+  json without = item_json;
+  without.erase("joins");
+  std::string item = without.dump();
+  item.pop_back();  // the closing brace
+  item += ",\"joins\":[";
+  for (std::size_t k = 0; k < st.joins.size(); ++k) {
+    if (k) item += ',';
+    std::string j = item_json["joins"][k].dump();
+    if (st.joins[k].witness) {
+      j.pop_back();
+      j += ",\"certificate\":";
+      append_witness(j, *st.joins[k].witness);
+      j += '}';
+    }
+    item += j;
+  }
+  item += "]}";
   return item;
 }
 
@@ -271,7 +297,7 @@ void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads)
       out << (count == 0 ? "]" : "\n ]");
     } else if (it.key() == "states") {
       out << "[";
-      for (std::size_t i = 0; i < it->size(); ++i) out << (i ? ",\n  " : "\n  ") << (*it)[i].dump();
+      for (std::size_t i = 0; i < it->size(); ++i) out << (i ? ",\n  " : "\n  ") << state_line(graph, (*it)[i], i);
       out << (it->empty() ? "]" : "\n ]");
     } else {
       std::string block = it->dump(1);
@@ -321,6 +347,19 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
         reps.push_back(rj);
       }
       sj["representatives"] = reps;
+      // Regions: representatives grouped by certified CF-compliant joins.
+      sj["regions"] = s.regions();
+      // (Their witnesses spliced in as text by write_graph when streamed.)
+      json joins = json::array();
+      for (const auto& jn : s.joins) {
+        json jj = {{"from", jn.from}, {"to", jn.to}};
+        if (jn.witness) {
+          jj["samples"] = jn.witness->samples;
+          if (with_witnesses) jj["certificate"] = witness_to_json(*jn.witness);
+        }
+        joins.push_back(jj);
+      }
+      sj["joins"] = joins;
     }
     states.push_back(sj);
   }
@@ -333,6 +372,15 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
                {"certified", t.certified}, {"samples", t.samples}};
     if (t.from_representative != 0) tj["from_representative"] = t.from_representative;
     if (t.reverse_of >= 0) tj["reverse_of"] = t.reverse_of;
+    // The regions it leaves and reaches, where certified: a witness leaves
+    // its start representative's region; a transition run backwards reaches
+    // the region its reverse leaves. (An arrival's end is placed in no
+    // region: its configuration is no representative.)
+    if (t.from_representative >= 0) tj["from_region"] = g.states[std::size_t(t.from)].region_of(t.from_representative);
+    if (t.reverse_of >= 0) {
+      const Transition& r = g.transitions[std::size_t(t.reverse_of)];
+      tj["to_region"] = g.states[std::size_t(t.to)].region_of(r.from_representative);
+    }
     if (t.witness && with_witnesses) tj["certificate"] = witness_to_json(*t.witness);
     transitions.push_back(tj);
   }
@@ -463,6 +511,18 @@ std::string summary_table(const ContactStateGraph& g) {
   if (st.representatives)
     row("further representatives", std::to_string(st.representatives) + "  (" + std::to_string(st.retried) +
                                        " hypotheses checked again from them)");
+  if (st.join_attempts) {
+    std::size_t several = 0, regions = 0;
+    for (const auto& s : g.states) {
+      const std::size_t r = s.regions().size();
+      regions += r;
+      several += r > 1;
+    }
+    row("regions", std::to_string(regions) + " in " + std::to_string(g.states.size()) + " states (" +
+                       std::to_string(st.joins) + " of " + std::to_string(st.join_attempts) +
+                       " pairs of representatives joined" + (g.certified ? ", certified" : "") + "; " +
+                       std::to_string(several) + " states with several)");
+  }
   row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes)");
   row("uncertified (numeric motion only)", std::to_string(st.uncertified));
   if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));
@@ -471,8 +531,9 @@ std::string summary_table(const ContactStateGraph& g) {
     seeds += (seeds.empty() ? "" : "; ") + s.cf + " -> " + std::to_string(s.states_contributed) + (s.automatic ? " (auto)" : "");
   }
   row("seeds (states contributed)", seeds);
-  std::snprintf(line, sizeof line, "%.3f s (transitions %.3f, new states %.3f, hypotheses %.3f, seeds %.3f)", st.seconds_total,
-                st.seconds_transitions, st.seconds_states, st.seconds_hypothesize, st.seconds_seeds);
+  std::snprintf(line, sizeof line, "%.3f s (transitions %.3f, new states %.3f, joins %.3f, hypotheses %.3f, seeds %.3f)",
+                st.seconds_total, st.seconds_transitions, st.seconds_states, st.seconds_joins, st.seconds_hypothesize,
+                st.seconds_seeds);
   row("time", line);
   return o.str();
 }

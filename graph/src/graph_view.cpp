@@ -181,6 +181,22 @@ StateView read_state_view(const ViewReader& r, const json& sj, std::size_t i, st
   if (auto bl = sj.find("b_vertex_labels"); bl != sj.end()) s.b_labels = r.strings(*bl, place + ".b_vertex_labels");
   if (auto c = sj.find("certificate"); c != sj.end()) s.certificate = certificate_summary(r, *c, place + ".certificate");
   else s.certificate = "none (float-only)";
+  if (auto reps = sj.find("representatives"); reps != sj.end()) {
+    if (!reps->is_array()) r.fail(place + ".representatives", "expected an array");
+    s.representatives = int(reps->size()) + 1;
+  }
+  if (auto rg = sj.find("regions"); rg != sj.end()) {
+    const std::string rp = place + ".regions";
+    if (!rg->is_array()) r.fail(rp, "expected an array");
+    for (std::size_t g = 0; g < rg->size(); ++g) {
+      const json& group = (*rg)[g];
+      if (!group.is_array()) r.fail(rp + "[" + std::to_string(g) + "]", "expected an array");
+      std::vector<int> members;
+      for (std::size_t m = 0; m < group.size(); ++m)
+        members.push_back(r.integer(group[m], rp + "[" + std::to_string(g) + "][" + std::to_string(m) + "]"));
+      s.regions.push_back(std::move(members));
+    }
+  }
   return s;
 }
 

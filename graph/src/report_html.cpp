@@ -65,6 +65,21 @@ std::string state_card(const GraphView& g, const StateView& s, const std::vector
     o << "<br>";
   }
   o << "<span class=\"muted\">certificate: " << esc(s.certificate) << "</span><br>";
+  if (s.representatives > 1) {
+    // One CF may stand for several regions: its representatives, grouped by
+    // certified CF-compliant joins (groups no join connects may still be one).
+    const std::size_t regions = s.regions.empty() ? std::size_t(s.representatives) : s.regions.size();
+    o << s.representatives << " representatives in " << regions << " region" << (regions == 1 ? "" : "s");
+    if (!s.regions.empty() && regions < std::size_t(s.representatives)) {
+      o << ":";
+      for (const auto& g : s.regions) {
+        o << " {";
+        for (std::size_t m = 0; m < g.size(); ++m) o << (m ? ", " : "") << g[m];
+        o << "}";
+      }
+    }
+    o << "<br>";
+  }
   auto links = [&](const char* label, const std::vector<const TransitionView*>& ts, bool outgoing) {
     if (ts.empty()) return;
     o << label << " (" << ts.size() << "):";

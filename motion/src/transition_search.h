@@ -1,7 +1,8 @@
 #pragma once
 // Internal to motion/: the transition search's shared pieces. transition.cpp
-// builds candidate paths (slices along a path, arrival and departure
-// segments), tracks and certifies them; search_variants.cpp lists the search
+// runs them; path_candidates.cpp builds candidate paths (slices along a path,
+// arrival and departure segments); path_certification.cpp certifies them
+// (path_certification.h); search_variants.cpp lists the search
 // variants in the order they are tried (paper §V.B's wiggling, DESIGN §5's
 // CF-compliant approaches). Not installed; include only from motion/src.
 
@@ -57,7 +58,11 @@ struct Attempt {
   std::size_t levels = 1;
 };
 
-// Built in transition.cpp, used by the variants:
+// Built in path_candidates.cpp, used by the variants and the certification:
+// state i's configuration as floats (its exact one, or its box's centre);
+std::vector<double> start_configuration(const StateAnchor& from);
+// the largest magnitude of a vector's entries;
+double max_abs(const std::vector<double>& v);
 // indices of `segments` + 1 points spread over 0..count-1;
 std::vector<std::size_t> subsample(std::size_t count, std::size_t segments);
 // a CF_i-compliant route from the start to a hint (nullopt: it leaves CF_i);
@@ -94,8 +99,34 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
                      std::string& reason);
 // how many departure rows may move either way;
 int free_sign_rows(const ChangeAssignment& a, const Scene& scene);
-// a float as the exact rational it is.
+// a float as the exact rational it is;
 Rational exact(double v);
+// the coordinate q_v as a polynomial.
+QuadraticPolynomial coordinate(int v);
+
+// Slice rows f_m(q) = value_m along a path (coordinates, or other functions
+// after a switch).
+struct SliceSet {
+  std::vector<QuadraticPolynomial> f;
+  std::vector<std::string> label;
+  std::vector<Rational> value;
+  std::size_t size() const { return f.size(); }
+};
+// The slices a path from state i starts with: its certificate's own (box),
+// or well-conditioned coordinates at its exact configuration.
+SliceSet initial_slices(const SearchContext& ctx);
+// Segments through the waypoints within CF_i, slices re-chosen per segment;
+// the first `fixed` rows of `current` stay (progress rows), taking
+// `final_values` at the last waypoint when given (an arrival's targets).
+bool follow_waypoints(const SearchContext& ctx, SliceSet& current, std::size_t fixed, const std::vector<double>& from,
+                      const std::vector<std::vector<double>>& waypoints, const std::vector<Rational>* final_values,
+                      PathSegment::Kind kind, std::vector<PathSegment>& out, std::string& reason);
+// Segments at configuration q switching `current` to the functions of
+// `target` (a function may change sign to keep the system's orientation).
+bool switch_slices(const SearchContext& ctx, SliceSet& current, const SliceSet& target, const std::vector<double>& q,
+                   std::vector<PathSegment>& out);
+// A segment within CF_i holding its equations (no slice rows yet).
+PathSegment base_segment(const SearchContext& ctx, PathSegment::Kind kind);
 
 // In search_variants.cpp: the variants for an arrival / a departure, in order.
 std::vector<Attempt> arrival_attempts(const SearchContext& ctx);

@@ -468,13 +468,11 @@ class Classifier {
   // Is chain vertex j strictly outside A? Ray casting along (1, r) for a few
   // integer slopes r until every crossing is decided.
   std::optional<bool> strictly_outside(int j) {
-    const P2<NT>& P = pts_[std::size_t(B(j))];
     for (int r : {0, 1, -1, 2, -2, 3, 5, -7}) {
       int crossings = 0;
       bool decided = true;
       for (int e = 0; e < m_ && decided; ++e) {
-        const P2<NT>&a0 = pts_[std::size_t(A(e))], &a1 = pts_[std::size_t(A(next(e)))];
-        // sides of a0, a1 relative to the ray's line: cross(d, a - P), d = (1, r)
+        // sides of A's vertices e and e + 1 relative to the ray's line: cross(d, a - P), d = (1, r)
         const Sgn s0 = ray_side(j, e, r), s1 = ray_side(j, next(e), r);
         if (s0 == Sgn::Unknown || s1 == Sgn::Unknown || s0 == Sgn::Zero || s1 == Sgn::Zero) {
           decided = false;

@@ -158,6 +158,58 @@ void read_certificate(const Reader& r, const json& c, const std::string& cp, Fil
   }
 }
 
+// A witness path (a transition's or a join's certificate) at `cp`.
+FileWitness read_witness(const Reader& r, const json& cert, const std::string& cp, const Scene& scene) {
+  FileWitness w;
+  const json& segs = r.array(r.member(cert, "segments", cp), cp + ".segments", r.limits.max_segments);
+  w.segments.reserve(segs.size());  // (a reallocation would copy the pieces)
+  for (std::size_t k = 0; k < segs.size(); ++k) {
+    const std::string sp = cp + ".segments[" + std::to_string(k) + "]";
+    const json& sj = segs[k];
+    FileSegment s;
+    s.holds = r.cf(r.member(sj, "holds", sp), sp + ".holds", scene);
+    if (const json* e = r.optional_member(sj, "end_cf")) {
+      s.end_cf = r.cf(*e, sp + ".end_cf", scene);
+      const std::string side = r.string(r.member(sj, "end_side", sp), sp + ".end_side");
+      if (side != "s=1" && side != "s=0") r.fail(sp + ".end_side", "expected \"s=1\" or \"s=0\"");
+      s.end_side = side == "s=1" ? 1 : -1;
+    }
+    const json& rows = r.array(r.member(sj, "rows", sp), sp + ".rows", r.variables);
+    for (std::size_t w = 0; w < rows.size(); ++w) {
+      const std::string rp = sp + ".rows[" + std::to_string(w) + "]";
+      s.rows.push_back({r.poly(r.member(rows[w], "p0", rp), rp + ".p0"), r.poly(r.member(rows[w], "p1", rp), rp + ".p1")});
+    }
+    const json& pieces = r.array(r.member(sj, "pieces", sp), sp + ".pieces", r.limits.max_pieces);
+    s.pieces.reserve(pieces.size());
+    for (std::size_t p = 0; p < pieces.size(); ++p) {
+      const std::string pp = sp + ".pieces[" + std::to_string(p) + "]";
+      const json& pj = pieces[p];
+      FilePiece piece;
+      std::vector<Rational> s01 = r.numbers(r.member(pj, "s", pp), pp + ".s", 2);
+      piece.tube.s_lo = s01[0];
+      piece.tube.s_hi = s01[1];
+      piece.tube.c = r.numbers(r.member(pj, "centre", pp), pp + ".centre", r.variables);
+      piece.tube.t = r.numbers(r.member(pj, "tangent", pp), pp + ".tangent", r.variables);
+      piece.tube.r = r.numbers(r.member(pj, "radius", pp), pp + ".radius", r.variables);
+      piece.image = r.box(r.member(pj, "image", pp), pp + ".image");
+      if (const json* v = r.optional_member(pj, "velocity")) piece.velocity = r.box(*v, pp + ".velocity");
+      if (const json* b = r.optional_member(pj, "precision_bits")) {
+        piece.precision_bits = int(r.integer(*b, pp + ".precision_bits", 53, r.limits.max_precision_bits));
+      }
+      s.pieces.push_back(std::move(piece));
+    }
+    s.end_box = r.box(r.member(sj, "end_box", sp), sp + ".end_box");
+    s.end_tightened = r.boolean(r.member(sj, "end_tightened", sp), sp + ".end_tightened");
+    if (s.end_tightened) s.end_centre = r.numbers(r.member(sj, "end_centre", sp), sp + ".end_centre", r.variables);
+    w.segments.push_back(std::move(s));
+  }
+  const std::string ep = cp + ".endpoint";
+  const json& e = r.member(cert, "endpoint", cp);
+  w.endpoint = r.box(r.member(e, "box", ep), ep + ".box");
+  w.endpoint_tightened = r.boolean(r.member(e, "tightened", ep), ep + ".tightened");
+  if (w.endpoint_tightened) w.endpoint_centre = r.numbers(r.member(e, "centre", ep), ep + ".centre", r.variables);
+  return w;
+}
 }  // namespace
 
 GraphFile::GraphFile(const std::string& path, const Limits& limits)
@@ -194,6 +246,29 @@ GraphFile::GraphFile(const std::string& path, const Limits& limits)
         rep.dimension = s.dimension;
         read_certificate(r, r.member(rs[k], "certificate", rp), rp + ".certificate", rep, limits_);
         s.representatives.push_back(std::move(rep));
+      }
+    }
+    const long reps = long(s.representatives.size()) + 1;
+    if (const json* rg = r.optional_member(sj, "regions")) {
+      const json& groups = r.array(*rg, place + ".regions", std::size_t(reps));
+      for (std::size_t g = 0; g < groups.size(); ++g) {
+        const std::string gp = place + ".regions[" + std::to_string(g) + "]";
+        const json& members = r.array(groups[g], gp, std::size_t(reps));
+        std::vector<int> group;
+        for (std::size_t m = 0; m < members.size(); ++m)
+          group.push_back(int(r.integer(members[m], gp + "[" + std::to_string(m) + "]", 0, reps - 1)));
+        s.regions.push_back(std::move(group));
+      }
+    }
+    if (const json* js = r.optional_member(sj, "joins")) {
+      const json& joins = r.array(*js, place + ".joins", limits_.max_representatives);
+      for (std::size_t k = 0; k < joins.size(); ++k) {
+        const std::string jp = place + ".joins[" + std::to_string(k) + "]";
+        FileJoin j;
+        j.from = int(r.integer(r.member(joins[k], "from", jp), jp + ".from", 0, reps - 1));
+        j.to = int(r.integer(r.member(joins[k], "to", jp), jp + ".to", 0, reps - 1));
+        j.witness = read_witness(r, r.member(joins[k], "certificate", jp), jp + ".certificate", scene_);
+        s.joins.push_back(std::move(j));
       }
     }
     states_.push_back(std::move(s));
@@ -241,6 +316,10 @@ FileTransition GraphFile::convert_transition(std::size_t i) const {
   }
   if (const json* fr = r.optional_member(tj, "from_representative"))
     t.from_representative = int(r.integer(*fr, place + ".from_representative", -1, long(limits_.max_representatives)));
+  if (const json* fr = r.optional_member(tj, "from_region"))
+    t.from_region = int(r.integer(*fr, place + ".from_region", 0, long(limits_.max_representatives)));
+  if (const json* tr = r.optional_member(tj, "to_region"))
+    t.to_region = int(r.integer(*tr, place + ".to_region", 0, long(limits_.max_representatives)));
   if (const json* rev = r.optional_member(tj, "reverse_of")) {
     t.reverse_of = int(r.integer(*rev, place + ".reverse_of", 0, long(limits_.max_transitions) - 1));
     if (r.optional_member(tj, "certificate")) r.fail(place + ".certificate", "a transition certified as another's reverse has no witness of its own");
@@ -248,54 +327,7 @@ FileTransition GraphFile::convert_transition(std::size_t i) const {
   }
   const json* cert = r.optional_member(tj, "certificate");
   if (!cert) return t;  // uncertified: the checker reports it
-  const std::string cp = place + ".certificate";
-  const json& segs = r.array(r.member(*cert, "segments", cp), cp + ".segments", limits_.max_segments);
-  t.segments.reserve(segs.size());  // (a reallocation would copy the pieces)
-  for (std::size_t k = 0; k < segs.size(); ++k) {
-    const std::string sp = cp + ".segments[" + std::to_string(k) + "]";
-    const json& sj = segs[k];
-    FileSegment s;
-    s.holds = r.cf(r.member(sj, "holds", sp), sp + ".holds", scene_);
-    if (const json* e = r.optional_member(sj, "end_cf")) {
-      s.end_cf = r.cf(*e, sp + ".end_cf", scene_);
-      const std::string side = r.string(r.member(sj, "end_side", sp), sp + ".end_side");
-      if (side != "s=1" && side != "s=0") r.fail(sp + ".end_side", "expected \"s=1\" or \"s=0\"");
-      s.end_side = side == "s=1" ? 1 : -1;
-    }
-    const json& rows = r.array(r.member(sj, "rows", sp), sp + ".rows", r.variables);
-    for (std::size_t w = 0; w < rows.size(); ++w) {
-      const std::string rp = sp + ".rows[" + std::to_string(w) + "]";
-      s.rows.push_back({r.poly(r.member(rows[w], "p0", rp), rp + ".p0"), r.poly(r.member(rows[w], "p1", rp), rp + ".p1")});
-    }
-    const json& pieces = r.array(r.member(sj, "pieces", sp), sp + ".pieces", limits_.max_pieces);
-    s.pieces.reserve(pieces.size());
-    for (std::size_t p = 0; p < pieces.size(); ++p) {
-      const std::string pp = sp + ".pieces[" + std::to_string(p) + "]";
-      const json& pj = pieces[p];
-      FilePiece piece;
-      std::vector<Rational> s01 = r.numbers(r.member(pj, "s", pp), pp + ".s", 2);
-      piece.tube.s_lo = s01[0];
-      piece.tube.s_hi = s01[1];
-      piece.tube.c = r.numbers(r.member(pj, "centre", pp), pp + ".centre", r.variables);
-      piece.tube.t = r.numbers(r.member(pj, "tangent", pp), pp + ".tangent", r.variables);
-      piece.tube.r = r.numbers(r.member(pj, "radius", pp), pp + ".radius", r.variables);
-      piece.image = r.box(r.member(pj, "image", pp), pp + ".image");
-      if (const json* v = r.optional_member(pj, "velocity")) piece.velocity = r.box(*v, pp + ".velocity");
-      if (const json* b = r.optional_member(pj, "precision_bits")) {
-        piece.precision_bits = int(r.integer(*b, pp + ".precision_bits", 53, limits_.max_precision_bits));
-      }
-      s.pieces.push_back(std::move(piece));
-    }
-    s.end_box = r.box(r.member(sj, "end_box", sp), sp + ".end_box");
-    s.end_tightened = r.boolean(r.member(sj, "end_tightened", sp), sp + ".end_tightened");
-    if (s.end_tightened) s.end_centre = r.numbers(r.member(sj, "end_centre", sp), sp + ".end_centre", r.variables);
-    t.segments.push_back(std::move(s));
-  }
-  const std::string ep = cp + ".endpoint";
-  const json& e = r.member(*cert, "endpoint", cp);
-  t.endpoint = r.box(r.member(e, "box", ep), ep + ".box");
-  t.endpoint_tightened = r.boolean(r.member(e, "tightened", ep), ep + ".tightened");
-  if (t.endpoint_tightened) t.endpoint_centre = r.numbers(r.member(e, "centre", ep), ep + ".centre", r.variables);
+  t.witness = read_witness(r, *cert, place + ".certificate", scene_);
   return t;
 }
 

@@ -26,21 +26,6 @@ struct Limits {
   int max_precision_bits = 1024;
 };
 
-struct FileState {
-  int id = 0;
-  std::set<Pc> cf;
-  int dimension = 0;
-  bool exact = false;
-  std::vector<Rational> vertices;  // exact: x0, y0, x1, ...
-  std::vector<Poly> system, slices;
-  RBox box;
-  std::vector<Rational> centre;
-  // Representatives 1, 2, ... of the same CF (this one is 0), each with its
-  // own certificate.
-  std::vector<FileState> representatives;
-  const FileState& representative(int k) const { return k == 0 ? *this : representatives[std::size_t(k - 1)]; }
-};
-
 struct FileChange {
   std::string action;  // keep, change, remove
   Pc from, to;
@@ -65,6 +50,40 @@ struct FileSegment {
   std::vector<Rational> end_centre;
 };
 
+// A witness path as the file gives it: segments and the endpoint's box.
+struct FileWitness {
+  std::vector<FileSegment> segments;
+  RBox endpoint;
+  bool endpoint_tightened = false;
+  std::vector<Rational> endpoint_centre;
+};
+
+// A CF-compliant path from representative `from` of a state to its
+// representative `to` (DESIGN §6 regions).
+struct FileJoin {
+  int from = 0, to = 0;
+  FileWitness witness;
+};
+
+struct FileState {
+  int id = 0;
+  std::set<Pc> cf;
+  int dimension = 0;
+  bool exact = false;
+  std::vector<Rational> vertices;  // exact: x0, y0, x1, ...
+  std::vector<Poly> system, slices;
+  RBox box;
+  std::vector<Rational> centre;
+  // Representatives 1, 2, ... of the same CF (this one is 0), each with its
+  // own certificate.
+  std::vector<FileState> representatives;
+  const FileState& representative(int k) const { return k == 0 ? *this : representatives[std::size_t(k - 1)]; }
+  // Regions as the file lists them, and the joins they must follow from.
+  std::vector<std::vector<int>> regions;
+  std::vector<FileJoin> joins;
+};
+
+
 struct FileTransition {
   int id = 0, from = 0, to = 0;
   int from_representative = 0;  // whose certificate the witness starts at (-1 with reverse_of)
@@ -72,10 +91,8 @@ struct FileTransition {
   std::string kind;  // arrival, departure
   std::vector<FileChange> changes;
   bool certified = false;
-  std::vector<FileSegment> segments;
-  RBox endpoint;
-  bool endpoint_tightened = false;
-  std::vector<Rational> endpoint_centre;
+  int from_region = -1, to_region = -1;  // -1: not given
+  FileWitness witness;
 };
 
 class GraphFile {

@@ -333,62 +333,33 @@ struct TransitionCounts {
   std::size_t segments = 0, pieces = 0;
 };
 
-void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile& file, const FileTransition& t,
-                      TransitionCounts& counts) {
-  if (!t.certified) fail("marked uncertified");
-  const FileState& from_state = file.state(std::size_t(t.from));
-  const FileState& to = file.state(std::size_t(t.to));
-  check_claims(scene, t, from_state.cf, to.cf);
-  if (t.reverse_of >= 0) {
-    // Certified as another transition run backwards: that one must be the
-    // opposite motion (to -> from) with a witness of its own, and verifies
-    // on its own (checked after all transitions, verify_graph_file).
-    if (t.reverse_of >= int(file.transition_count())) fail("reverse_of names no transition");
-    if (t.from_representative != -1) fail("a reversed transition starts at no representative (from_representative must be -1)");
-    return;
-  }
-  if (t.from_representative < 0 || t.from_representative > int(from_state.representatives.size())) {
-    fail("from_representative " + std::to_string(t.from_representative) + " is not a representative of state " +
-         std::to_string(t.from));
-  }
-  const FileState& from = from_state.representative(t.from_representative);
-  if (t.segments.empty()) fail("no witness path");
+// Follows a witness path from `from`'s certified configuration: every
+// piece's parametric Krawczyk test, the chaining of pieces and segments,
+// each piece's classification (the mean value form next to a changing end).
+// Returns where the path is at s = 1 of its last segment.
+Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& from, const std::vector<FileSegment>& segments,
+                  TransitionCounts& counts) {
   const std::size_t vars = 2 * (scene.chain.links() + 1);
-  // The segments' CFs: CF_i up to the last segment, whose changing end is
-  // s = 1 (arrival: CF_i on [0, 1), CF_j at 1) or s = 0 (departure: CF_i
-  // at 0, CF_j on (0, 1]).
-  for (std::size_t k = 0; k + 1 < t.segments.size(); ++k) {
-    if (t.segments[k].holds != from.cf || t.segments[k].end_cf) fail("segment " + std::to_string(k) + " does not stay in CF_i");
-  }
-  const FileSegment& last = t.segments.back();
-  if (!last.end_cf) fail("the last segment changes no CF");
-  if (t.kind == "arrival" && !(last.end_side > 0 && last.holds == from.cf && *last.end_cf == to.cf)) {
-    fail("the last segment is not an arrival from CF_i at CF_j");
-  }
-  if (t.kind == "departure" && !(last.end_side < 0 && last.holds == to.cf && *last.end_cf == from.cf)) {
-    fail("the last segment is not a departure from CF_i into CF_j");
-  }
-
   Start start;
   if (from.exact) {
-    for (const Row& r : t.segments[0].rows)
+    for (const Row& r : segments[0].rows)
       if (r.p0.evaluate(from.vertices) != 0) fail("segment 0: the from-state's exact configuration is not a zero of G(., 0)");
     start.point = from.vertices;
   } else {
     std::vector<Poly> own = from.system;
     own.insert(own.end(), from.slices.begin(), from.slices.end());
-    if (!same_rows(side(t.segments[0], false), own)) fail("segment 0: G(., 0) is not the from-state's system");
+    if (!same_rows(side(segments[0], false), own)) fail("segment 0: G(., 0) is not the from-state's system");
     start.box = from.box;
     start.unique_zero_of_g0 = true;
   }
-  for (std::size_t k = 0; k < t.segments.size(); ++k) {
-    const FileSegment& seg = t.segments[k];
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    const FileSegment& seg = segments[k];
     const std::string where = "segment " + std::to_string(k);
     ++counts.segments;
     if (seg.rows.size() != vars) fail(where + ": G is not square");
     const std::vector<Poly> at0 = side(seg, false), at1 = side(seg, true);
     if (k > 0) {
-      const FileSegment& prev = t.segments[k - 1];
+      const FileSegment& prev = segments[k - 1];
       const std::vector<Poly> prev1 = side(prev, true);
       const Incidences prev_inc = closure_of(scene, cat, prev1);
       if (!implied_by(at0, prev1, prev_inc, cat)) fail(where + ": G(., 0) does not vanish where the previous segment ends");
@@ -471,20 +442,139 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
       start = Start{std::nullopt, previous_enclosure, false};
     }
   }
-  // The endpoint: a certified configuration of CF_j.
+  return start;
+}
+
+// The endpoint: a certified configuration of `cf`, holding the path's end.
+void check_endpoint(const Scene& scene, const Catalogue& cat, const FileWitness& w, const Start& end, const std::set<Pc>& cf) {
+  const FileSegment& last = w.segments.back();
   const std::vector<Poly> end_rows = side(last, true);
-  if (t.endpoint_tightened) {
-    if (!inside(t.endpoint, tube_at(last.pieces.back().tube, Rational(1))) || !point_krawczyk(end_rows, t.endpoint, t.endpoint_centre)) {
+  if (w.endpoint_tightened) {
+    if (!inside(w.endpoint, tube_at(last.pieces.back().tube, Rational(1))) || !point_krawczyk(end_rows, w.endpoint, w.endpoint_centre)) {
       fail("the endpoint box is not a Krawczyk box of G(., 1) inside the last tube");
     }
-  } else if (!inside(start.box, t.endpoint)) {
+  } else if (!inside(end.box, w.endpoint)) {
     fail("the endpoint box does not hold the path's end");
   }
   // (With the endpoint box's strict facts: changes implied at the end by
   // others, DESIGN §5's dependent rows, follow from them.)
-  const Incidences end_inc = closure_of(scene, cat, end_rows, &t.endpoint);
-  require_cf_equations(scene, cat, to.cf, end_rows, end_inc, "G(., 1)");
-  require_classified(classify_configuration<Ival>(scene, end_inc, hull_of(t.endpoint)), to.cf, "the endpoint");
+  const Incidences end_inc = closure_of(scene, cat, end_rows, &w.endpoint);
+  require_cf_equations(scene, cat, cf, end_rows, end_inc, "G(., 1)");
+  require_classified(classify_configuration<Ival>(scene, end_inc, hull_of(w.endpoint)), cf, "the endpoint");
+}
+
+
+// The region (index into the file's regions, or the representative itself
+// when the file lists none) a representative belongs to; -1 if none.
+int region_index(const FileState& s, int representative) {
+  if (s.regions.empty()) return representative;
+  for (std::size_t g = 0; g < s.regions.size(); ++g)
+    for (int r : s.regions[g])
+      if (r == representative) return int(g);
+  return -1;
+}
+
+void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile& file, const FileTransition& t,
+                      TransitionCounts& counts) {
+  if (!t.certified) fail("marked uncertified");
+  const FileState& from_state = file.state(std::size_t(t.from));
+  const FileState& to = file.state(std::size_t(t.to));
+  check_claims(scene, t, from_state.cf, to.cf);
+  if (t.reverse_of >= 0) {
+    // Certified as another transition run backwards: that one must be the
+    // opposite motion (to -> from) with a witness of its own, and verifies
+    // on its own (checked after all transitions, verify_graph_file).
+    if (t.reverse_of >= int(file.transition_count())) fail("reverse_of names no transition");
+    if (t.from_representative != -1) fail("a reversed transition starts at no representative (from_representative must be -1)");
+    if (t.from_region >= 0) fail("a reversed transition leaves no known region (from_region must be absent)");
+    return;
+  }
+  if (t.from_representative < 0 || t.from_representative > int(from_state.representatives.size())) {
+    fail("from_representative " + std::to_string(t.from_representative) + " is not a representative of state " +
+         std::to_string(t.from));
+  }
+  const FileState& from = from_state.representative(t.from_representative);
+  const std::vector<FileSegment>& segments = t.witness.segments;
+  if (segments.empty()) fail("no witness path");
+  if (t.from_region >= 0 && t.from_region != region_index(from_state, t.from_representative)) {
+    fail("from_region " + std::to_string(t.from_region) + " is not the region of representative " +
+         std::to_string(t.from_representative));
+  }
+  if (t.to_region >= 0) fail("to_region is given, but only a reversed transition's end is a representative");
+  // The segments' CFs: CF_i up to the last segment, whose changing end is
+  // s = 1 (arrival: CF_i on [0, 1), CF_j at 1) or s = 0 (departure: CF_i
+  // at 0, CF_j on (0, 1]).
+  for (std::size_t k = 0; k + 1 < segments.size(); ++k) {
+    if (segments[k].holds != from.cf || segments[k].end_cf) fail("segment " + std::to_string(k) + " does not stay in CF_i");
+  }
+  const FileSegment& last = segments.back();
+  if (!last.end_cf) fail("the last segment changes no CF");
+  if (t.kind == "arrival" && !(last.end_side > 0 && last.holds == from.cf && *last.end_cf == to.cf)) {
+    fail("the last segment is not an arrival from CF_i at CF_j");
+  }
+  if (t.kind == "departure" && !(last.end_side < 0 && last.holds == to.cf && *last.end_cf == from.cf)) {
+    fail("the last segment is not a departure from CF_i into CF_j");
+  }
+  const Start end = follow_path(scene, cat, from, segments, counts);
+  check_endpoint(scene, cat, t.witness, end, to.cf);
+}
+
+// A join: a path within the state's CF from representative `from` to
+// representative `to`, whose end is `to`'s own configuration: G(., 1) is
+// its system and its box lies in the last tube at s = 1 (one zero of G(., 1)
+// there) or holds the path's end (one zero of that system there); for an
+// exact representative, its point is a zero of G(., 1) in that tube.
+void check_join(const Scene& scene, const Catalogue& cat, const FileState& s, const FileJoin& j, TransitionCounts& counts) {
+  if (j.from == j.to) fail("joins a representative to itself");
+  const FileState& from = s.representative(j.from);
+  const FileState& to = s.representative(j.to);
+  const std::vector<FileSegment>& segments = j.witness.segments;
+  if (segments.empty()) fail("no witness path");
+  for (std::size_t k = 0; k < segments.size(); ++k) {
+    if (segments[k].holds != s.cf || segments[k].end_cf) fail("segment " + std::to_string(k) + " does not stay in the CF");
+  }
+  const Start end = follow_path(scene, cat, from, segments, counts);
+  check_endpoint(scene, cat, j.witness, end, s.cf);
+  const FileSegment& last = segments.back();
+  const std::vector<Poly> at1 = side(last, true);
+  const RBox tube1 = tube_at(last.pieces.back().tube, Rational(1));
+  if (to.exact) {
+    for (const Poly& p : at1)
+      if (p.evaluate(to.vertices) != 0) fail("representative " + std::to_string(j.to) + "'s configuration is not a zero of G(., 1)");
+    for (std::size_t i = 0; i < to.vertices.size(); ++i)
+      if (to.vertices[i] < tube1.lo[i] || to.vertices[i] > tube1.hi[i]) fail("representative " + std::to_string(j.to) + " is not in the last tube");
+    return;
+  }
+  std::vector<Poly> own = to.system;
+  own.insert(own.end(), to.slices.begin(), to.slices.end());
+  if (!same_rows(at1, own)) fail("G(., 1) is not representative " + std::to_string(j.to) + "'s system");
+  if (!inside(to.box, tube1) && !inside(end.box, to.box)) {
+    fail("the path's end is not shown to be representative " + std::to_string(j.to) + "'s configuration");
+  }
+}
+
+// The regions the joins make (union-find; groups ascending, ordered by
+// their first member), which the file's list must equal.
+std::vector<std::vector<int>> regions_from_joins(const FileState& s) {
+  const int k = int(s.representatives.size()) + 1;
+  std::vector<int> parent(static_cast<std::size_t>(k));
+  for (int r = 0; r < k; ++r) parent[std::size_t(r)] = r;
+  auto root = [&](int r) {
+    while (parent[std::size_t(r)] != r) r = parent[std::size_t(r)];
+    return r;
+  };
+  for (const FileJoin& j : s.joins) {
+    const int a = root(j.from), b = root(j.to);
+    parent[std::size_t(std::max(a, b))] = std::min(a, b);
+  }
+  std::vector<std::vector<int>> out;
+  std::map<int, std::size_t> index;
+  for (int r = 0; r < k; ++r) {
+    auto [it, fresh] = index.emplace(root(r), out.size());
+    if (fresh) out.emplace_back();
+    out[it->second].push_back(r);
+  }
+  return out;
 }
 
 }  // namespace
@@ -515,6 +605,18 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
           fail("representative " + std::to_string(k + 1) + ": " + f.reason);
         }
       }
+      // Regions: every join a certified path between two representatives,
+      // and the listed regions exactly what the joins make.
+      for (std::size_t k = 0; k < s.joins.size(); ++k) {
+        try {
+          TransitionCounts join_counts;
+          check_join(scene, cat, s, s.joins[k], join_counts);
+        } catch (const Failed& f) {
+          fail("join " + std::to_string(k) + " (" + std::to_string(s.joins[k].from) + " -> " + std::to_string(s.joins[k].to) + "): " + f.reason);
+        }
+      }
+      if (!s.joins.empty() && s.regions.empty()) fail("joins but no regions listed");
+      if (!s.regions.empty() && s.regions != regions_from_joins(s)) fail("the regions listed are not those its certified joins make");
     } catch (const Failed& f) {
       ++out.states_failed;
       record(item, f.reason);
@@ -529,7 +631,7 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   // What a reversed transition needs of the one it names (checked at the end).
   struct Summary {
     bool read = false;
-    int from = 0, to = 0, reverse_of = -1;
+    int from = 0, to = 0, reverse_of = -1, from_representative = 0, to_region = -1;
     std::string kind;
     std::string item;
   };
@@ -544,7 +646,7 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
       try {
         FileTransition t = file.take_transition(i);
         item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
-        summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.kind, item};
+        summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.from_representative, t.to_region, t.kind, item};
         if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
         check_transition(scene, cat, file, t, counts[i]);
       } catch (const Failed& f) {
@@ -575,6 +677,8 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
     else if (other.from != me.to || other.to != me.from) why = "transition " + std::to_string(me.reverse_of) + " is not the opposite motion";
     else if (other.kind == me.kind) why = "transition " + std::to_string(me.reverse_of) + " has the same kind, " + me.kind + ", not the opposite";
     else if (results[std::size_t(me.reverse_of)]) why = "its reverse, transition " + std::to_string(me.reverse_of) + ", fails";
+    else if (me.to_region >= 0 && me.to_region != region_index(file.state(std::size_t(me.to)), other.from_representative))
+      why = "to_region " + std::to_string(me.to_region) + " is not the region its reverse leaves";
     if (!why.empty()) results[i] = VerifyFailure{me.item, why};
   }
   for (std::size_t i = 0; i < count; ++i) {

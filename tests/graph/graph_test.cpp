@@ -62,6 +62,17 @@ void expect_certified_graph_rechecks(const ContactStateGraph& g) {
       ASSERT_TRUE(r.certificate.has_value()) << to_string(s.cf);
       expect_certifies(s, *r.certificate);
     }
+    // Each join a witness within the CF from one representative (its end's
+    // identity with the other is the checker's, proofs/).
+    auto rep = [&](int k) -> const StateCertificate& {
+      return k == 0 ? *s.certificate : *s.representatives[std::size_t(k - 1)].certificate;
+    };
+    for (const auto& j : s.joins) {
+      ASSERT_TRUE(j.witness.has_value()) << to_string(s.cf);
+      ASSERT_LT(std::size_t(std::max(j.from, j.to)), s.representative_count());
+      const WitnessCheck w = recheck_witness(g.scene, StateAnchor{&rep(j.from), &systems.at(s.id)}, s.cf, *j.witness);
+      EXPECT_TRUE(w.ok) << to_string(s.cf) << " join " << j.from << " -> " << j.to << ": " << w.failure;
+    }
   }
   for (const auto& t : g.transitions) {
     if (t.reverse_of >= 0) {
@@ -149,6 +160,18 @@ TEST(Graph, SegmentAgainstTriangleIsTheHandDerivedGraph) {
   EXPECT_EQ(g.stats.uncertified, 0u);
   EXPECT_EQ(g.stats.geometrically_valid, 60u);
   expect_certified_graph_rechecks(g);
+  // Regions. vi-vj: the link turning about a corner of A, free except in A's
+  // wedge there: one arc of directions, one region; several representatives
+  // must be joined (the long way round where the wedge lies between them).
+  // vi-e0 and ei-e0: the link's direction along its line through the vertex
+  // or along the edge is one of two opposite arcs (turning it round sweeps it
+  // through A): at most two regions.
+  for (const auto& st : g.states) {
+    const std::string cf = to_string(st.cf);
+    const std::size_t regions = st.regions().size();
+    if (cf[1] == 'v' && cf.find("-v") != std::string::npos) EXPECT_EQ(regions, 1u) << cf;
+    if (cf.find("-e0") != std::string::npos) EXPECT_LE(regions, 2u) << cf;
+  }
 }
 
 TEST(Graph, SegmentAgainstTriangleFloatOnlyFindsTheSameGraph) {

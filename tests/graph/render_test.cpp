@@ -211,8 +211,8 @@ TEST_F(GraphViewTest, TheGraphPictureDrawsEachPairOfOppositeTransitionsOnce) {
 TEST_F(GraphViewTest, BadViewFilesNameThePlace) {
   std::ifstream in(*path_);
   std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
-  // A sample with one coordinate too few.
-  const std::size_t at = text.find("\"samples\":[[");
+  // A transition's sample with one coordinate too few.
+  const std::size_t at = text.find("\"samples\":[[", text.find("\"transitions\""));
   ASSERT_NE(at, std::string::npos);
   const std::size_t comma = text.find(',', at + 12);
   const std::string bad = text.substr(0, at + 12) + text.substr(comma + 1);

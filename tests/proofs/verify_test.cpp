@@ -389,6 +389,62 @@ std::vector<Mutation> mutations(const json& original) {
                  }
                },
                "transition 0", "not an LN neighbour"});
+  // Regions (DESIGN §6): joins and the regions they make.
+  auto state_where = [](json& g, auto pred) -> json& {
+    for (auto& st : g["states"])
+      if (pred(st)) return st;
+    throw std::runtime_error("no such state");
+  };
+  auto joined = [](const json& st) { return st.contains("joins") && !st["joins"].empty(); };
+  auto two_regions = [](const json& st) { return st.contains("regions") && st["regions"].size() >= 2; };
+  auto item_of = [&](auto pred) {
+    for (const auto& st : original["states"])
+      if (pred(st)) return "state " + std::to_string(st["id"].get<int>());
+    return std::string("no such state");
+  };
+  m.push_back({"run a join from its end representative instead",
+               [=](json& g) {
+                 json& j = state_where(g, joined)["joins"][0];
+                 std::swap(j["from"], j["to"]);
+               },
+               item_of(joined), "join 0"});
+  m.push_back({"move the end of a join's last slice",
+               [=](json& g) {
+                 json& seg = state_where(g, joined)["joins"][0]["certificate"]["segments"].back();
+                 for (auto& row : seg["rows"]) {
+                   if (row["p0"] == row["p1"]) continue;  // (the CF's equations)
+                   for (auto& term : row["p1"])
+                     if (term.size() == 1) term[0] = str(num(term[0]) + Rational(1, 1000));  // the constant
+                   return;
+                 }
+               },
+               item_of(joined), "join 0"});
+  m.push_back({"list two regions of a state as one",
+               [=](json& g) {
+                 json& st = state_where(g, two_regions);
+                 json merged = json::array();
+                 for (const auto& r : st["regions"])
+                   for (const auto& k : r) merged.push_back(k);
+                 std::vector<int> sorted = merged.get<std::vector<int>>();
+                 std::sort(sorted.begin(), sorted.end());
+                 st["regions"] = json::array({sorted});
+               },
+               item_of(two_regions), "not those its certified joins make"});
+  m.push_back({"drop a join and keep its region",
+               [=](json& g) { state_where(g, joined)["joins"] = json::array(); },
+               item_of(joined), "not those its certified joins make"});
+  m.push_back({"claim a transition leaves another region",
+               [=](json& g) {
+                 for (auto& t : g["transitions"]) {
+                   if (!t.contains("from_region")) continue;
+                   const json& st = g["states"][t["from"].get<int>()];
+                   if (!two_regions(st)) continue;
+                   t["from_region"] = t["from_region"].get<int>() == 0 ? 1 : 0;
+                   return;
+                 }
+                 throw std::runtime_error("no transition from a state of two regions");
+               },
+               "transition ", "is not the region of representative"});
   m.push_back({"duplicate a state",
                [](json& g) {
                  json copy = g["states"][0];

@@ -37,6 +37,22 @@ struct ContactState {
   std::vector<std::array<double, 2>> vertices;    // float view of the representative configuration
   // Representatives 1, 2, ... (0 is certificate / vertices above).
   std::vector<Representative> representatives;
+  // CF-compliant paths between representatives (DESIGN §6): the
+  // representatives they join are one region. Certified mode: each with its
+  // witness (starting at `from`'s configuration, ending at `to`'s); float-
+  // only: numeric routes, no witness.
+  struct Join {
+    int from = 0, to = 0;
+    std::optional<WitnessPath> witness;
+  };
+  std::vector<Join> joins;
+  std::size_t representative_count() const { return representatives.size() + 1; }
+  // The representatives grouped by the joins: regions()[r] lists region r's
+  // representatives, ascending; regions ordered by their first one (so
+  // region 0 holds representative 0). Representatives no join connects are
+  // separate regions as far as csgen has shown, not proven disconnected.
+  std::vector<std::vector<int>> regions() const;
+  int region_of(int representative) const;
 };
 
 struct Transition {
@@ -74,6 +90,8 @@ struct GraphStats {
   std::uint64_t found_from_other_representative = 0;  // of the valid: found only from a representative other than 0
   std::uint64_t found_by_reversal = 0;  // of the valid: certified as the opposite departure run backwards
   std::uint64_t representatives = 0;    // representatives beyond each state's own
+  std::uint64_t join_attempts = 0;      // pairs of representatives (in different regions) a join was sought for
+  std::uint64_t joins = 0;              // of them, joined by a certified (float-only: numeric) CF-compliant path
   std::uint64_t states = 0, transitions = 0;
   std::map<std::size_t, std::uint64_t> states_by_cardinality;
   std::map<std::string, std::uint64_t> found_by_variant;
@@ -86,7 +104,8 @@ struct GraphStats {
     bool automatic = false;
   };
   std::vector<SeedInfo> seeds;
-  double seconds_seeds = 0, seconds_hypothesize = 0, seconds_transitions = 0, seconds_states = 0, seconds_total = 0;
+  double seconds_seeds = 0, seconds_hypothesize = 0, seconds_transitions = 0, seconds_states = 0, seconds_joins = 0,
+         seconds_total = 0;
   KrawczykStats krawczyk;
   TransitionStats search;  // time in search vs certification, pieces, segments
 };

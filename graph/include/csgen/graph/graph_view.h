@@ -26,6 +26,8 @@ struct StateView {
   std::vector<std::string> joint_states;  // certified; empty when the file has none
   std::vector<std::string> b_labels;      // per chain vertex: convex / concave / no contact
   std::string certificate;                // one line: "exact rational configuration" / "box, radius 3e-12, ..."
+  int representatives = 1;                // certified configurations of the CF the file holds
+  std::vector<std::vector<int>> regions;  // representatives grouped by certified joins (empty: one)
 };
 
 struct ChangeView {

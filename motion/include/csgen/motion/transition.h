@@ -94,6 +94,22 @@ struct StateAnchor {
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                                   const TransitionOptions& options = {});
 
+// A certified CF-compliant path between two certified configurations a and b
+// of one CF (DESIGN §6 regions: representatives it joins are one region).
+// Every segment holds the CF; G(., 0) is a's system, G(., 1) is b's, and
+// the end is b's configuration: b's Krawczyk box lies in the last tube at
+// s = 1, or the end enclosure lies in b's box (each holds a unique zero of
+// b's system), or b's exact point is a zero of G(., 1) in that tube. Tried
+// along up to `routes` numeric routes: the straight one from a to b, else
+// through random detour points (two levels of them).
+struct JoinOutcome {
+  bool joined = false;
+  std::string reason;               // how joined, or why not
+  std::optional<WitnessPath> path;  // joined
+};
+JoinOutcome join_representatives(const Scene& scene, const StateAnchor& a, const StateAnchor& b, unsigned seed = 1,
+                                 int routes = 3);
+
 // Re-checks a witness path from its data: every piece's parametric Krawczyk
 // test (recomputed), the chaining of pieces and segments (the start in state
 // i's box or at its exact configuration, each enclosure inside the next

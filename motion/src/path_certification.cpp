@@ -1,0 +1,621 @@
+// Certification of a candidate path (DESIGN §5): each segment's pieces by
+// parametric Krawczyk tests (double, then MPFI), chained from the state's
+// certified configuration, every predicate certified over each piece (mean
+// value form next to a changing end), the endpoint classified; and the
+// re-check of a witness from its data (recheck_witness). The search that
+// builds the candidates is in path_candidates.cpp.
+
+#include "path_certification.h"
+
+#include <Eigen/Dense>
+
+#include <algorithm>
+#include <array>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <cstdlib>
+#include <functional>
+#include <map>
+
+#include "csgen/motion/newton.h"
+#include "csgen/motion/tracking.h"
+
+namespace csgen {
+namespace transition_detail {
+
+// ------------------------------------------------------- path certification
+
+// Newton correction of a point on G(., s) and the tangent there.
+struct PointOnPath {
+  bool ok = false;
+  std::vector<double> q, t;
+};
+
+PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
+  const std::size_t n = q.size();
+  double scale = 1;
+  for (double v : q) scale = std::max(scale, std::fabs(v));
+  PointOnPath p;
+  for (int it = 0; it < 12; ++it) {
+    std::vector<double> f = evaluate(seg, q, s), J = jacobian_q(seg, q, s);
+    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
+                                                                                          static_cast<Eigen::Index>(n));
+    Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jm);
+    if (!(std::fabs(lu.determinant()) > 0)) return p;
+    Eigen::Map<Eigen::VectorXd> F(f.data(), static_cast<Eigen::Index>(n));
+    Eigen::VectorXd dx = lu.solve(F);
+    for (std::size_t i = 0; i < n; ++i) q[i] -= dx(static_cast<Eigen::Index>(i));
+    if (dx.cwiseAbs().maxCoeff() <= 1e-15 * scale) break;
+  }
+  std::vector<double> J = jacobian_q(seg, q, s), gs = derivative_s(seg, q);
+  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
+                                                                                        static_cast<Eigen::Index>(n));
+  Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jm);
+  if (!(std::fabs(lu.determinant()) > 0)) return p;
+  Eigen::Map<Eigen::VectorXd> G(gs.data(), static_cast<Eigen::Index>(n));
+  Eigen::VectorXd t = -lu.solve(G);
+  p.q = q;
+  p.t.assign(t.data(), t.data() + n);
+  p.ok = std::isfinite(max_abs(p.t)) && max_abs(evaluate(seg, q, s)) <= 1e-10 * scale * scale;
+  return p;
+}
+
+bool box_inside(const Box& inner, const Box& outer) {
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
+  return true;
+}
+
+// Where q at the start of a segment or piece is known to lie.
+struct StartKnowledge {
+  std::optional<std::vector<Rational>> point;  // an exact zero of G(., s_start)
+  std::optional<Box> box;                      // the zero lies in this box ...
+  bool box_has_unique_zero = false;            // ... which is a certified unique-zero box of G(., s_start)
+  std::optional<DoubleBox> enclosure;          // the previous piece's enclosure at the shared s
+};
+
+// Rough bounds of the incoming zero, for sizing the next tube (a guess only).
+std::optional<DoubleBox> incoming_bounds(const StartKnowledge& k) {
+  if (k.enclosure) return k.enclosure;
+  if (!k.box) return std::nullopt;
+  DoubleBox b;
+  for (std::size_t i = 0; i < k.box->size(); ++i) {
+    b.lo.push_back(to_double(k.box->lo[i]));
+    b.hi.push_back(to_double(k.box->hi[i]));
+  }
+  return b;
+}
+
+// The tube's unique zero at its s_lo is the incoming zero.
+bool chains_into(const StartKnowledge& k, const Tube& tube, const DoubleBox& image) {
+  // The previous enclosure lies in the tube (the common, all-double case).
+  if (k.enclosure) return inside_tube_at(*k.enclosure, tube, tube.s_lo);
+  const Box tube0 = tube_at_exact(tube, rational_from_double(tube.s_lo));
+  if (k.point) return tube0.contains(*k.point);
+  if (!k.box) return false;
+  // The incoming box lies in the tube; or the tube's enclosure lies in a
+  // box with a unique zero of the same system: the same conclusion.
+  if (box_inside(*k.box, tube0)) return true;
+  return k.box_has_unique_zero && box_inside(enclosure_at(tube, image, tube.s_lo).exact(), *k.box);
+}
+
+// The chain's vertices at s = 0 of a departure that starts at an exact
+// point (the exact state's configuration, nothing before it).
+std::optional<std::vector<ExactPoint>> exact_departure_start(const PathSegment& seg, const StartKnowledge& start) {
+  if (seg.end_side >= 0 || !start.point) return std::nullopt;
+  std::vector<ExactPoint> pts;
+  for (std::size_t i = 0; i + 1 < start.point->size(); i += 2) pts.push_back({(*start.point)[i], (*start.point)[i + 1]});
+  return pts;
+}
+
+bool piece_touches_end(const PathSegment& seg, const Tube& t) {
+  return (seg.end_side > 0 && t.s_hi == 1) || (seg.end_side < 0 && t.s_lo == 0);
+}
+
+// v rounded outwards (dir < 0: down, dir > 0: up) to `bits` significant
+// bits: a short number in the certificate that still bounds v.
+double short_outward(double v, int dir, int bits) {
+  if (v == 0) return 0;
+  int e = 0;
+  const double m = std::ldexp(std::frexp(v, &e), bits);  // |m| in [2^(bits-1), 2^bits)
+  return std::ldexp(dir > 0 ? std::ceil(m) : std::floor(m), e - bits);
+}
+// Widened by 2^-20 of its size before rounding: a checker whose arithmetic
+// differs in the last bits (another preconditioner, other rounding) still
+// finds its own enclosure inside the stored one.
+// (Components that are tiny next to their tube, sums with cancellation,
+// get an absolute slack of 2^-26 of the tube's radius as well.)
+DoubleBox short_outward(const DoubleBox& b, const std::vector<double>* radius = nullptr) {
+  DoubleBox out;
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    const double slack = std::ldexp(std::max(std::fabs(b.lo[i]), std::fabs(b.hi[i])), -20) +
+                         (radius ? std::ldexp((*radius)[i], -26) : 0.0);
+    out.lo.push_back(short_outward(b.lo[i] - slack, -1, 8));
+    out.hi.push_back(short_outward(b.hi[i] + slack, +1, 8));
+  }
+  return out;
+}
+bool box_inside(const DoubleBox& inner, const DoubleBox& outer) {
+  if (inner.size() != outer.size()) return false;
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    if (inner.lo[i] < outer.lo[i] || inner.hi[i] > outer.hi[i]) return false;
+  return true;
+}
+
+// A radius rounded up to three significant bits.
+double short_radius(double r) { return short_outward(r, +1, 3); }
+
+// Classification of a piece: the segment's CF over the whole piece (mean
+// value form next to a changing end), and freeness. The velocity enclosure
+// is computed and stored (generation) or recomputed and checked against
+// the stored one (re-checking), then used as stored.
+std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
+                           const IncidenceStructure* end, const std::vector<double>& Y,
+                           CertifiedPiece& piece, bool check_stored_velocity = false,
+                           const std::vector<ExactPoint>* exact_end = nullptr) {
+  const DoubleBox hull = tube_hull(piece.tube);
+  BoxClassification bc;
+  if (end && piece_touches_end(seg, piece.tube)) {
+    std::optional<DoubleBox> v = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, Y);
+    if (!v) return "no derivative enclosure next to the changing end";
+    if (!check_stored_velocity) {
+      piece.velocity = short_outward(*v);
+    } else if (!piece.velocity) {
+      return "the derivative enclosure next to the changing end is missing";
+    } else if (!box_inside(*v, *piece.velocity)) {
+      return "the stored derivative enclosure does not hold q'(s)";
+    }
+    bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side, exact_end);
+  } else {
+    bc = classify_piece_box(scene, holds, hull);
+  }
+  const Classification& c = bc.classification;
+  if (!c.decided) return "undecided: " + c.undecided_at;
+  if (!c.free) return "not free: " + describe(c.violations[0], scene);
+  if (c.cf != seg.holds) return "CF " + to_string(c.cf) + " instead of " + to_string(seg.holds);
+  piece.predicates = std::move(bc.tally);
+  return {};
+}
+
+// x rounded to the nearest multiple of 2^k.
+double round_to_grid(double x, int k) { return std::ldexp(std::nearbyint(std::ldexp(x, -k)), k); }
+
+// The parametric test in double intervals, then (close to giving up on a
+// piece) in MPFI of rising precision.
+ParametricResult parametric_with_fallback(const PathSegment& seg, const Tube& tube, const std::vector<double>& Y,
+                                          bool escalate) {
+  ParametricResult r = parametric_krawczyk(seg, tube, Y);
+  if (r.passed || !escalate) return r;
+  for (int bits : {113, 226}) {
+    ParametricResult m = parametric_krawczyk(seg, tube, Y, bits);
+    if (m.passed) return m;
+  }
+  return r;
+}
+
+struct SegmentCertification {
+  bool ok = false;
+  std::string reason;
+  CertifiedSegment certified;
+  Box end_enclosure;
+  bool end_tightened = false;  // end_enclosure is a unique-zero box of G(., 1)
+  std::vector<Rational> end_centre;
+};
+
+// A small box around q(1) inside the last tube that passes a point Krawczyk
+// test of G(., 1): a tight start for the next segment.
+bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<double>& guess, double scale,
+                    std::initializer_list<double> relative_radii, Box& box, std::vector<Rational>& centre,
+                    const std::function<bool(const Box&)>& accept) {
+  PointOnPath p = point_on(seg, guess, 1.0);
+  if (!p.ok) return false;
+  const SquareSystem g1 = at(seg, Rational(1));
+  std::optional<RationalMatrix> Y = double_preconditioner(g1, p.q);
+  if (!Y) return false;
+  const Box tube1 = tube_at_exact(last, Rational(1));
+  std::vector<Rational> c;
+  for (double v : p.q) c.push_back(exact(v));
+  for (double rel : relative_radii) {
+    Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
+    if (box_inside(small, tube1) && krawczyk_test_double(g1, small, c, *Y).passed && accept(small)) {
+      box = std::move(small);
+      centre = c;
+      return true;
+    }
+  }
+  return false;
+}
+
+// Re-checks a tightened box: inside the last tube at s = 1 and a passed point
+// Krawczyk test of G(., 1) about `centre` (preconditioner recomputed).
+bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& box, const std::vector<Rational>& centre) {
+  if (box.size() != seg.size() || centre.size() != seg.size()) return false;
+  if (!box_inside(box, tube_at_exact(last, Rational(1)))) return false;
+  const SquareSystem g1 = at(seg, Rational(1));
+  std::vector<double> c;
+  for (const auto& v : centre) c.push_back(to_double(v));
+  std::optional<RationalMatrix> Y = double_preconditioner(g1, c);
+  return Y && krawczyk_test_double(g1, box, centre, *Y).passed;
+}
+
+// The incidence structures of a path's two CFs, CF_i's and CF_j's (built
+// once per search).
+struct PathStructures {
+  const ConstraintSystem& sys_i;
+  const ConstraintSystem& sys_j;
+  const IncidenceStructure& of(const ContactFormation& cf) const {
+    return cf == sys_i.cf() ? sys_i.incidences() : sys_j.incidences();
+  }
+};
+
+SegmentCertification certify_segment(const Scene& scene, const PathStructures& structures, const PathSegment& seg,
+                                     const TrackResult& track, const StartKnowledge& start, int depth) {
+  SegmentCertification out;
+  out.certified.segment = seg;
+  out.certified.pieces.reserve(64);
+  const std::size_t n = seg.size();
+  // A departure from an exact point (an exact state left at once): its
+  // configuration at s = 0 is known exactly.
+  const std::optional<std::vector<ExactPoint>> exact_start = exact_departure_start(seg, start);
+  const IncidenceStructure& holds = structures.of(seg.holds);
+  const IncidenceStructure* end = seg.end_cf ? &structures.of(*seg.end_cf) : nullptr;
+  double scale = 1;
+  for (const auto& q : track.q)
+    for (double v : q) scale = std::max(scale, std::fabs(v));
+  auto guess_at = [&](double s) {
+    // Linear interpolation between the tracked samples around s (Newton
+    // then needs a step or two).
+    std::size_t k = 0;
+    while (k + 1 < track.s.size() && track.s[k + 1] <= s) ++k;
+    if (k + 1 >= track.s.size()) return track.q[k];
+    const double w = (s - track.s[k]) / (track.s[k + 1] - track.s[k]);
+    std::vector<double> q(track.q[k].size());
+    for (std::size_t i = 0; i < q.size(); ++i) q[i] = (1 - w) * track.q[k][i] + w * track.q[k + 1][i];
+    return q;
+  };
+  static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
+  // Newton's points on the path by s (dyadic, so exact as keys); those
+  // behind the current piece are dropped as it moves on.
+  std::map<double, PointOnPath> points;
+  auto on_path = [&](double s) -> const PointOnPath& {
+    auto it = points.find(s);
+    if (it == points.end()) it = points.emplace(s, point_on(seg, guess_at(s), s)).first;
+    return it->second;
+  };
+  int successes_at_h = 0;  // double the step only after two successes in a row
+  // s values are dyadic rationals with at most depth + 1 bits (depth <= 30):
+  // every sum and half below is exact in double.
+  double s_a = 0;
+  double h = 0.25;
+  const double h_min = std::ldexp(1.0, -depth);
+  double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
+  StartKnowledge incoming = start;
+  while (s_a < 1) {
+    if (h < h_min) {
+      out.reason += " (pieces down to 2^-" + std::to_string(depth) + " near s = " + std::to_string(s_a) + ")";
+      return out;
+    }
+    const double s_b = std::min(1.0, s_a + h);
+    const double sm = 0.5 * (s_a + s_b);
+    // Points on the path, each computed once: a piece's start is the last
+    // piece's end, and after a halving the new end is the old middle.
+    const PointOnPath& pa = on_path(s_a);
+    const PointOnPath& pb = on_path(s_b);
+    const PointOnPath& mid = on_path(sm);
+    if (!mid.ok || !pa.ok || !pb.ok) {
+      out.reason = "Newton lost the path near s = " + std::to_string(sm);
+      h /= 2;
+      successes_at_h = 0;
+      continue;
+    }
+    // The centre line is the secant through the path's points at both ends,
+    // so consecutive pieces meet on the path; the tube covers the path's
+    // deviation from the secant (measured at the middle) and the incoming
+    // enclosure at s_a.
+    Tube tube;
+    tube.s_lo = s_a;
+    tube.s_hi = s_b;
+    const std::optional<DoubleBox> before = incoming_bounds(incoming);
+    bool too_fat = false;
+    auto radius_needed = [&](std::size_t i, double c, double t) {
+      double need = 3 * std::fabs(mid.q[i] - c) + 1e-9 * scale;
+      if (before) {
+        const double line_a = c + (s_a - sm) * t;
+        need = std::max(need, 1.5 * std::max(line_a - before->lo[i], before->hi[i] - line_a));
+      }
+      return need;
+    };
+    for (std::size_t i = 0; i < n; ++i) {
+      double c = 0.5 * (pa.q[i] + pb.q[i]);
+      double t = (pb.q[i] - pa.q[i]) / (s_b - s_a);
+      // Round the centre line to a grid 2^-12 of the tube's radius: it moves
+      // by a negligible fraction of the tube, and the certificate's numbers
+      // get short.
+      const double rough = radius_needed(i, c, t);
+      c = round_to_grid(c, std::ilogb(rough) - 12);
+      t = round_to_grid(t, std::ilogb(rough / (s_b - s_a)) - 12);
+      const double need = radius_needed(i, c, t);
+      tube.centre.push_back(c);
+      tube.tangent.push_back(t);
+      tube.radius.push_back(short_radius(need));
+      // Thin tubes keep enclosures (and the predicates over them) tight: a
+      // path that strays from its secant by more than 1e-3 of the scale gets
+      // shorter pieces instead of a fatter tube.
+      too_fat = too_fat || tube.radius.back() > 1e-3 * scale;
+    }
+    if (too_fat && h > h_min) {
+      h /= 2;
+      successes_at_h = 0;
+      continue;
+    }
+    const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+    if (!Y) {
+      out.reason = "singular segment system near s = " + std::to_string(sm);
+      return out;
+    }
+    ParametricResult pr;
+    bool passed = false;
+    for (int inflate = 0; inflate < 2 && !passed; ++inflate) {
+      // MPFI only where double rounding can matter: tubes thinner than
+      // 1e-11 of the scene (rounding errors of G are ~1e-16 of scale^2).
+      double thinnest = INFINITY;
+      for (double r : tube.radius) thinnest = std::min(thinnest, r);
+      pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/thinnest < 1e-11 * scale);
+      if (pr.passed) {
+        pr.image = short_outward(pr.image, &tube.radius);  // stored as the piece's enclosure
+        passed = chains_into(incoming, tube, pr.image);
+        if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
+      } else {
+        out.reason = "parametric Krawczyk failed near s = " + std::to_string(sm);
+      }
+      if (debug) {
+        std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d (%d bits) chain %d contraction %g fail %d R0 %g\n", s_a, s_b,
+                     pr.passed, pr.precision_bits, passed, pr.contraction, pr.failing_component, tube.radius[0]);
+      }
+      if (passed) break;
+      // epsilon-inflation: widen the tube where K or the incoming enclosure did not fit.
+      for (std::size_t i = 0; i < n; ++i) {
+        double need = 2 * tube.radius[i];
+        if (!pr.image.lo.empty()) need = std::max(need, 2 * std::max(-pr.image.lo[i], pr.image.hi[i]));
+        tube.radius[i] = short_radius(need);
+      }
+    }
+    if (!passed) {
+      h /= 2;
+      successes_at_h = 0;
+      continue;
+    }
+    CertifiedPiece piece{tube, pr.precision_bits, pr.image, std::nullopt, {}};
+    std::string problem = classify_piece(scene, seg, holds, end, *Y, piece, false, exact_start ? &*exact_start : nullptr);
+    if (!problem.empty() && seg.end_side > 0 && s_b < 1 && 1 - s_a <= end_span / 4) {
+      // Near an arrival's end the predicates that vanish there are tiny but
+      // certified only by the mean value form on the piece that reaches the
+      // end: try one piece from here to s = 1 (again each time the
+      // remaining span has shrunk fourfold).
+      end_span = 1 - s_a;
+      h = end_span;
+      continue;
+    }
+    if (!problem.empty()) {
+      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", s_a, s_b, problem.c_str());
+      out.reason = problem + " on s in [" + std::to_string(s_a) + ", " + std::to_string(s_b) + "]";
+      h /= 2;
+      successes_at_h = 0;
+      continue;
+    }
+    incoming = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, s_b)};
+    out.certified.pieces.push_back(std::move(piece));
+    points.erase(points.begin(), points.lower_bound(s_b));
+    s_a = s_b;
+    if (++successes_at_h >= 2) {
+      h = std::min(2 * h, 0.5);
+      successes_at_h = 0;
+    }
+  }
+  if (seg.end_forced &&
+      !forces_with_strict_facts(scene, *seg.end_forced, *seg.end_cf, tube_at_exact(out.certified.pieces.back().tube, Rational(1)))) {
+    out.reason = "the changes not driving the motion do not follow at its end from " + to_string(*seg.end_forced) +
+                 " and the end's strict facts";
+    return out;
+  }
+  out.end_enclosure = incoming.enclosure->exact();
+  // A tight enclosure of q(1) for the next segment.
+  out.end_tightened = tighten_at_one(seg, out.certified.pieces.back().tube, track.q.back(), scale, {1e-10, 1e-12},
+                                     out.end_enclosure, out.end_centre, [](const Box&) { return true; });
+  out.ok = true;
+  return out;
+}
+
+
+CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const ConstraintSystem& sys_j,
+                               const PathCandidate& cand, int depth) {
+  const PathStructures structures{*from.system, sys_j};
+  CertifyPathResult out;
+  StartKnowledge start;
+  if (from.certificate->kind == StateCertificate::Kind::Exact) {
+    std::vector<Rational> point;
+    for (const auto& p : from.certificate->exact_vertices) {
+      point.push_back(p.x);
+      point.push_back(p.y);
+    }
+    // The exact configuration must be an exact zero of the first segment at s = 0.
+    for (const auto& row : cand.segments[0].rows) {
+      if (row.p0.evaluate_exact(point) != 0) {
+        out.reason = "the exact start is not a zero of the path's system (" + row.label + ")";
+        return out;
+      }
+    }
+    start.point = point;
+  } else {
+    start.box = from.certificate->box;
+    start.box_has_unique_zero = true;
+  }
+  for (std::size_t k = 0; k < cand.segments.size(); ++k) {
+    SegmentCertification sc = certify_segment(scene, structures, cand.segments[k], cand.tracks[k], start, depth);
+    if (!sc.ok) {
+      out.reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + sc.reason;
+      return out;
+    }
+    for (const auto& p : sc.certified.pieces) {
+      ++out.pieces;
+      if (p.precision_bits > 53) ++out.mpfi_pieces;
+    }
+    sc.certified.end_box = sc.end_enclosure;
+    sc.certified.end_tightened = sc.end_tightened;
+    sc.certified.end_centre = sc.end_centre;
+    out.path.segments.push_back(std::move(sc.certified));
+    start = StartKnowledge{std::nullopt, sc.end_enclosure, sc.end_tightened, std::nullopt};
+  }
+  // The endpoint: a certified configuration of CF_j.
+  const PathSegment& last = cand.segments.back();
+  const ContactFormation cf_end = last.end_side > 0 ? *last.end_cf : last.holds;
+  const IncidenceStructure& end_structure = structures.of(cf_end);
+  Box endpoint = *start.box;
+  BoxClassification bc = classify_box_double(scene, end_structure, endpoint);
+  if (!bc.classification.decided) {
+    // Tighten: a point Krawczyk test of G(., 1) in a small box inside the last tube.
+    double scale = 1;
+    for (double v : cand.tracks.back().q.back()) scale = std::max(scale, std::fabs(v));
+    Box small;
+    std::vector<Rational> centre;
+    auto decided = [&](const Box& b) {
+      BoxClassification tight = classify_box_double(scene, end_structure, b);
+      if (!tight.classification.decided) return false;
+      bc = std::move(tight);
+      return true;
+    };
+    if (tighten_at_one(last, out.path.segments.back().pieces.back().tube, cand.tracks.back().q.back(), scale,
+                       {1e-11, 1e-13}, small, centre, decided)) {
+      endpoint = small;
+      out.path.endpoint_tightened = true;
+      out.path.endpoint_centre = centre;
+    }
+  }
+  const Classification& c = bc.classification;
+  if (!c.decided) {
+    out.reason = "the endpoint's CF is undecided: " + c.undecided_at;
+    return out;
+  }
+  if (!c.free) {
+    out.reason = "the endpoint is not free: " + describe(c.violations[0], scene);
+    return out;
+  }
+  if (c.cf != cf_end) {
+    out.reason = "the endpoint has CF " + to_string(c.cf) + ", not " + to_string(cf_end);
+    return out;
+  }
+  out.path.endpoint = endpoint;
+  out.ok = true;
+  return out;
+}
+
+}  // namespace transition_detail
+
+using namespace transition_detail;
+
+WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
+                             const WitnessPath& path) {
+  WitnessCheck out;
+  auto fail = [&](std::string why) {
+    out.failure = std::move(why);
+    return out;
+  };
+  if (path.segments.empty()) return fail("no segments");
+  StartKnowledge start;
+  if (from.certificate->kind == StateCertificate::Kind::Exact) {
+    std::vector<Rational> point;
+    for (const auto& p : from.certificate->exact_vertices) {
+      point.push_back(p.x);
+      point.push_back(p.y);
+    }
+    for (const auto& row : path.segments[0].segment.rows) {
+      if (row.p0.evaluate_exact(point) != 0) return fail("segment 0: the exact start is not a zero of G(., 0)");
+    }
+    start.point = point;
+  } else {
+    // G(., 0) must be state i's own system.
+    SquareSystem own = make_square(*from.system, from.certificate->slices);
+    const PathSegment& first = path.segments[0].segment;
+    if (first.rows.size() != own.size()) return fail("segment 0: G(., 0) is not the state's system");
+    // The same rows, in any order (a permutation is the same system).
+    std::vector<std::string> rows_at_0, own_rows;
+    for (const auto& r : first.rows) rows_at_0.push_back(r.p0.to_string());
+    for (const auto& r : own.rows) own_rows.push_back(r.to_string());
+    std::sort(rows_at_0.begin(), rows_at_0.end());
+    std::sort(own_rows.begin(), own_rows.end());
+    if (rows_at_0 != own_rows) return fail("segment 0: G(., 0) is not the state's system");
+    start.box = from.certificate->box;
+    start.box_has_unique_zero = true;
+  }
+  for (std::size_t k = 0; k < path.segments.size(); ++k) {
+    const CertifiedSegment& cs = path.segments[k];
+    const std::string where = "segment " + std::to_string(k);
+    if (k > 0 && cs.segment.kind != PathSegment::Kind::Departure) {
+      // The system at the junction is the same set of rows on both sides.
+      const PathSegment& prev = path.segments[k - 1].segment;
+      if (prev.rows.size() != cs.segment.rows.size()) return fail(where + ": rows do not continue the previous segment");
+      std::vector<std::string> ends, starts;
+      for (const auto& r : prev.rows) ends.push_back(r.p1.to_string());
+      for (const auto& r : cs.segment.rows) starts.push_back(r.p0.to_string());
+      std::sort(ends.begin(), ends.end());
+      std::sort(starts.begin(), starts.end());
+      if (ends != starts) return fail(where + ": its rows at s = 0 are not the previous segment's rows at s = 1");
+    }
+    const IncidenceStructure holds(scene, cs.segment.holds);
+    std::optional<IncidenceStructure> end;
+    if (cs.segment.end_cf) end.emplace(scene, *cs.segment.end_cf);
+    const std::optional<std::vector<ExactPoint>> exact_start = exact_departure_start(cs.segment, start);
+    double s_expected = 0;
+    for (std::size_t p = 0; p < cs.pieces.size(); ++p) {
+      const std::string pw = where + " piece " + std::to_string(p);
+      CertifiedPiece piece = cs.pieces[p];
+      const Tube& tube = piece.tube;
+      if (tube.s_lo != s_expected || !(tube.s_hi > tube.s_lo) || tube.s_hi > 1) {
+        return fail(pw + ": pieces do not cover [0, 1] in order");
+      }
+      const std::optional<std::vector<double>> Y = tube_preconditioner(cs.segment, tube);
+      if (!Y) return fail(pw + ": G_q is singular at the tube's centre");
+      ParametricResult pr = parametric_krawczyk(cs.segment, tube, *Y, piece.precision_bits);
+      if (!pr.passed) return fail(pw + ": parametric Krawczyk test fails");
+      // The stored image must hold K; chaining then uses the stored image.
+      if (!box_inside(pr.image, piece.image)) return fail(pw + ": the stored enclosure does not hold K");
+      if (!chains_into(start, tube, piece.image)) return fail(pw + ": does not chain with what precedes it");
+      std::string problem = classify_piece(scene, cs.segment, holds, end ? &*end : nullptr, *Y, piece, /*check_stored_velocity=*/true,
+                                           exact_start ? &*exact_start : nullptr);
+      if (!problem.empty()) return fail(pw + ": " + problem);
+      start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, piece.image, tube.s_hi)};
+      s_expected = tube.s_hi;
+    }
+    if (s_expected != 1) return fail(where + ": pieces end before s = 1");
+    const Tube& last_tube = cs.pieces.back().tube;
+    if (cs.end_tightened) {
+      if (!point_krawczyk_at_one(cs.segment, last_tube, cs.end_box, cs.end_centre)) {
+        return fail(where + ": the tightened end box fails");
+      }
+      start = StartKnowledge{std::nullopt, cs.end_box, true, std::nullopt};
+    } else {
+      start = StartKnowledge{std::nullopt, start.enclosure->exact(), false, std::nullopt};
+    }
+  }
+  const PathSegment& last = path.segments.back().segment;
+  const ContactFormation cf_end = last.end_side > 0 ? *last.end_cf : last.holds;
+  if (cf_end != to_cf) return fail("the path ends in " + to_string(cf_end) + ", not " + to_string(to_cf));
+  // q(1) must lie in the endpoint box: the final enclosure lies inside it, or
+  // the endpoint is a small unique-zero box of G(., 1) inside the last tube.
+  if (path.endpoint_tightened) {
+    if (!point_krawczyk_at_one(last, path.segments.back().pieces.back().tube, path.endpoint, path.endpoint_centre)) {
+      return fail("the tightened endpoint box fails");
+    }
+  } else if (!box_inside(*start.box, path.endpoint)) {
+    return fail("the endpoint box does not hold the path's end");
+  }
+  BoxClassification bc = classify_box_double(scene, IncidenceStructure(scene, cf_end), path.endpoint);
+  if (!bc.classification.decided || bc.classification.cf != cf_end || !bc.classification.free) {
+    return fail("the endpoint is not a certified configuration of " + to_string(cf_end));
+  }
+  out.ok = true;
+  return out;
+}
+
+}  // namespace csgen
