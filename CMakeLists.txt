@@ -23,6 +23,18 @@ find_package(PkgConfig REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
 find_package(CLI11 REQUIRED)
+# jemalloc for the executables (csgen, tests, benchmarks): the search and the
+# certification allocate many small vectors and Eigen matrices on two
+# threads, and glibc's malloc/free were 28 % of a paper run's profile;
+# measured 15 % less wall time (docs/performance.md). Libraries link no
+# allocator: a program using them keeps its own.
+find_library(CSGEN_JEMALLOC NAMES jemalloc)
+if(CSGEN_JEMALLOC)
+  message(STATUS "csgen: executables link ${CSGEN_JEMALLOC}")
+else()
+  message(STATUS "csgen: jemalloc not found (libjemalloc-dev), executables use the system allocator")
+  set(CSGEN_JEMALLOC "")
+endif()
 
 find_library(GMP_LIB gmp REQUIRED)
 find_library(GMPXX_LIB gmpxx REQUIRED)

@@ -10,7 +10,7 @@ target_link_libraries(csgen_test_support PUBLIC csgen_topology)
 function(csgen_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
   add_executable(${name} ${T_SOURCES})
-  target_link_libraries(${name} PRIVATE ${T_LIBS} rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main)
+  target_link_libraries(${name} PRIVATE ${T_LIBS} rapidcheck_gtest rapidcheck GTest::gtest GTest::gtest_main ${CSGEN_JEMALLOC})
   target_compile_definitions(${name} PRIVATE CSGEN_SOURCE_DIR="${PROJECT_SOURCE_DIR}"
                                              CSGEN_BINARY="$<TARGET_FILE:csgen>")
   # RapidCheck: enough cases to matter, a fixed seed so CI is reproducible.
