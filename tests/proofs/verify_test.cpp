@@ -235,6 +235,61 @@ TEST(Verify, AcceptsADepartureThatSlidesToItsPivotFirst) {
   EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
 }
 
+TEST(Verify, AcceptsDeparturesFromAnIsolatedExactState) {
+  // The notch: {e2-e0, v5-v2} at p0 = (7, 4), p1 = (4, 4) = A's v3,
+  // p2 = (2, 4) = A's v5. Link 0 lies on the top edge e2 (y = 4, x in [4, 6])
+  // overhanging v2 = (6, 4); link 1 (length 2) spans the notch's mouth from
+  // v3 to v5, |v3 v5| = 2. With p2 at v5 and link 0 on y = 4, p1 is on y = 4
+  // at distance 2 from v5: (4, 4) or (0, 4); so the CF's free configurations
+  // are isolated points (dimension 0), and at this one the joint sits exactly
+  // at A's corner v3, where "A's v3 on link 1" and "p1 on e3" all vanish.
+  // Departures start there at once (no approach within a point), and the
+  // predicates that vanish at the exact start get their signs from the mean
+  // value form with the exact start (before: "undecided: touching v3-e1"):
+  const Scene s = read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/notch_two_links.json");
+  // ... link 0 tilts about A's v2 (e2-e0 -> v2-e0, category 2) while p2 stays
+  // at v5 and p1 rises off v3: 6 - 5 = 1 dimension becomes 6 - 4 = 2;
+  const OneTransition tilt = verify_one(s, "{e2-e0, v5-v2}", {{7, 4}, {4, 4}, {2, 4}}, "{v2-e0, v5-v2}");
+  EXPECT_TRUE(tilt.report.ok) << (tilt.report.failures.empty() ? "" : tilt.report.failures[0].reason);
+  // ... and p2 slides from v5 down the notch's side e4 (v5-v2 -> e4-v2) while
+  // link 0 leaves e2 (removed): the joint leaves A's corner into the notch.
+  const OneTransition slide = verify_one(s, "{e2-e0, v5-v2}", {{7, 4}, {4, 4}, {2, 4}}, "{e4-v2}");
+  EXPECT_TRUE(slide.report.ok) << (slide.report.failures.empty() ? "" : slide.report.failures[0].reason);
+}
+
+TEST(Verify, AcceptsAMotionFoundOnlyFromAnotherRegion) {
+  // Issue 12's example on the paper's scene: {e1-e0, v0-v3} -> {v2-e0}
+  // (link 0 on the base e1, y = 0, the chain's end p3 at A's apex v0; the
+  // motion: link 0 tilts about A's corner v2 = (6, 0), category 2, which
+  // needs v2 inside link 0). The issue measured it failing from the BFS's
+  // representative (link 0 at x in [-2.52, 2.28], v2 not on it: "loss of
+  // contact v2-e0") and valid from another region of the CF. The graph now
+  // finds it from its second representative, link 0 at x in [3.41, 8.21]
+  // (p0 = 75/22: v2 already inside link 0), from which link 0 tilts about v2
+  // at once; here from that configuration directly.
+  const Scene& paper = builtin_paper_scene();
+  const OneTransition t = verify_one(paper, "{e1-e0, v0-v3}",
+                                     {{3.409090909090909, 0}, {8.209090909090909, 0}, {7.461144375442259, 4.173508833440151},
+                                      {1.996667, 2.99555}},
+                                     "{v2-e0}");
+  EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
+}
+
+TEST(Verify, AcceptsTwoLinksComingToLieAlongOneEdgeWithAVertexContact) {
+  // Issue 12's example: the paper's seed {v0-e0, v1-e1, v2-e2} (A's apex v0
+  // on link 0, v1 = (0, 0) on link 1, v2 = (6, 0) on link 2) to
+  // {e1-e1, e1-e2, v0-v0}: links 1 and 2 come to lie along the base e1
+  // (y = 0) while p0 reaches v0. Three changes gaining 1 + 1 + 1 rows, but
+  // CF_j loses only 2 dimensions: once link 1 lies on e1's line, p2 is on
+  // it, and link 2, through p2 and A's v2 (apart), lies on it too. CF_i:
+  // 8 - 3 - 3 = 2 dimensions; CF_j: p0 at v0, p1, p2, p3 on y = 0:
+  // 8 - 3 - 5 = 0 (isolated points). Found after a CF-compliant walk from
+  // the seed's guess.
+  const Scene& paper = builtin_paper_scene();
+  const OneTransition t = verify_one(paper, "{v0-e0, v1-e1, v2-e2}", paper.seeds[0].guess.value(), "{e1-e1, e1-e2, v0-v0}");
+  EXPECT_TRUE(t.report.ok) << (t.report.failures.empty() ? "" : t.report.failures[0].reason);
+}
+
 TEST(Verify, AcceptsThePapersExample) {
   const proofs::VerifyReport r = verify(generated("paper"), true);
   EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
