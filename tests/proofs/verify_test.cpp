@@ -7,6 +7,7 @@
 
 #include <cstdio>
 #include <fstream>
+#include <iterator>
 #include <functional>
 #include <string>
 
@@ -599,6 +600,37 @@ TEST(Verify, HostileFilesAreInputErrors) {
     std::string deep(100000, '[');
     expect_input_error(deep, "");
   }
+}
+
+TEST(Verify, RejectsReversalsThatAreNotTheOppositeMotion) {
+  // The notch graph records two arrivals as the opposite departure run
+  // backwards (`reverse_of`; issue 12). Such a transition has no witness of
+  // its own, so everything rests on the one it names: that one must go the
+  // other way (to -> from), be of the other kind, and verify. Edited by text
+  // (one transition per line) to keep the 70 MB file out of a JSON tree.
+  std::ifstream in(generated("notch_two_links.json"));
+  const std::string text((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t at = text.find("\"reverse_of\":");
+  ASSERT_NE(at, std::string::npos);
+  const std::size_t line = text.rfind('\n', at) + 1, digits = at + std::string("\"reverse_of\":").size();
+  const std::size_t digits_end = text.find_first_not_of("0123456789", digits);
+  const std::size_t id_at = text.find("\"id\":", line) + 5;
+  const std::string id = text.substr(id_at, text.find_first_not_of("0123456789", id_at) - id_at);
+  auto expect_rejected = [&](const std::string& mutant, const std::string& reason) {
+    const std::string path = temp_path("reversal");
+    write(path, mutant);
+    const proofs::VerifyReport r = verify(path);
+    std::remove(path.c_str());
+    ASSERT_FALSE(r.ok) << reason;
+    EXPECT_EQ(r.failures[0].item.rfind("transition " + id + " ", 0), 0u) << r.failures[0].item;
+    EXPECT_NE(r.failures[0].reason.find(reason), std::string::npos) << r.failures[0].reason;
+  };
+  // Naming transition 0 (the seed's first motion, not this one's opposite).
+  expect_rejected(text.substr(0, digits) + "0" + text.substr(digits_end), "is not the opposite motion");
+  // Claiming it leaves a region: it starts where its reverse ended, at no
+  // representative.
+  const std::size_t brace = text.find('{', line) + 1;
+  expect_rejected(text.substr(0, brace) + "\"from_region\":0," + text.substr(brace), "leaves no known region");
 }
 
 TEST(Verify, CommandLineExitCodes) {
