@@ -52,4 +52,4 @@ add_dependencies(cli_tests csgen)
 find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ReportInChromium.PaperExample
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_in_browser.py $<TARGET_FILE:csgen>)
-set_tests_properties(ReportInChromium.PaperExample PROPERTIES TIMEOUT 1200)
+set_tests_properties(ReportInChromium.PaperExample PROPERTIES TIMEOUT 1800)

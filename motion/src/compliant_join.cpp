@@ -23,21 +23,12 @@ using namespace transition_detail;
 
 namespace {
 
-std::vector<Rational> exact_point(const StateCertificate& c) {
-  std::vector<Rational> p;
-  for (const auto& v : c.exact_vertices) {
-    p.push_back(v.x);
-    p.push_back(v.y);
-  }
-  return p;
-}
-
 // The path's end is b's certified configuration (see the file comment).
 bool ends_at(const WitnessPath& path, const StateAnchor& b) {
   const CertifiedSegment& last = path.segments.back();
   const Box tube1 = tube_at_exact(last.pieces.back().tube, Rational(1));
   if (b.certificate->kind == StateCertificate::Kind::Exact) {
-    const std::vector<Rational> p = exact_point(*b.certificate);
+    const std::vector<Rational> p = exact_coordinates(*b.certificate);
     for (const auto& row : last.segment.rows)
       if (row.p1.evaluate_exact(p) != 0) return false;
     return tube1.contains(p);
@@ -88,7 +79,7 @@ std::optional<PathCandidate> join_candidate(const SearchContext& ctx, const Stat
       }
     }
   } else {
-    const std::vector<Rational> p = exact_point(*b.certificate);
+    const std::vector<Rational> p = exact_coordinates(*b.certificate);
     for (std::size_t m = 0; m < current.size(); ++m) target_values[m] = current.f[m].evaluate_exact(p);
   }
   PathSegment last = base_segment(ctx, PathSegment::Kind::Approach);

@@ -428,17 +428,22 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
 }
 
 
+std::vector<Rational> exact_coordinates(const StateCertificate& c) {
+  std::vector<Rational> q;
+  for (const auto& p : c.exact_vertices) {
+    q.push_back(p.x);
+    q.push_back(p.y);
+  }
+  return q;
+}
+
 CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, const ConstraintSystem& sys_j,
                                const PathCandidate& cand, int depth) {
   const PathStructures structures{*from.system, sys_j};
   CertifyPathResult out;
   StartKnowledge start;
   if (from.certificate->kind == StateCertificate::Kind::Exact) {
-    std::vector<Rational> point;
-    for (const auto& p : from.certificate->exact_vertices) {
-      point.push_back(p.x);
-      point.push_back(p.y);
-    }
+    const std::vector<Rational> point = exact_coordinates(*from.certificate);
     // The exact configuration must be an exact zero of the first segment at s = 0.
     for (const auto& row : cand.segments[0].rows) {
       if (row.p0.evaluate_exact(point) != 0) {
@@ -524,11 +529,7 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
   if (path.segments.empty()) return fail("no segments");
   StartKnowledge start;
   if (from.certificate->kind == StateCertificate::Kind::Exact) {
-    std::vector<Rational> point;
-    for (const auto& p : from.certificate->exact_vertices) {
-      point.push_back(p.x);
-      point.push_back(p.y);
-    }
+    const std::vector<Rational> point = exact_coordinates(*from.certificate);
     for (const auto& row : path.segments[0].segment.rows) {
       if (row.p0.evaluate_exact(point) != 0) return fail("segment 0: the exact start is not a zero of G(., 0)");
     }

@@ -23,6 +23,9 @@ struct CertifyPathResult {
 // thousands of pieces: the paper example's file 34 % larger).
 constexpr int kSearchDepth = 16, kGrazingDepth = 24;
 
+// An exact certificate's configuration as coordinates x0, y0, x1, ...
+std::vector<Rational> exact_coordinates(const StateCertificate& c);
+
 // inner within outer (exact bounds).
 bool box_inside(const Box& inner, const Box& outer);
 

@@ -14,6 +14,7 @@
 #include <string>
 
 #include "csgen/graph/contact_state_graph.h"
+#include "csgen/graph/report.h"
 #include "csgen/graph/graph_io.h"
 #include "csgen/graph/graph_view.h"
 #include "csgen/graph/render.h"
@@ -194,6 +195,29 @@ TEST_F(GraphViewTest, ReadsWhatWasWritten) {
   std::istringstream in(by_variant->second);
   for (std::string word; in >> word;) sum += std::isdigit(static_cast<unsigned char>(word[0])) ? std::stol(word) : 0;
   EXPECT_EQ(sum, long(graph_->transitions.size())) << by_variant->second;
+}
+
+TEST_F(GraphViewTest, RepresentativesAndRegionsReachTheReport) {
+  // What the file says of each state's representatives and regions is what
+  // the view reads and the report prints: "k representatives in r regions",
+  // with the groups when some are joined.
+  const GraphView v = read_graph_view(*path_);
+  ReportOptions o;
+  o.graph_picture = false;
+  const std::string page = report_html(v, o).html;
+  int several = 0;
+  for (std::size_t i = 0; i < v.states.size(); ++i) {
+    const ContactState& st = graph_->states[i];
+    EXPECT_EQ(v.states[i].representatives, int(st.representative_count()));
+    if (st.representative_count() < 2) continue;
+    ++several;
+    EXPECT_EQ(v.states[i].regions, st.regions());
+    const std::size_t r = st.regions().size();
+    const std::string line = std::to_string(st.representative_count()) + " representatives in " + std::to_string(r) +
+                             " region" + (r == 1 ? "" : "s");
+    EXPECT_NE(page.find(line), std::string::npos) << line;
+  }
+  EXPECT_GT(several, 0);  // segment_triangle keeps several for some states
 }
 
 TEST_F(GraphViewTest, TheGraphPictureDrawsEachPairOfOppositeTransitionsOnce) {

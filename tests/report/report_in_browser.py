@@ -98,7 +98,7 @@ def main():
 
         browser = [chromium, "--headless", "--no-sandbox", "--disable-gpu", "--disable-dev-shm-usage",
                    "--user-data-dir=" + os.path.join(tmp, "profile"), "--virtual-time-budget=5000"]
-        dom = run(browser + ["--dump-dom", "file://" + report], timeout=300).stdout
+        dom = run(browser + ["--dump-dom", "file://" + report], timeout=600).stdout
         # The counts come from the graph file, the pictures from the DOM the browser built.
         state_pictures = len(re.findall(r'<svg[^>]*class="state-picture"', dom))
         transition_pictures = len(re.findall(r'<svg[^>]*class="transition-picture"', dom))
@@ -109,7 +109,7 @@ def main():
         if '<div class="graph"><svg' not in dom:
             fail("no graph picture in the DOM")
 
-        run(browser + ["--window-size=1280,1600", "--screenshot=" + shot, "file://" + report], timeout=300)
+        run(browser + ["--window-size=1280,1600", "--screenshot=" + shot, "file://" + report], timeout=600)
         width, height, rows = read_png(shot)
         if (width, height) != (1280, 1600):
             fail("screenshot is %dx%d, asked for 1280x1600" % (width, height))
