@@ -1,11 +1,14 @@
 // csgen: certified contact state graphs between a polygon and a planar chain.
 //
-// Exit codes: 0 success, 1 a check failed (verify) or an internal error,
-// 2 bad input (file or argument), printed as one line naming the place.
+// Exit codes (DESIGN §6): 0 success, 1 a refutation (verify), 2 bad input
+// (file or argument), printed as one line naming the place, 3 an internal
+// error or an exhausted resource (never 0, 1 or 2: a crash of the checker
+// must not read as a refutation).
 
 #include <CLI/CLI.hpp>
 
 #include <iostream>
+#include <new>
 
 #include "commands.h"
 #include "csgen/kernel/input_error.h"
@@ -51,9 +54,15 @@ int main(int argc, char** argv) {
   } catch (const cli::ArgumentError& e) {
     std::cerr << "csgen: error: " << e.what() << "\n";
     return 2;
+  } catch (const std::bad_alloc&) {
+    std::cerr << "csgen: internal error: out of memory\n";
+    return 3;
   } catch (const std::exception& e) {
     std::cerr << "csgen: internal error: " << e.what() << "\n";
-    return 1;
+    return 3;
+  } catch (...) {
+    std::cerr << "csgen: internal error: an unknown exception\n";
+    return 3;
   }
   return 0;
 }

@@ -16,12 +16,13 @@ struct CommandResult {
   std::string out, err;
 };
 
-CommandResult run(const std::string& args) {
+// A shell command line (its stderr captured), and csgen with arguments.
+CommandResult run_shell(const std::string& command) {
   // One stderr file per process and call: ctest runs these tests in parallel.
   static int calls = 0;
   const std::string err_file =
       ::testing::TempDir() + "/csgen_stderr_" + std::to_string(getpid()) + "_" + std::to_string(++calls) + ".txt";
-  const std::string cmd = std::string(CSGEN_BINARY) + " " + args + " 2>" + err_file;
+  const std::string cmd = "(" + command + ") 2>" + err_file;
   FILE* pipe = popen(cmd.c_str(), "r");
   std::string out;
   std::array<char, 4096> buf;
@@ -35,6 +36,7 @@ CommandResult run(const std::string& args) {
   std::remove(err_file.c_str());
   return {WEXITSTATUS(status), out, err};
 }
+CommandResult run(const std::string& args) { return run_shell(std::string(CSGEN_BINARY) + " " + args); }
 
 std::string scene(const std::string& name) { return std::string(CSGEN_SOURCE_DIR) + "/scenes/" + name; }
 
@@ -166,6 +168,20 @@ TEST(Cli, GenerateFromAnUnrealizableSeedIsABadInput) {
   EXPECT_NE(r.err.find("not free"), std::string::npos) << r.err;
   EXPECT_FALSE(exists(out));
   std::remove(bad.c_str());
+}
+
+TEST(Cli, AnExhaustedResourceIsExitThree) {
+  // DESIGN §6: exit 3 for an internal error or an exhausted resource, never
+  // 1 (which verify uses for a refutation). 60 MB of address space is far
+  // below what the paper example needs (about 400 MB), so an allocation
+  // fails within seconds; the command must say so in one line and exit 3,
+  // writing nothing.
+  const std::string out = ::testing::TempDir() + "/csgen_oom_" + std::to_string(getpid()) + ".json";
+  const std::string cmd = "ulimit -v 60000; " + std::string(CSGEN_BINARY) + " generate -q -o " + out;
+  CommandResult limited = run_shell(cmd);
+  EXPECT_EQ(limited.code, 3) << limited.err;
+  EXPECT_EQ(limited.err, "csgen: internal error: out of memory\n");
+  EXPECT_FALSE(exists(out));
 }
 
 TEST(Cli, RenderAConfigurationLabelsItsExactCf) {
