@@ -3,7 +3,9 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <exception>
 #include <map>
+#include <optional>
 #include <mutex>
 #include <thread>
 
@@ -640,6 +642,7 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   std::atomic<bool> stop{false};
   std::mutex input_error_mutex;
   std::optional<InputError> input_error;
+  std::exception_ptr other_error;
   auto work = [&]() {
     for (std::size_t i = next++; i < count && !stop; i = next++) {
       std::string item = "transition " + std::to_string(i);
@@ -656,6 +659,12 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
         std::lock_guard<std::mutex> lock(input_error_mutex);
         if (!input_error) input_error = e;
         stop = true;
+      } catch (...) {
+        // An internal error or an exhausted resource: rethrown below (exit
+        // 3), not left to terminate the worker thread (and the process).
+        std::lock_guard<std::mutex> lock(input_error_mutex);
+        if (!other_error) other_error = std::current_exception();
+        stop = true;
       }
     }
   };
@@ -664,6 +673,7 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   work();
   for (auto& th : pool) th.join();
   if (input_error) throw *input_error;
+  if (other_error) std::rethrow_exception(other_error);
   // A reversed transition holds when the one it names is the opposite
   // motion (to -> from, the other kind), has a witness of its own, and
   // verified: its witness read from s = 1 to 0 is this motion.
