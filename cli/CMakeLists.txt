@@ -9,6 +9,7 @@ add_executable(csgen
   cmd_verify.cpp
   cmd_render.cpp
   cmd_report.cpp
+  cmd_validate.cpp
 )
 target_link_libraries(csgen PRIVATE csgen_graph csgen_proofs CLI11::CLI11 nlohmann_json::nlohmann_json ${CSGEN_JEMALLOC})
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

@@ -21,6 +21,7 @@ Runner add_generate(CLI::App& app);
 Runner add_verify(CLI::App& app);
 Runner add_render(CLI::App& app);
 Runner add_report(CLI::App& app);
+Runner add_validate(CLI::App& app);
 
 // Reads a scene file, or the built-in paper example for "" or "paper".
 Scene load_scene(const std::string& path);

@@ -1,6 +1,6 @@
 // csgen: certified contact state graphs between a polygon and a planar chain.
 //
-// Exit codes (DESIGN §6): 0 success, 1 a refutation (verify), 2 bad input
+// Exit codes (DESIGN §6): 0 success, 1 a refutation (verify, validate), 2 bad input
 // (file or argument), printed as one line naming the place, 3 an internal
 // error or an exhausted resource (never 0, 1 or 2: a crash of the checker
 // must not read as a refutation).
@@ -25,6 +25,7 @@ int main(int argc, char** argv) {
   };
   add(cli::add_generate, "generate", "the LN contact state graph by BFS from the seeds, every state and transition certified");
   add(cli::add_verify, "verify", "independently re-check every certificate of a graph file");
+  add(cli::add_validate, "validate", "cross-check another tool's floating-point contact graph, item by item");
   add(cli::add_classify, "classify", "exact CF, joint states and labels of one configuration");
   add(cli::add_hypothesize, "hypothesize", "hypothesised LN CFs of a CF after the ten pruning rules");
   add(cli::add_certify, "certify", "certify a contact state: an exact configuration or a Krawczyk box");

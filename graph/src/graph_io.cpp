@@ -37,7 +37,9 @@ json cf_json(const ContactFormation& cf) {
   return a;
 }
 
-json assignment_json(const ChangeAssignment& a) {
+}  // namespace
+
+json assignment_to_json(const ChangeAssignment& a) {
   json changes = json::array();
   for (const auto& c : a.changes) {
     json j = {{"from", to_string(c.from)}};
@@ -54,6 +56,8 @@ json assignment_json(const ChangeAssignment& a) {
   }
   return changes;
 }
+
+namespace {
 
 std::string xml_escape(const std::string& s) {
   std::string out;
@@ -168,6 +172,8 @@ void append_witness(std::string& out, const WitnessPath& path) {
 }
 
 }  // namespace
+
+void append_witness_text(std::string& out, const WitnessPath& path) { append_witness(out, path); }
 
 json witness_to_json(const WitnessPath& path) {
   std::string text;
@@ -368,7 +374,7 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
   for (const auto& t : g.transitions) {
     json tj = {{"id", t.id},         {"from", t.from},         {"to", t.to},
                {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
-               {"changes", assignment_json(t.assignment)}, {"variant", t.variant},
+               {"changes", assignment_to_json(t.assignment)}, {"variant", t.variant},
                {"certified", t.certified}, {"samples", t.samples}};
     if (t.from_representative != 0) tj["from_representative"] = t.from_representative;
     if (t.reverse_of >= 0) tj["reverse_of"] = t.reverse_of;

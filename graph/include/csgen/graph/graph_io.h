@@ -14,6 +14,10 @@ namespace csgen {
 
 nlohmann::json graph_to_json(const ContactStateGraph& graph, bool with_witnesses = true);
 nlohmann::json witness_to_json(const WitnessPath& path);
+// The same JSON appended as text (no DOM: witnesses are most of a file).
+void append_witness_text(std::string& out, const WitnessPath& path);
+// A transition's keep/change/remove list, as the graph file writes it.
+nlohmann::json assignment_to_json(const ChangeAssignment& a);
 nlohmann::json stats_to_json(const GraphStats& stats);
 // The graph file's text: the JSON of graph_to_json laid out for people and
 // line tools: scene and stats indented, one state or transition per line
