@@ -37,6 +37,7 @@ int run_verify(const VerifyCliOptions& o) {
                         {"states_failed", r.states_failed},
                         {"transitions_failed", r.transitions_failed},
                         {"seconds", r.seconds},
+                        {"format", r.format},
                         {"failures", nlohmann::json::array()}};
     for (const auto& f : r.failures) j["failures"].push_back({{"item", f.item}, {"reason", f.reason}});
     std::cout << j.dump(2) << "\n";
@@ -47,6 +48,13 @@ int run_verify(const VerifyCliOptions& o) {
     if (!r.ok) std::printf("; %zu state(s) and %zu transition(s) failed", r.states_failed, r.transitions_failed);
     if (!r.ok && !o.all) std::printf(" (stopped at the first; --all lists every failure)");
     std::printf("\n");
+    if (r.format == "csgen-validation/1") {
+      const proofs::ValidationCheck& v = r.validation;
+      std::printf("          a csgen-validation/1 report: %zu states (%zu confirmed, %zu confirmed elsewhere: certificates checked), "
+                  "%zu edges (%zu confirmed: witnesses checked); %zu refutations recomputed, %zu not (pruning rules, crossings, inside A)\n",
+                  v.states, v.confirmed_states, v.elsewhere_states, v.edges, v.confirmed_edges, v.refutations_checked,
+                  v.refutations_not_checked);
+    }
   }
   return r.ok ? 0 : 1;
 }

@@ -9,6 +9,7 @@ add_library(csgen_proofs
   src/krawczyk.cpp
   src/graph_file.cpp
   src/verify.cpp
+  src/validation_file.cpp
 )
 target_include_directories(csgen_proofs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
                                         PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)

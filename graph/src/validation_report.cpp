@@ -66,6 +66,7 @@ std::string state_line(const Validation& v, const StateValidation& s) {
   if (s.distance) j["distance"] = *s.distance;
   if (s.certificate) {
     const ConstraintSystem sys(v.scene, s.cf);
+    j["dimension"] = s.certificate->dimension;
     j["certified_vertices"] = s.certificate->vertices_float;
     j["certificate"] = state_certificate_to_json(*s.certificate, sys);
     if (!s.more_certificates.empty()) {

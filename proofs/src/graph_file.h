@@ -98,6 +98,8 @@ struct FileTransition {
 class GraphFile {
  public:
   GraphFile(const std::string& path, const Limits& limits = {});
+  // A file already parsed (exact numbers kept as text); `path` names it in errors.
+  GraphFile(nlohmann::json root, const std::string& path, const Limits& limits = {});
   const Scene& scene() const { return scene_; }
   std::size_t state_count() const { return states_.size(); }
   std::size_t transition_count() const { return transitions_json_->size(); }

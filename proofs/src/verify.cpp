@@ -11,7 +11,9 @@
 
 #include "classify.h"
 #include "csgen/kernel/input_error.h"
+#include "csgen/kernel/scene_io.h"
 #include "graph_file.h"
+#include "validation_file.h"
 #include "krawczyk.h"
 #include "model.h"
 
@@ -211,6 +213,8 @@ void check_state(const Scene& scene, const Catalogue& cat, const FileState& s) {
 
 // ------------------------------------------------------------- transitions
 
+}  // namespace
+
 bool neighbouring(const Pc& p, const Pc& q, const Scene& scene) {
   // Same element of one object, adjacent elements of the other (a vertex
   // and an edge it bounds are adjacent).
@@ -229,6 +233,8 @@ bool neighbouring(const Pc& p, const Pc& q, const Scene& scene) {
   if (p.kind_b == q.kind_b && p.b == q.b) return adjacent_a(p.kind_a, p.a, q.kind_a, q.a);
   return false;
 }
+
+namespace {
 
 int constraints(const Pc& p) { return (p.kind_a == 'v' && p.kind_b == 'v') || p.ee() ? 2 : 1; }
 
@@ -581,10 +587,9 @@ std::vector<std::vector<int>> regions_from_joins(const FileState& s) {
 
 }  // namespace
 
-VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
+VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const ItemNames* names) {
   const auto t0 = std::chrono::steady_clock::now();
   VerifyReport out;
-  GraphFile file(path);  // (not const: transitions are taken out one by one)
   const Scene& scene = file.scene();
   const Catalogue cat(scene);
   auto record = [&](std::string item, std::string reason) { out.failures.push_back({std::move(item), std::move(reason)}); };
@@ -593,7 +598,7 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   std::map<std::set<Pc>, int> by_cf;
   for (std::size_t i = 0; i < file.state_count(); ++i) {
     const FileState& s = file.state(i);
-    const std::string item = "state " + std::to_string(s.id) + " " + to_string(s.cf);
+    const std::string item = names ? names->states.at(i) : "state " + std::to_string(s.id) + " " + to_string(s.cf);
     ++out.states;
     try {
       if (s.id != int(i)) fail("its id is not its position " + std::to_string(i));
@@ -645,10 +650,10 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
   std::exception_ptr other_error;
   auto work = [&]() {
     for (std::size_t i = next++; i < count && !stop; i = next++) {
-      std::string item = "transition " + std::to_string(i);
+      std::string item = names ? names->transitions.at(i) : "transition " + std::to_string(i);
       try {
         FileTransition t = file.take_transition(i);
-        item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
+        if (!names) item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
         summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.from_representative, t.to_region, t.kind, item};
         if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
         check_transition(scene, cat, file, t, counts[i]);
@@ -701,6 +706,22 @@ VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& opt
     }
   }
   out.ok = out.failures.empty();
+  out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+  return out;
+}
+
+VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
+  using json = nlohmann::json;
+  const auto t0 = std::chrono::steady_clock::now();
+  json root = read_json_file_exact(path);
+  const json* format = root.is_object() ? &root["format"] : nullptr;
+  VerifyReport out;
+  if (format && format->is_string() && format->get<std::string>() == "csgen-validation/1") {
+    out = verify_validation_report(std::move(root), path, options);
+  } else {
+    GraphFile file(std::move(root), path);  // (not const: transitions are taken out one by one)
+    out = verify_graph(file, options, nullptr);
+  }
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

@@ -19,8 +19,18 @@ struct VerifyFailure {
   std::string reason;
 };
 
+// For a csgen-validation/1 report (csgen validate): what was re-checked.
+struct ValidationCheck {
+  std::size_t states = 0, edges = 0;                   // items in the report
+  std::size_t confirmed_states = 0, elsewhere_states = 0, confirmed_edges = 0;  // their certificates checked
+  std::size_t refutations_checked = 0;                 // refutations recomputed from the report
+  std::size_t refutations_not_checked = 0;             // (pruning rules, crossings, inside A: not re-checked)
+};
+
 struct VerifyReport {
   bool ok = false;
+  std::string format = "csgen-graph/1";
+  ValidationCheck validation;  // format csgen-validation/1
   std::size_t states = 0, transitions = 0, segments = 0, pieces = 0;
   std::size_t states_failed = 0, transitions_failed = 0;
   std::vector<VerifyFailure> failures;  // in file order; one unless options.all
@@ -29,6 +39,10 @@ struct VerifyReport {
 
 // Throws InputError (naming the file, the place and the problem) when the
 // file cannot be read as a csgen-graph/1 file within the checker's limits.
+// A csgen-validation/1 report (csgen validate) is checked too: every
+// confirmation's certificate or witness, the claims behind "confirmed"
+// (within the tolerance of the given configuration), the summary's counts,
+// and the refutations that rest on exact arithmetic of the report's numbers.
 VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options = {});
 
 }  // namespace csgen::proofs
