@@ -34,8 +34,8 @@ csgen_test(motion_tests
   LIBS csgen_motion csgen_test_support)
 
 csgen_test(graph_tests
-  SOURCES graph/graph_test.cpp graph/render_test.cpp graph/completeness_test.cpp
-  LIBS csgen_graph csgen_test_support)
+  SOURCES graph/graph_test.cpp graph/render_test.cpp graph/completeness_test.cpp graph/validate_test.cpp
+  LIBS csgen_graph csgen_proofs csgen_test_support nlohmann_json::nlohmann_json)
 
 csgen_test(proofs_tests
   SOURCES proofs/verify_test.cpp

@@ -212,6 +212,14 @@ void check_xml_depth(std::string_view text, const std::string& file) {
   }
 }
 
+// An XML attribute (GraphML's names hold dots, the ptree path separator).
+std::string attribute(const boost::property_tree::ptree& node, const std::string& name, const std::string& otherwise = "") {
+  const auto attrs = node.get_child_optional("<xmlattr>");
+  if (!attrs) return otherwise;
+  const auto it = attrs->find(name);
+  return it == attrs->not_found() ? otherwise : it->second.data();
+}
+
 ForeignGraph from_graphml(std::string_view text, const std::string& file, const Scene& scene, const ForeignLimits& limits) {
   namespace pt = boost::property_tree;
   check_xml_depth(text, file);
@@ -228,8 +236,8 @@ ForeignGraph from_graphml(std::string_view text, const std::string& file, const 
   std::string cf_key, vertices_key;
   for (const auto& [name, node] : *root) {
     if (name != "key") continue;
-    const std::string attr = node.get("<xmlattr>.attr.name", ""), id = node.get("<xmlattr>.id", "");
-    const std::string for_what = node.get("<xmlattr>.for", "node");
+    const std::string attr = attribute(node, "attr.name", ""), id = attribute(node, "id", "");
+    const std::string for_what = attribute(node, "for", "node");
     if (for_what != "node" && for_what != "all") continue;
     if (attr == "cf") cf_key = id;
     if (attr == "vertices") vertices_key = id;
@@ -241,10 +249,14 @@ ForeignGraph from_graphml(std::string_view text, const std::string& file, const 
   ForeignGraph g;
   g.source = file;
   g.format = "graphml";
+  // A directed graph (csgen's own export: transitions are directed
+  // motions, both directions often present) gives each pair once.
+  const bool directed = attribute(*graph, "edgedefault", "undirected") == "directed";
+  std::set<std::pair<int, int>> seen;
   std::map<std::string, int> index;
   for (const auto& [name, node] : *graph) {
     if (name != "node") continue;
-    const std::string id = node.get("<xmlattr>.id", "");
+    const std::string id = attribute(node, "id", "");
     const std::string place = "node " + (id.empty() ? "#" + std::to_string(g.states.size()) : id);
     if (id.empty()) throw InputError(file, place, "a node without an id");
     if (g.states.size() >= limits.max_states) throw InputError(file, place, "more than " + std::to_string(limits.max_states) + " nodes");
@@ -255,7 +267,7 @@ ForeignGraph from_graphml(std::string_view text, const std::string& file, const 
     bool has_cf = false, has_vertices = false;
     for (const auto& [dn, data] : node) {
       if (dn != "data") continue;
-      const std::string key = data.get("<xmlattr>.key", "");
+      const std::string key = attribute(data, "key", "");
       if (key == cf_key) cf = data.data(), has_cf = true;
       if (key == vertices_key) vertices = data.data(), has_vertices = true;
     }
@@ -267,18 +279,19 @@ ForeignGraph from_graphml(std::string_view text, const std::string& file, const 
   }
   for (const auto& [name, edge] : *graph) {
     if (name != "edge") continue;
-    const std::string place = "edge " + edge.get("<xmlattr>.id", "#" + std::to_string(g.edges.size()));
+    const std::string place = "edge " + attribute(edge, "id", "#" + std::to_string(g.edges.size()));
     if (g.edges.size() >= limits.max_edges) throw InputError(file, place, "more than " + std::to_string(limits.max_edges) + " edges");
     ForeignEdge fe;
     fe.place = place;
     auto end = [&](const char* attr) {
-      const std::string id = edge.get(std::string("<xmlattr>.") + attr, "");
+      const std::string id = attribute(edge, attr);
       auto it = index.find(id);
       if (it == index.end()) throw InputError(file, place, std::string(attr) + " \"" + id.substr(0, 40) + "\" is no node");
       return it->second;
     };
     fe.from = end("source");
     fe.to = end("target");
+    if (directed && !seen.insert(std::minmax(fe.from, fe.to)).second) continue;
     g.edges.push_back(std::move(fe));
   }
   return g;

@@ -422,6 +422,20 @@ void write_text_file(const std::string& path, const std::string& text) {
   write_file_atomically(path, [&](std::ostream& out) { out << text; });
 }
 
+namespace {
+
+// "x0,y0 x1,y1 ...": each double in its shortest text that reads back equal
+// (csgen validate reads GraphML nodes' vertices so).
+std::string vertex_text(const std::vector<std::array<double, 2>>& vertices) {
+  std::string out;
+  for (const auto& v : vertices) {
+    out += (out.empty() ? "" : " ") + json(v[0]).dump() + "," + json(v[1]).dump();
+  }
+  return out;
+}
+
+}  // namespace
+
 std::string graph_to_graphml(const ContactStateGraph& g) {
   std::ostringstream o;
   o << R"(<?xml version="1.0" encoding="UTF-8"?>
@@ -432,16 +446,18 @@ std::string graph_to_graphml(const ContactStateGraph& g) {
   <key id="dim" for="node" attr.name="dimension" attr.type="int"/>
   <key id="seed" for="node" attr.name="seed" attr.type="boolean"/>
   <key id="label" for="node" attr.name="label" attr.type="string"/>
+  <key id="vertices" for="node" attr.name="vertices" attr.type="string"/>
   <key id="kind" for="edge" attr.name="kind" attr.type="string"/>
   <key id="category" for="edge" attr.name="category" attr.type="string"/>
   <key id="motion" for="edge" attr.name="motion" attr.type="string"/>
   <key id="certified" for="edge" attr.name="certified" attr.type="boolean"/>
-  <graph id="G" edgedefault="undirected">
+  <graph id="G" edgedefault="directed">
 )";
   for (const auto& s : g.states) {
     o << "    <node id=\"s" << s.id << "\"><data key=\"cf\">" << xml_escape(to_string(s.cf)) << "</data><data key=\"card\">"
       << s.cf.cardinality() << "</data><data key=\"dim\">" << s.dimension << "</data><data key=\"seed\">"
-      << (s.seed ? "true" : "false") << "</data><data key=\"label\">" << xml_escape(to_string(s.cf)) << "</data></node>\n";
+      << (s.seed ? "true" : "false") << "</data><data key=\"label\">" << xml_escape(to_string(s.cf))
+      << "</data><data key=\"vertices\">" << vertex_text(s.vertices) << "</data></node>\n";
   }
   for (const auto& t : g.transitions) {
     std::string cats;

@@ -382,8 +382,18 @@ std::string why_not_neighbours(const Scene& scene, const ContactFormation& a, co
     bool neighbour = false;
     for (const auto& q : big.pcs()) neighbour = neighbour || are_neighbouring_pcs(scene, pc, q);
     if (!neighbour) {
-      return "PC " + to_string(pc) + " of " + to_string(small) + " neither belongs to " + to_string(big) +
-             " nor neighbours one of its PCs";
+      std::string why = "PC " + to_string(pc) + " of " + to_string(small) + " neither belongs to " + to_string(big) +
+                        " nor neighbours one of its PCs";
+      // A contact neighbouring both: a motion from one to the other passes
+      // through such a CF first (e.g. the chain's end sliding over A's corner).
+      for (const auto& q : big.pcs()) {
+        for (const auto& between : neighbouring_pcs(scene, pc)) {
+          if (are_neighbouring_pcs(scene, between, q)) {
+            return why + "; a motion between them passes through another contact first, such as " + to_string(between);
+          }
+        }
+      }
+      return why;
     }
   }
   return "no PC-by-PC correspondence between " + to_string(a) + " and " + to_string(b);

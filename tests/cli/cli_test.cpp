@@ -5,6 +5,7 @@
 
 #include <array>
 #include <cstdio>
+#include <fstream>
 #include <string>
 
 #include <unistd.h>
@@ -242,3 +243,80 @@ TEST(Cli, RenderAndReportRefuseBadInputWithoutWriting) {
 }
 
 }  // namespace
+
+namespace {
+std::string write_temp(const std::string& name, const std::string& text) {
+  const std::string path = ::testing::TempDir() + "/csgen_" + name + "_" + std::to_string(getpid()) + ".json";
+  FILE* f = std::fopen(path.c_str(), "w");
+  std::fputs(text.c_str(), f);
+  std::fclose(f);
+  return path;
+}
+}  // namespace
+
+TEST(Cli, ValidateExitCodes) {
+  // Two true states of the segment-triangle scene and their edge (chain v0
+  // on e0 at (3, 0) with the link straight down; chain v0 at A's corner
+  // (6, 0) with the link along (0.6, -0.8)): exit 0. With the second one's
+  // link 2.6 long instead of 2.5: exit 1, the table says so. A PC of an
+  // element the triangle lacks: exit 2, one line naming the file and the
+  // place, no report.
+  const std::string good = write_temp("validate_good", R"({"states": [
+      {"cf": ["e0-v0"], "vertices": [[3, 0], [3, -2.5]]},
+      {"cf": ["v1-v0"], "vertices": [[6, 0], [7.5, -2]]}], "edges": [[0, 1]]})");
+  const std::string report = ::testing::TempDir() + "/csgen_validate_report_" + std::to_string(getpid()) + ".json";
+  CommandResult r = run("validate " + scene("segment_triangle.json") + " " + good + " -o " + report);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("  states         2           0         0           0       2"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("  edges          1           0         0           0       1"), std::string::npos) << r.out;
+  r = run("verify " + report);
+  EXPECT_EQ(r.code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("a csgen-validation/1 report: 2 states (2 confirmed"), std::string::npos) << r.out;
+
+  const std::string bad = write_temp("validate_bad", R"({"states": [
+      {"cf": ["e0-v0"], "vertices": [[3, 0], [3, -2.5]]},
+      {"cf": ["v1-v0"], "vertices": [[6, 0], [7.56, -2.08]]}], "edges": [[0, 1]]})");
+  r = run("validate " + scene("segment_triangle.json") + " " + bad);
+  EXPECT_EQ(r.code, 1) << r.err;
+  EXPECT_NE(r.out.find("refuted state 1 {v1-v0}: link 0 is 2.6 long"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("refuted edge 0 (0 -- 1): its end state 1 is refuted"), std::string::npos) << r.out;
+
+  std::remove(report.c_str());
+  const std::string malformed = write_temp("validate_malformed", R"({"states": [
+      {"cf": ["e0-v0"], "vertices": [[3, 0], [3, -2.5]]},
+      {"cf": ["v1-e3"], "vertices": [[6, 0], [7.5, -2]]}], "edges": [[0, 1]]})");
+  r = run("validate " + scene("segment_triangle.json") + " " + malformed + " -o " + report);
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(r.err, "csgen: error: " + malformed + ": states[1].cf: PC \"v1-e3\": chain B has no link e3 (it has e0)\n");
+  EXPECT_FALSE(exists(report));
+  r = run("validate " + scene("segment_triangle.json") + " " + good + " --tol 0");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  for (const auto& f : {good, bad, malformed}) std::remove(f.c_str());
+}
+
+TEST(Cli, ValidateConfirmsEveryStateOfTheFloatOnlyPaperGraph) {
+  // csgen's float-only mode is the first foreign implementation (issue 13):
+  // its graph of the paper's example, validated against the certified
+  // checks, has every state confirmed (the float views are within 1e-6 of
+  // the scene's size of a certified configuration) and nothing refuted.
+  const std::string graph = ::testing::TempDir() + "/csgen_float_paper_" + std::to_string(getpid()) + ".json";
+  const std::string report = graph + ".validation.json";
+  ASSERT_EQ(run("generate --float-only --threads 2 -q -o " + graph).code, 0);
+  CommandResult r = run("validate paper " + graph + " --threads 2 -q -o " + report);
+  EXPECT_EQ(r.code, 0) << r.err;
+  std::ifstream in(report);
+  ASSERT_TRUE(in.good());
+  // Only the summary (the report holds every witness: read it as a stream of lines).
+  std::string line, head;
+  while (std::getline(in, line) && line.rfind(" \"states\": [", 0) != 0) head += line + "\n";
+  const nlohmann::json summary = nlohmann::json::parse(head.substr(0, head.find_last_of(',')) + "}")["summary"];
+  const auto& states = summary["states"];
+  EXPECT_GT(states["total"].get<int>(), 300);
+  EXPECT_EQ(states["confirmed"], states["total"]) << summary.dump();
+  EXPECT_EQ(summary["edges"]["refuted"], 0) << summary.dump();
+  // Nearly every edge confirmed (measured: 3364 of 3366; docs/performance.md).
+  EXPECT_GT(summary["edges"]["confirmed"].get<double>(), 0.98 * summary["edges"]["total"].get<double>()) << summary.dump();
+  std::remove(graph.c_str());
+  std::remove(report.c_str());
+}

@@ -7,7 +7,7 @@
 //  - csgen's own graph files (csgen-graph/1: the states' float views, the
 //    transitions as undirected edges, each pair once);
 //  - GraphML whose nodes carry "cf" and "vertices" data (csgen's --graphml
-//    writes both).
+//    writes both; in a directed graph each pair of nodes is one edge).
 // Coordinates are binary64 numbers: a number's text is read as the double it
 // denotes (correctly rounded), and that double's exact value is used; a
 // string "p/q" or decimal is read exactly. Everything is checked as hostile
