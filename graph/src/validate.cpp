@@ -193,6 +193,9 @@ Rational contact_gap2(const Scene& scene, const std::vector<ExactPoint>& v, cons
   return 0;
 }
 
+// A CF for a reason: "{v0-e0, v1-e1}", or "{} (no contact)".
+std::string cf_words(const ContactFormation& cf) { return to_string(cf) + (cf.empty() ? " (no contact)" : ""); }
+
 std::string element_words(const Element& e, bool of_a) {
   if (of_a) return std::string("A's ") + (e.is_vertex() ? "vertex v" : "edge e") + std::to_string(e.index);
   return e.is_vertex() ? "chain vertex v" + std::to_string(e.index) : "link " + std::to_string(e.index);
@@ -239,7 +242,7 @@ void refute_state(const Model& m, const ForeignState& fs, StateValidation& out) 
       r.pc = to_string(pc);
       refute(r, "PC " + to_string(pc) + " holds at no configuration within the tolerance: " + element_words(pc.a, true) +
                     " is " + number(std::sqrt(to_double(g2))) + " from " + element_words(pc.b, false) + " (tolerance " +
-                    number(m.tol) + "); the given configuration's exact CF is " + to_string(out.given_cf));
+                    number(m.tol) + "); the given configuration's exact CF is " + cf_words(out.given_cf));
       return;
     }
   }
@@ -361,7 +364,7 @@ void validate_state(const Model& m, std::size_t i, StateValidation& out) {
       out.verdict = Verdict::Unconfirmed;
       out.reason = "no certified configuration of this CF found: from the given one (" + near.reason +
                    "), nor by csgen's search (" + found.reason + "); the given configuration's exact CF is " +
-                   to_string(out.given_cf) + (out.given_free ? "" : ", not free");
+                   cf_words(out.given_cf) + (out.given_free ? "" : ", not free");
       return;
     }
   }
@@ -369,7 +372,7 @@ void validate_state(const Model& m, std::size_t i, StateValidation& out) {
   out.verdict = Verdict::ConfirmedElsewhere;
   out.reason = "the CF is certified, but csgen's configuration is " + number(*out.distance) +
                " from the given one (tolerance " + number(m.tol) + "); the given configuration's exact CF is " +
-               to_string(out.given_cf) + (out.given_free ? "" : ", not free");
+               cf_words(out.given_cf) + (out.given_free ? "" : ", not free");
 }
 
 // Why two CFs are no LN neighbours (paper §IV), in words.

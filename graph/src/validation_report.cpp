@@ -214,6 +214,7 @@ td:first-child, th:first-child { text-align: left; }
         padding: 10px; margin: 10px 0; }
 .pair figure { margin: 0; width: 340px; } .pair svg { width: 340px; height: auto; }
 .why { flex-basis: 100%; font-size: 13px; }
+figcaption { font-size: 12px; line-height: 1.4; } pre { white-space: pre-wrap; font-size: 12.5px; }
 .refuted { color: #b03a2e; font-weight: bold; } .confirmed { color: #1e8449; } .unconfirmed { color: #7d6608; }
 li { font-size: 13px; margin: 2px 0; } code { font-size: 12.5px; }
 )";
