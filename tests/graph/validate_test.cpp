@@ -291,6 +291,43 @@ TEST_F(ValidationReport, VerifyRejectsEachFalseClaim) {
   }
 }
 
+TEST(Validate, ConfigurationsOnTheBoundaryOfTheirCf) {
+  // 0: {v2-e0} claimed for the link lying along e1 through A's vertex v2:
+  //    from (14/5, 12/5) on e1 (3x + 4y = 18) to (4/5, 39/10), passing v2 =
+  //    (2, 3) at 2/5 of its length. Its exact CF is {e1-e0} (the line
+  //    contact covers v2-e0), but turning the link about v2 away from A by
+  //    an angle of order tol / 2.5 gives {v2-e0} within the tolerance: the
+  //    claim is right, confirmed.
+  // 1: {e0-v0} claimed for the chain's v0 at A's corner v0 = (0, 0), the
+  //    link pointing left along e0's line: exact CF {v0-v0}. The claim holds
+  //    within the tolerance (v0 moved onto e0 by tol, the link tilted down),
+  //    but csgen's snapping lands elsewhere in the CF, so the verdict is
+  //    confirmed elsewhere (or, were it to land near, confirmed), never
+  //    refuted: no refutation of validate.h applies.
+  const Scene s = scene("segment_triangle.json");
+  auto exact = [&](const std::string& cf, std::vector<ExactPoint> v) {
+    ForeignState f;
+    f.cf = parse_contact_formation(cf, s, "test", "cf");
+    for (const auto& p : v) f.float_vertices.push_back({to_double(p.x), to_double(p.y)});
+    f.vertices = std::move(v);
+    return f;
+  };
+  const Validation v = validate_foreign_graph(
+      s, graph({exact("{v2-e0}", {{ratio(14, 5), ratio(12, 5)}, {ratio(4, 5), ratio(39, 10)}}),
+                exact("{e0-v0}", {{Rational(0), Rational(0)}, {ratio(-5, 2), Rational(0)}})},
+               {}));
+  EXPECT_EQ(v.states[0].verdict, Verdict::Confirmed) << v.states[0].reason;
+  EXPECT_EQ(to_string(v.states[0].given_cf), "{e1-e0}");
+  const StateValidation& corner = v.states[1];
+  EXPECT_EQ(to_string(corner.given_cf), "{v0-v0}");
+  ASSERT_TRUE(corner.verdict == Verdict::Confirmed || corner.verdict == Verdict::ConfirmedElsewhere) << corner.reason;
+  ASSERT_TRUE(corner.certificate.has_value());
+  if (corner.verdict == Verdict::ConfirmedElsewhere) {
+    EXPECT_GT(*corner.distance, to_double(v.tolerance));
+    EXPECT_TRUE(contains(corner.reason, "the given configuration's exact CF is {v0-v0}")) << corner.reason;
+  }
+}
+
 // csgen's own float-only graph, as the first foreign implementation: every
 // state confirmed, nothing refuted, and (the scene's graph is complete, 18
 // states and 30 edges) every edge confirmed.
