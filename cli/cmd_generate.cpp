@@ -28,15 +28,6 @@ struct GenerateCliOptions {
   std::uint64_t seed = 1;
 };
 
-// Fails early (before a long run) when an output file cannot be written.
-void check_writable(const std::string& path, const char* option) {
-  if (path.empty()) return;
-  const std::string probe = path + ".tmp-csgen";
-  std::ofstream out(probe);
-  if (!out) throw ArgumentError(option, path + ": cannot write file");
-  out.close();
-  std::remove(probe.c_str());
-}
 
 int run_generate(const GenerateCliOptions& o) {
   Scene scene = load_scene(o.scene);

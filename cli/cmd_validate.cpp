@@ -27,14 +27,6 @@ struct ValidateCliOptions {
   std::uint64_t seed = 1;
 };
 
-void check_writable(const std::string& path, const char* option) {
-  if (path.empty()) return;
-  const std::string probe = path + ".tmp-csgen";
-  std::ofstream out(probe);
-  if (!out) throw ArgumentError(option, path + ": cannot write file");
-  out.close();
-  std::remove(probe.c_str());
-}
 
 int run_validate(const ValidateCliOptions& o) {
   if (o.threads < 1 || o.threads > 256) throw ArgumentError("--threads", "must be between 1 and 256");

@@ -31,4 +31,8 @@ struct ArgumentError : std::runtime_error {
   ArgumentError(const std::string& option, const std::string& problem) : std::runtime_error(option + ": " + problem) {}
 };
 
+// Fails early (before a long run) when an output file cannot be written
+// (ArgumentError naming the option).
+void check_writable(const std::string& path, const char* option);
+
 }  // namespace csgen::cli
