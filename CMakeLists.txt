@@ -36,10 +36,36 @@ else()
   set(CSGEN_JEMALLOC "")
 endif()
 
-find_library(GMP_LIB gmp REQUIRED)
-find_library(GMPXX_LIB gmpxx REQUIRED)
-find_library(MPFR_LIB mpfr REQUIRED)
-find_library(MPFI_LIB mpfi REQUIRED)
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# GMP, MPFR and MPFI ship no CMake configuration on Debian: imported targets
+# csgen::gmp, csgen::gmpxx, csgen::mpfr, csgen::mpfi, made by one snippet
+# that the build includes and the installed package config includes again.
+set(CSGEN_DEPENDENCIES_FILE ${CMAKE_BINARY_DIR}/csgenDependencies.cmake)
+file(WRITE ${CSGEN_DEPENDENCIES_FILE} [=[
+# csgen's dependencies without a CMake configuration of their own.
+foreach(_csgen_lib IN ITEMS gmp gmpxx mpfr mpfi)
+  if(NOT TARGET csgen::${_csgen_lib})
+    find_library(CSGEN_${_csgen_lib}_LIBRARY NAMES ${_csgen_lib} REQUIRED)
+    add_library(csgen::${_csgen_lib} UNKNOWN IMPORTED)
+    set_target_properties(csgen::${_csgen_lib} PROPERTIES IMPORTED_LOCATION "${CSGEN_${_csgen_lib}_LIBRARY}")
+  endif()
+endforeach()
+]=])
+include(${CSGEN_DEPENDENCIES_FILE})
+
+# Each module library is installed and exported as csgen::<module>; the
+# facade (cli/api, <csgen/csgen.h>) as csgen::csgen.
+function(csgen_install_module target export_name)
+  set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
+  add_library(csgen::${export_name} ALIAS ${target})
+  target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+  install(TARGETS ${target} EXPORT csgenTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+                                                LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
+  install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+endfunction()
 
 add_subdirectory(kernel)
 add_subdirectory(proofs)
@@ -47,6 +73,28 @@ add_subdirectory(topology)
 add_subdirectory(motion)
 add_subdirectory(graph)
 add_subdirectory(cli)
+
+# The package: find_package(csgen) finds the exported targets and, through
+# find_dependency, what they link (CGAL, Eigen, nlohmann-json, threads, and
+# the GMP family above).
+set(CSGEN_CMAKE_DIR ${CMAKE_INSTALL_LIBDIR}/cmake/csgen)
+install(EXPORT csgenTargets NAMESPACE csgen:: DESTINATION ${CSGEN_CMAKE_DIR})
+file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/csgenConfig.cmake CONTENT [=[
+# csgen @PROJECT_VERSION@: certified contact state graphs (find_package(csgen)).
+# Targets: csgen::csgen (the facade <csgen/csgen.h> and every module),
+# csgen::kernel, csgen::topology, csgen::motion, csgen::graph, csgen::proofs.
+include(CMakeFindDependencyMacro)
+find_dependency(CGAL)
+find_dependency(Eigen3 3.3 NO_MODULE)
+find_dependency(nlohmann_json 3)
+find_dependency(Threads)
+include("${CMAKE_CURRENT_LIST_DIR}/csgenDependencies.cmake")
+include("${CMAKE_CURRENT_LIST_DIR}/csgenTargets.cmake")
+]=] @ONLY)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/csgenConfigVersion.cmake COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/csgenConfig.cmake ${CMAKE_BINARY_DIR}/csgenConfigVersion.cmake
+              ${CSGEN_DEPENDENCIES_FILE} DESTINATION ${CSGEN_CMAKE_DIR})
+install(TARGETS csgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 option(CSGEN_BUILD_BENCH "Build the benchmarks (bench/)" ON)
 if(CSGEN_BUILD_BENCH)

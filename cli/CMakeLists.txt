@@ -1,3 +1,5 @@
+add_subdirectory(api)
+
 add_executable(csgen
   main.cpp
   common.cpp
@@ -11,5 +13,5 @@ add_executable(csgen
   cmd_report.cpp
   cmd_validate.cpp
 )
-target_link_libraries(csgen PRIVATE csgen_graph csgen_proofs CLI11::CLI11 nlohmann_json::nlohmann_json ${CSGEN_JEMALLOC})
+target_link_libraries(csgen PRIVATE csgen_api CLI11::CLI11 nlohmann_json::nlohmann_json ${CSGEN_JEMALLOC})
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})

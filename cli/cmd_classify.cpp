@@ -8,8 +8,8 @@
 #include "commands.h"
 #include "csgen/kernel/configuration.h"
 #include "csgen/kernel/predicate_stats.h"
-#include "csgen/topology/classify.h"
-#include "csgen/topology/joint_state.h"
+#include "csgen/csgen.h"
+#include "csgen/kernel/input_error.h"
 
 namespace csgen::cli {
 namespace {
@@ -20,8 +20,6 @@ struct ClassifyOptions {
   bool json = false;
   bool stats = false;
 };
-
-std::string joint_state_text(const std::optional<JointState>& s) { return s ? std::string(to_string(*s)) : "?"; }
 
 nlohmann::json stats_json(const PredicateStats& st) {
   nlohmann::json j = nlohmann::json::object();
@@ -41,40 +39,18 @@ int run_classify(const ClassifyOptions& o) {
   } catch (const std::invalid_argument& e) {
     throw ArgumentError("--vertices", e.what());
   }
-  std::unique_ptr<Configuration> config;
-  try {
-    config = std::make_unique<Configuration>(Configuration::from_vertices(scene.chain, std::move(pts)));
-  } catch (const std::invalid_argument& e) {
-    throw ArgumentError("--vertices", e.what());
-  }
   predicate_stats().reset();
-  ExactSigns signs(scene.polygon, scene.chain, *config);
-  Classification c = classify(signs);
-  std::vector<std::optional<JointState>> joints = joint_states(signs);
+  ClassifyReport c;
+  try {
+    c = classify_configuration(scene, pts);
+  } catch (const InputError& e) {
+    throw ArgumentError("--vertices", e.problem());
+  }
   const PredicateStats stats = predicate_stats();
 
   const std::size_t n = scene.chain.links(), m = scene.polygon.size();
   if (o.json) {
-    nlohmann::json j;
-    j["scene"] = scene.name;
-    j["vertices"] = nlohmann::json::array();
-    for (const auto& p : config->vertices()) j["vertices"].push_back({to_exact_string(p.x), to_exact_string(p.y)});
-    j["cf"] = nlohmann::json::array();
-    for (const auto& pc : c.cf) j["cf"].push_back(to_string(pc));
-    j["cardinality"] = c.cf.cardinality();
-    j["touching"] = nlohmann::json::array();
-    for (std::size_t t = 0; t < c.touching.size(); ++t) {
-      j["touching"].push_back({{"pair", to_string(c.touching[t])}, {"principal", !c.covered[t]}});
-    }
-    j["joint_states"] = nlohmann::json::object();
-    for (std::size_t k = 0; k < joints.size(); ++k) j["joint_states"]["v" + std::to_string(k + 1)] = joint_state_text(joints[k]);
-    j["b_vertex_labels"] = nlohmann::json::object();
-    for (std::size_t v = 0; v <= n; ++v) j["b_vertex_labels"]["v" + std::to_string(v)] = std::string(to_string(c.b_labels[v]));
-    j["a_vertex_labels"] = nlohmann::json::object();
-    for (std::size_t v = 0; v < m; ++v) j["a_vertex_labels"]["v" + std::to_string(v)] = scene.polygon.vertex_convex(v) ? "convex" : "reflex";
-    j["free"] = c.free;
-    j["why_not_free"] = nlohmann::json::array();
-    for (const auto& v : c.violations) j["why_not_free"].push_back(describe(v, scene));
+    nlohmann::json j = classify_json(scene, pts, c);
     if (o.stats) j["predicate_stats"] = stats_json(stats);
     std::cout << j.dump(2) << "\n";
     return 0;
@@ -86,19 +62,17 @@ int run_classify(const ClassifyOptions& o) {
   std::cout << "touching   ";
   if (c.touching.empty()) std::cout << " none";
   for (std::size_t t = 0; t < c.touching.size(); ++t) {
-    std::cout << " " << to_string(c.touching[t]) << (c.covered[t] ? " (covered)" : "");
+    std::cout << " " << to_string(c.touching[t]) << (c.principal[t] ? "" : " (covered)");
   }
   std::cout << "\njoints     ";
-  if (joints.empty()) std::cout << " none (one link)";
-  for (std::size_t k = 0; k < joints.size(); ++k) std::cout << " v" << k + 1 << " " << joint_state_text(joints[k]);
+  if (c.joint_states.empty()) std::cout << " none (one link)";
+  for (std::size_t k = 0; k < c.joint_states.size(); ++k) std::cout << " v" << k + 1 << " " << c.joint_states[k];
   std::cout << "\nB vertices ";
-  for (std::size_t v = 0; v <= n; ++v) std::cout << " v" << v << " " << to_string(c.b_labels[v]) << (v < n ? "," : "");
+  for (std::size_t v = 0; v <= n; ++v) std::cout << " v" << v << " " << c.b_vertex_labels[v] << (v < n ? "," : "");
   std::cout << "\nA vertices ";
-  for (std::size_t v = 0; v < m; ++v) {
-    std::cout << " v" << v << " " << (scene.polygon.vertex_convex(v) ? "convex" : "reflex") << (v + 1 < m ? "," : "");
-  }
+  for (std::size_t v = 0; v < m; ++v) std::cout << " v" << v << " " << c.a_vertex_labels[v] << (v + 1 < m ? "," : "");
   std::cout << "\nfree        " << (c.free ? "yes" : "no") << "\n";
-  for (const auto& v : c.violations) std::cout << "  not free: " << describe(v, scene) << "\n";
+  for (const auto& v : c.why_not_free) std::cout << "  not free: " << v << "\n";
   if (o.stats) std::cout << "\npredicate stages (filtered: interval first, exact when undecided)\n" << stats.table();
   return 0;
 }

@@ -7,7 +7,7 @@
 #include <functional>
 #include <string>
 
-#include "csgen/kernel/scene.h"
+#include "csgen/csgen.h"
 
 namespace csgen::cli {
 
@@ -22,9 +22,6 @@ Runner add_verify(CLI::App& app);
 Runner add_render(CLI::App& app);
 Runner add_report(CLI::App& app);
 Runner add_validate(CLI::App& app);
-
-// Reads a scene file, or the built-in paper example for "" or "paper".
-Scene load_scene(const std::string& path);
 
 // Thrown for a bad command-line argument; printed as one line, exit code 2.
 struct ArgumentError : std::runtime_error {

@@ -6,15 +6,46 @@
 // must not read as a refutation).
 
 #include <CLI/CLI.hpp>
+#include <gmp.h>
+#include <unistd.h>
 
+#include <cstdlib>
+#include <cstring>
 #include <iostream>
 #include <new>
 
 #include "commands.h"
 #include "csgen/kernel/input_error.h"
 
+namespace {
+
+// GMP (and MPFR, MPFI on top of it) abort when an allocation fails, which
+// would read as a crash (exit 134). Its manual allows allocation functions
+// only to end the program, not to throw: so end it the way DESIGN §6 says,
+// one line and exit 3. (Output files are written to a temporary name and
+// renamed when complete, so none is left half-written.)
+[[noreturn]] void out_of_memory() {
+  static const char message[] = "csgen: internal error: out of memory\n";
+  [[maybe_unused]] ssize_t written = write(STDERR_FILENO, message, sizeof message - 1);
+  _exit(3);
+}
+void* gmp_allocate(std::size_t size) {
+  void* p = std::malloc(size);
+  if (!p) out_of_memory();
+  return p;
+}
+void* gmp_reallocate(void* old, std::size_t, std::size_t size) {
+  void* p = std::realloc(old, size);
+  if (!p) out_of_memory();
+  return p;
+}
+void gmp_free(void* p, std::size_t) { std::free(p); }
+
+}  // namespace
+
 int main(int argc, char** argv) {
   using namespace csgen;
+  mp_set_memory_functions(gmp_allocate, gmp_reallocate, gmp_free);
   CLI::App app{"csgen - certified contact state graphs between a polygon and a planar kinematic chain"};
   app.require_subcommand(1);
   app.set_version_flag("--version", "csgen 0.1.0");

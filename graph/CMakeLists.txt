@@ -8,6 +8,6 @@ add_library(csgen_graph
   src/validate.cpp
   src/validation_report.cpp
 )
-target_include_directories(csgen_graph PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+csgen_install_module(csgen_graph graph)
 find_package(Threads REQUIRED)
 target_link_libraries(csgen_graph PUBLIC csgen_motion Threads::Threads PRIVATE nlohmann_json::nlohmann_json)

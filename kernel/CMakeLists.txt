@@ -8,8 +8,8 @@ add_library(csgen_kernel
   src/exact_signs.cpp
   src/predicate_stats.cpp
 )
-target_include_directories(csgen_kernel PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+csgen_install_module(csgen_kernel kernel)
 # CGAL is used privately (interval filter); public headers include only GMP/MPFI.
 target_link_libraries(csgen_kernel
-  PUBLIC ${MPFI_LIB} ${MPFR_LIB} ${GMPXX_LIB} ${GMP_LIB}
-  PRIVATE CGAL::CGAL nlohmann_json::nlohmann_json)
+  PUBLIC csgen::mpfi csgen::mpfr csgen::gmpxx csgen::gmp nlohmann_json::nlohmann_json
+  PRIVATE CGAL::CGAL)

@@ -18,7 +18,7 @@ add_library(csgen_motion
   src/compliant_join.cpp
   src/search_variants.cpp
 )
-target_include_directories(csgen_motion PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+csgen_install_module(csgen_motion motion)
 # Eigen and CGAL stay private: only newton.cpp/krawczyk.cpp and the interval
 # translation units include them.
 target_link_libraries(csgen_motion PUBLIC csgen_topology PRIVATE Eigen3::Eigen CGAL::CGAL nlohmann_json::nlohmann_json)

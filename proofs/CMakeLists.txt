@@ -11,8 +11,8 @@ add_library(csgen_proofs
   src/verify.cpp
   src/validation_file.cpp
 )
-target_include_directories(csgen_proofs PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include
-                                        PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
+csgen_install_module(csgen_proofs proofs)
+target_include_directories(csgen_proofs PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/src)
 target_link_libraries(csgen_proofs PUBLIC csgen_kernel PRIVATE nlohmann_json::nlohmann_json Threads::Threads)
 
 get_target_property(_proofs_links csgen_proofs LINK_LIBRARIES)

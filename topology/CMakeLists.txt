@@ -6,5 +6,5 @@ add_library(csgen_topology
   src/pruning_rules.cpp
   src/hypotheses.cpp
 )
-target_include_directories(csgen_topology PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/include)
+csgen_install_module(csgen_topology topology)
 target_link_libraries(csgen_topology PUBLIC csgen_kernel)
