@@ -42,6 +42,15 @@ csgen_test(proofs_tests
   LIBS csgen_proofs csgen_graph nlohmann_json::nlohmann_json)
 add_dependencies(proofs_tests csgen)
 
+# The facade alone (it compiles on its own), and the installed package used
+# by a separate CMake project.
+csgen_test(api_tests
+  SOURCES api/facade_test.cpp
+  LIBS csgen::csgen)
+add_test(NAME Install.CMakeConsumer
+         COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/install/consumer.sh ${CMAKE_BINARY_DIR} ${PROJECT_SOURCE_DIR})
+set_tests_properties(Install.CMakeConsumer PROPERTIES TIMEOUT 900)
+
 csgen_test(cli_tests
   SOURCES cli/cli_test.cpp
   LIBS csgen_kernel nlohmann_json::nlohmann_json)

@@ -58,7 +58,7 @@ struct ClassifyReport {
   std::vector<PrincipalContact> touching;  // every touching pair
   std::vector<bool> principal;             // per touching pair: not covered by a line contact
   std::vector<std::string> joint_states;   // joints v1..v(n-1): "--", "-", "0", "+", "++", "fold"
-  std::vector<std::string> b_vertex_labels;  // chain vertices: "not in contact", "convex", "concave"
+  std::vector<std::string> b_vertex_labels;  // chain vertices: "no contact", "convex", "concave"
   std::vector<std::string> a_vertex_labels;  // A's vertices: "convex", "reflex"
   bool free = false;
   std::vector<std::string> why_not_free;

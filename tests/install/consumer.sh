@@ -1,0 +1,24 @@
+#!/bin/sh
+# Installs csgen from the build tree into a temporary prefix, then configures,
+# builds and runs examples/cmake-consumer against it (a separate CMake
+# project: find_package(csgen REQUIRED), csgen::csgen), and checks what it
+# prints. Usage: consumer.sh BUILD_DIR SOURCE_DIR
+set -eu
+BUILD=$1
+SOURCE=$2
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+cmake --install "$BUILD" --prefix "$TMP/prefix" > "$TMP/install.log"
+test -f "$TMP/prefix/lib/cmake/csgen/csgenConfig.cmake"
+test -f "$TMP/prefix/lib/cmake/csgen/csgenConfigVersion.cmake"
+test -f "$TMP/prefix/include/csgen/csgen.h"
+cmake -S "$SOURCE/examples/cmake-consumer" -B "$TMP/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$TMP/prefix" > "$TMP/configure.log"
+cmake --build "$TMP/consumer" > "$TMP/build.log" || { cat "$TMP/build.log"; exit 1; }
+"$TMP/consumer/consumer" > "$TMP/out.txt"
+cat "$TMP/out.txt"
+# The paper's seed is a 2-dimensional state (8 unknowns, 6 equations);
+# (3, 0) -> (3, -5/2) has exactly the CF {e0-v0} and is free.
+grep -q '^certified {v0-e0, v1-e1, v2-e2}: dimension 2, ' "$TMP/out.txt"
+grep -q '^classified {e0-v0}, free$' "$TMP/out.txt"
+grep -q '^bad input: cf: PC "v7-e0": polygon A has no vertex v7 (it has v0..v2)$' "$TMP/out.txt"
