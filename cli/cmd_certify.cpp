@@ -66,25 +66,11 @@ int run_certify(const CertifyCliOptions& o) {
   ConstraintSystem sys(scene, cf);
 
   if (o.json) {
-    nlohmann::json j;
-    j["cf"] = to_string(cf);
-    j["certified"] = r.certified;
-    j["dimension"] = sys.dimension();
-    j["candidates_tried"] = r.candidates_tried;
+    nlohmann::json j = certify_json(scene, cf, r);
     j["milliseconds"] = ms;
     j["krawczyk"] = {{"double_tests", ks.double_tests}, {"double_passes", ks.double_passes},
                      {"mpfi_tests", ks.mpfi_tests},     {"mpfi_passes", ks.mpfi_passes},
                      {"escalations", ks.escalations}};
-    if (r.certified) {
-      const StateCertificate& c = *r.certificate;
-      j["kind"] = c.kind == StateCertificate::Kind::Exact ? "exact" : "box";
-      j["precision_bits"] = c.kind == StateCertificate::Kind::Exact ? 0 : c.precision_bits;
-      j["box_radius"] = c.box_radius();
-      j["vertices"] = c.vertices_float;
-      j["certificate"] = state_certificate_to_json(c, sys);
-    } else {
-      j["reason"] = r.reason;
-    }
     std::cout << j.dump(2) << "\n";
     return 0;
   }

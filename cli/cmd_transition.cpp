@@ -52,7 +52,7 @@ int run_transition(const TransitionCliOptions& o) {
   Scene scene = load_scene(o.scene);
   ContactFormation from = parse_contact_formation(o.from, scene, "", "--from");
   ContactFormation to = parse_contact_formation(o.to, scene, "", "--to");
-  CertifyOptions copts;
+  std::optional<FloatGuess> guess;
   if (!o.guess.empty()) {
     std::vector<ExactPoint> pts;
     try {
@@ -64,51 +64,33 @@ int run_transition(const TransitionCliOptions& o) {
       throw ArgumentError("--guess", "expected " + std::to_string(scene.chain.vertex_count()) + " chain vertices, got " +
                                          std::to_string(pts.size()));
     }
-    std::vector<std::array<double, 2>> g;
-    for (const auto& p : pts) g.push_back({to_double(p.x), to_double(p.y)});
-    copts.guess = g;
-  } else {
-    for (const auto& seed : parse_seeds(scene)) {
-      if (seed.cf == from && seed.spec->guess) copts.guess = *seed.spec->guess;
-    }
+    guess.emplace();
+    for (const auto& p : pts) guess->push_back({to_double(p.x), to_double(p.y)});
   }
-  CertifyResult state = certify_state(scene, from, copts);
-  if (!state.certified) {
+  const TransitionReport report = find_certified_transition(scene, from, to, guess, !o.float_only);
+  if (!report.outcome) {
     if (o.json) {
-      std::cout << nlohmann::json{{"from_certified", false}, {"reason", state.reason}}.dump(2) << "\n";
+      std::cout << transition_json(from, to, report).dump(2) << "\n";
     } else {
-      std::printf("from state   %s not certified: %s\n", to_string(from).c_str(), state.reason.c_str());
+      std::printf("from state   %s not certified: %s\n", to_string(from).c_str(), report.from.reason.c_str());
     }
     return 0;
   }
-  ConstraintSystem sys(scene, from);
-  TransitionOptions topts;
-  topts.certify = !o.float_only;
-  TransitionOutcome t = find_transition(scene, StateAnchor{&*state.certificate, &sys}, to, topts);
+  const TransitionOutcome& t = *report.outcome;
   if (!o.svg.empty()) write_path_svg(o, scene, from, to, t);
+  if (o.json) {
+    nlohmann::json j = transition_json(from, to, report);
+    j["seconds"] = t.seconds;
+    std::cout << j.dump(2) << "\n";
+    return 0;
+  }
   std::string kind = t.assignment ? to_string(t.assignment->direction) : "-";
   std::string changes;
   if (t.assignment) {
     for (const auto& c : t.assignment->changes) changes += (changes.empty() ? "" : "; ") + describe(c);
   }
-  if (o.json) {
-    nlohmann::json j;
-    j["from"] = to_string(from);
-    j["to"] = to_string(to);
-    j["status"] = to_string(t.status);
-    j["kind"] = kind;
-    j["changes"] = changes;
-    j["reason"] = t.reason;
-    j["variant"] = t.variant;
-    j["pieces"] = t.pieces;
-    j["segments"] = t.path ? t.path->segments.size() : 0;
-    j["seconds"] = t.seconds;
-    j["endpoint"] = t.endpoint_float;
-    std::cout << j.dump(2) << "\n";
-    return 0;
-  }
   std::printf("from         %s (%s certificate)\n", to_string(from).c_str(),
-              state.certificate->kind == StateCertificate::Kind::Exact ? "exact" : "box");
+              report.from.certificate->kind == StateCertificate::Kind::Exact ? "exact" : "box");
   std::printf("to           %s\n", to_string(to).c_str());
   std::printf("motion       %s: %s\n", kind.c_str(), changes.c_str());
   std::printf("outcome      %s\n", to_string(t.status).c_str());

@@ -12,6 +12,7 @@
 #include "csgen/kernel/configuration.h"
 #include "csgen/kernel/exact_signs.h"
 #include "csgen/kernel/scene_io.h"
+#include "csgen/motion/certificate_json.h"
 #include "csgen/topology/classify.h"
 #include "csgen/topology/joint_state.h"
 
@@ -39,14 +40,19 @@ std::vector<ExactPoint> parse_vertices(const std::string& text) {
   }
 }
 
-ClassifyReport classify_configuration(const Scene& scene, const std::vector<ExactPoint>& vertices) {
-  std::optional<Configuration> config;
-  try {
-    config = Configuration::from_vertices(scene.chain, vertices);
-  } catch (const std::invalid_argument& e) {
-    throw InputError("", "vertices", e.what());
+ClassifyReport classify_configuration(const Scene& scene, const std::vector<ExactPoint>& vertices, bool check_lengths) {
+  if (vertices.size() != scene.chain.vertex_count()) {
+    throw InputError("", "vertices", "expected " + std::to_string(scene.chain.vertex_count()) + " chain vertices v0..v" +
+                                         std::to_string(scene.chain.links()) + ", got " + std::to_string(vertices.size()));
   }
-  ExactSigns signs(scene.polygon, scene.chain, *config);
+  if (check_lengths) {
+    try {
+      Configuration::from_vertices(scene.chain, vertices);
+    } catch (const std::invalid_argument& e) {
+      throw InputError("", "vertices", e.what());
+    }
+  }
+  ExactSigns signs(scene.polygon, scene.chain, vertices);
   const Classification c = classify(signs);
   ClassifyReport r;
   r.cf = c.cf;
@@ -101,8 +107,49 @@ CertifyResult certify(const Scene& scene, const ContactFormation& cf, const std:
   return certify_state(scene, cf, o);
 }
 
+nlohmann::json certify_json(const Scene& scene, const ContactFormation& cf, const CertifyResult& r) {
+  const ConstraintSystem sys(scene, cf);
+  nlohmann::json j;
+  j["cf"] = to_string(cf);
+  j["certified"] = r.certified;
+  j["dimension"] = sys.dimension();
+  j["candidates_tried"] = r.candidates_tried;
+  if (r.certified) {
+    const StateCertificate& c = *r.certificate;
+    j["kind"] = c.kind == StateCertificate::Kind::Exact ? "exact" : "box";
+    j["precision_bits"] = c.kind == StateCertificate::Kind::Exact ? 0 : c.precision_bits;
+    j["box_radius"] = c.box_radius();
+    j["vertices"] = c.vertices_float;
+    j["certificate"] = state_certificate_to_json(c, sys);
+  } else {
+    j["reason"] = r.reason;
+  }
+  return j;
+}
+
+nlohmann::json transition_json(const ContactFormation& from, const ContactFormation& to, const TransitionReport& r) {
+  if (!r.outcome) return {{"from_certified", false}, {"reason", r.from.reason}};
+  const TransitionOutcome& t = *r.outcome;
+  std::string changes;
+  if (t.assignment) {
+    for (const auto& c : t.assignment->changes) changes += (changes.empty() ? "" : "; ") + describe(c);
+  }
+  nlohmann::json j;
+  j["from"] = to_string(from);
+  j["to"] = to_string(to);
+  j["status"] = to_string(t.status);
+  j["kind"] = t.assignment ? to_string(t.assignment->direction) : "-";
+  j["changes"] = changes;
+  j["reason"] = t.reason;
+  j["variant"] = t.variant;
+  j["pieces"] = t.pieces;
+  j["segments"] = t.path ? t.path->segments.size() : 0;
+  j["endpoint"] = t.endpoint_float;
+  return j;
+}
+
 TransitionReport find_certified_transition(const Scene& scene, const ContactFormation& from, const ContactFormation& to,
-                                           const std::optional<FloatGuess>& guess) {
+                                           const std::optional<FloatGuess>& guess, bool certify_motion) {
   std::optional<FloatGuess> start = guess;
   if (!start) {
     for (const auto& seed : parse_seeds(scene)) {
@@ -112,7 +159,9 @@ TransitionReport find_certified_transition(const Scene& scene, const ContactForm
   TransitionReport r{certify(scene, from, start), std::nullopt};
   if (!r.from.certified) return r;
   const ConstraintSystem system(scene, from);
-  r.outcome = find_transition(scene, StateAnchor{&*r.from.certificate, &system}, to);
+  TransitionOptions options;
+  options.certify = certify_motion;
+  r.outcome = find_transition(scene, StateAnchor{&*r.from.certificate, &system}, to, options);
   return r;
 }
 

@@ -64,8 +64,11 @@ struct ClassifyReport {
   std::vector<std::string> why_not_free;
 };
 // The chain's vertices v0..vn, exact; throws InputError ("vertices") when
-// their number or a link's length is wrong.
-ClassifyReport classify_configuration(const Scene& scene, const std::vector<ExactPoint>& vertices);
+// their number is wrong, or (check_lengths) a link's length is. Without the
+// length check the points are classified as drawn (another tool's float
+// configuration, whose lengths are never exact).
+ClassifyReport classify_configuration(const Scene& scene, const std::vector<ExactPoint>& vertices,
+                                      bool check_lengths = true);
 // The object `csgen classify --json` prints.
 nlohmann::json classify_json(const Scene& scene, const std::vector<ExactPoint>& vertices, const ClassifyReport& report);
 
@@ -77,15 +80,26 @@ using FloatGuess = std::vector<std::array<double, 2>>;  // chain vertices p0..pn
 // else (no guess) by csgen's deterministic search.
 CertifyResult certify(const Scene& scene, const ContactFormation& cf, const std::optional<FloatGuess>& guess = std::nullopt);
 
+// The object `csgen certify --json` prints (without its timing): cf,
+// certified, dimension, candidates_tried, and kind, precision_bits,
+// box_radius, vertices, certificate, or reason.
+nlohmann::json certify_json(const Scene& scene, const ContactFormation& cf, const CertifyResult& result);
+
 struct TransitionReport {
   CertifyResult from;                        // the from-state's certificate
   std::optional<TransitionOutcome> outcome;  // when the from-state certified
 };
 // The from-state certified (from the guess, else the scene's seed guess for
 // that CF, else by search), then a certified neighbouring transition into
-// `to` searched from it (paper §IV-V.B, DESIGN §5).
+// `to` searched from it (paper §IV-V.B, DESIGN §5). With certify false,
+// the float-only search (a motion found numerically, not certified).
 TransitionReport find_certified_transition(const Scene& scene, const ContactFormation& from, const ContactFormation& to,
-                                           const std::optional<FloatGuess>& guess = std::nullopt);
+                                           const std::optional<FloatGuess>& guess = std::nullopt, bool certify = true);
+
+// The object `csgen transition --json` prints (without its timing): from,
+// to, status, kind, changes, reason, variant, pieces, segments, endpoint;
+// or from_certified false and the reason.
+nlohmann::json transition_json(const ContactFormation& from, const ContactFormation& to, const TransitionReport& report);
 
 // ---- graphs, the checker, validation
 
