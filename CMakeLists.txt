@@ -36,6 +36,19 @@ else()
   set(CSGEN_JEMALLOC "")
 endif()
 
+# Python: Debian's system interpreter (/usr/bin/python3), not another one
+# that happens to be first on the PATH (pyenv, conda): the module is built
+# against its headers (python3-dev) and tested with its pytest.
+option(CSGEN_BUILD_PYTHON "Build the Python module (pybind11)" ON)
+if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
+  set(Python3_EXECUTABLE /usr/bin/python3)
+endif()
+if(CSGEN_BUILD_PYTHON)
+  find_package(Python3 REQUIRED COMPONENTS Interpreter Development.Module)
+else()
+  find_package(Python3 REQUIRED COMPONENTS Interpreter)
+endif()
+
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 

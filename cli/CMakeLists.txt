@@ -1,4 +1,7 @@
 add_subdirectory(api)
+if(CSGEN_BUILD_PYTHON)
+  add_subdirectory(python)
+endif()
 
 add_executable(csgen
   main.cpp

@@ -56,6 +56,16 @@ csgen_test(cli_tests
   LIBS csgen_kernel nlohmann_json::nlohmann_json)
 add_dependencies(cli_tests csgen)
 
+# The Python module's own tests and the Hypothesis example (Debian's python3,
+# python3-pytest, python3-hypothesis), against the module in build/python.
+if(CSGEN_BUILD_PYTHON)
+  set(_csgen_python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
+                        "CSGEN_BINARY=$<TARGET_FILE:csgen>" "CSGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  add_test(NAME Python.Module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/cli/python/tests)
+  add_test(NAME Python.Examples COMMAND ${Python3_EXECUTABLE} -m pytest -q -s -p no:cacheprovider ${PROJECT_SOURCE_DIR}/examples/python)
+  set_tests_properties(Python.Module Python.Examples PROPERTIES ENVIRONMENT "${_csgen_python_env}" TIMEOUT 900)
+endif()
+
 # The HTML report of the paper example in headless Chromium (issue 7): the
 # DOM holds every state and transition picture, the screenshot is painted.
 find_package(Python3 REQUIRED COMPONENTS Interpreter)

@@ -12,6 +12,9 @@ cmake --install "$BUILD" --prefix "$TMP/prefix" > "$TMP/install.log"
 test -f "$TMP/prefix/lib/cmake/csgen/csgenConfig.cmake"
 test -f "$TMP/prefix/lib/cmake/csgen/csgenConfigVersion.cmake"
 test -f "$TMP/prefix/include/csgen/csgen.h"
+# The Python module comes with the package (Debian's layout).
+PYTHONPATH="$TMP/prefix/lib/python3/dist-packages" PYTHONDONTWRITEBYTECODE=1 /usr/bin/python3 -c \
+  "import csgen; s = csgen.load_scene('paper'); assert csgen.classify(csgen.load_scene('$SOURCE/scenes/segment_triangle.json'), '3,0 3,-5/2')['cf'] == ['e0-v0']; print('python:', s)"
 cmake -S "$SOURCE/examples/cmake-consumer" -B "$TMP/consumer" -G Ninja -DCMAKE_BUILD_TYPE=Release \
       -DCMAKE_PREFIX_PATH="$TMP/prefix" > "$TMP/configure.log"
 cmake --build "$TMP/consumer" > "$TMP/build.log" || { cat "$TMP/build.log"; exit 1; }
