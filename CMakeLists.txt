@@ -70,12 +70,18 @@ include(${CSGEN_DEPENDENCIES_FILE})
 
 # Each module library is installed and exported as csgen::<module>; the
 # facade (cli/api, <csgen/csgen.h>) as csgen::csgen.
+# (A third argument names another export set: csgen::testing, which needs
+# RapidCheck, is csgenTestingTargets, loaded only where RapidCheck is found.)
 function(csgen_install_module target export_name)
+  set(export_set csgenTargets)
+  if(ARGC GREATER 2)
+    set(export_set ${ARGV2})
+  endif()
   set_target_properties(${target} PROPERTIES EXPORT_NAME ${export_name})
   add_library(csgen::${export_name} ALIAS ${target})
   target_include_directories(${target} PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-  install(TARGETS ${target} EXPORT csgenTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
+  install(TARGETS ${target} EXPORT ${export_set} ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR}
                                                 LIBRARY DESTINATION ${CMAKE_INSTALL_LIBDIR})
   install(DIRECTORY ${CMAKE_CURRENT_SOURCE_DIR}/include/ DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 endfunction()
@@ -95,7 +101,8 @@ install(EXPORT csgenTargets NAMESPACE csgen:: DESTINATION ${CSGEN_CMAKE_DIR})
 file(CONFIGURE OUTPUT ${CMAKE_BINARY_DIR}/csgenConfig.cmake CONTENT [=[
 # csgen @PROJECT_VERSION@: certified contact state graphs (find_package(csgen)).
 # Targets: csgen::csgen (the facade <csgen/csgen.h> and every module),
-# csgen::kernel, csgen::topology, csgen::motion, csgen::graph, csgen::proofs.
+# csgen::kernel, csgen::topology, csgen::motion, csgen::graph, csgen::proofs,
+# and csgen::testing (<csgen/testing/generators.h>) where RapidCheck is found.
 include(CMakeFindDependencyMacro)
 find_dependency(CGAL)
 find_dependency(Eigen3 3.3 NO_MODULE)
@@ -103,6 +110,11 @@ find_dependency(nlohmann_json 3)
 find_dependency(Threads)
 include("${CMAKE_CURRENT_LIST_DIR}/csgenDependencies.cmake")
 include("${CMAKE_CURRENT_LIST_DIR}/csgenTargets.cmake")
+# csgen::testing (RapidCheck generators for property tests) where RapidCheck is.
+find_package(rapidcheck QUIET)
+if(rapidcheck_FOUND AND EXISTS "${CMAKE_CURRENT_LIST_DIR}/csgenTestingTargets.cmake")
+  include("${CMAKE_CURRENT_LIST_DIR}/csgenTestingTargets.cmake")
+endif()
 ]=] @ONLY)
 write_basic_package_version_file(${CMAKE_BINARY_DIR}/csgenConfigVersion.cmake COMPATIBILITY SameMinorVersion)
 install(FILES ${CMAKE_BINARY_DIR}/csgenConfig.cmake ${CMAKE_BINARY_DIR}/csgenConfigVersion.cmake

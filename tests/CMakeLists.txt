@@ -2,10 +2,9 @@ find_package(GTest REQUIRED)
 find_package(rapidcheck REQUIRED)
 include(GoogleTest)
 
-# Shared helpers: constructed configurations for property tests.
-add_library(csgen_test_support STATIC support/construct.cpp)
-target_include_directories(csgen_test_support PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/support)
-target_link_libraries(csgen_test_support PUBLIC csgen_topology)
+# Shared helpers: constructed configurations for property tests
+# (csgen::testing, support/).
+add_subdirectory(support)
 
 function(csgen_test name)
   cmake_parse_arguments(T "" "" "SOURCES;LIBS" ${ARGN})
@@ -26,16 +25,16 @@ csgen_test(kernel_tests
 csgen_test(topology_tests
   SOURCES topology/pc_test.cpp topology/classify_test.cpp topology/hypotheses_test.cpp
           topology/rules_test.cpp topology/properties_test.cpp
-  LIBS csgen_test_support)
+  LIBS csgen_testing)
 
 csgen_test(motion_tests
   SOURCES motion/constraint_system_test.cpp motion/state_certificate_test.cpp motion/properties_test.cpp motion/transition_test.cpp
           motion/box_classification_test.cpp motion/transition_properties_test.cpp
-  LIBS csgen_motion csgen_test_support)
+  LIBS csgen_motion csgen_testing)
 
 csgen_test(graph_tests
   SOURCES graph/graph_test.cpp graph/render_test.cpp graph/completeness_test.cpp graph/validate_test.cpp
-  LIBS csgen_graph csgen_proofs csgen_test_support nlohmann_json::nlohmann_json)
+  LIBS csgen_graph csgen_proofs csgen_testing nlohmann_json::nlohmann_json)
 
 csgen_test(proofs_tests
   SOURCES proofs/verify_test.cpp

@@ -15,7 +15,7 @@
 #include <stdexcept>
 #include <string>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/graph/contact_state_graph.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/classify.h"

@@ -25,3 +25,13 @@ cat "$TMP/out.txt"
 grep -q '^certified {v0-e0, v1-e1, v2-e2}: dimension 2, ' "$TMP/out.txt"
 grep -q '^classified {e0-v0}, free$' "$TMP/out.txt"
 grep -q '^bad input: cf: PC "v7-e0": polygon A has no vertex v7 (it has v0..v2)$' "$TMP/out.txt"
+# The property-test example (csgen::testing, RapidCheck): the correct float
+# classifier has the property, the one with the planted tolerance bug is
+# caught.
+cmake -S "$SOURCE/examples/property-test" -B "$TMP/property" -G Ninja -DCMAKE_BUILD_TYPE=Release \
+      -DCMAKE_PREFIX_PATH="$TMP/prefix" > "$TMP/configure-property.log"
+cmake --build "$TMP/property" > "$TMP/build-property.log" || { cat "$TMP/build-property.log"; exit 1; }
+RC_PARAMS="seed=20261215" "$TMP/property/float_classifier_test" > "$TMP/property.txt" 2>&1 || { cat "$TMP/property.txt"; exit 1; }
+grep -q '^\[  PASSED  \] 2 tests' "$TMP/property.txt"
+grep -q 'Falsifiable after' "$TMP/property.txt"
+echo "property example: passed, planted bug caught"

@@ -5,7 +5,7 @@
 
 #include <cmath>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/box_classification.h"
 #include "csgen/motion/constraint_system.h"

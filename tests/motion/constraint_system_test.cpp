@@ -2,7 +2,7 @@
 
 #include <gtest/gtest.h>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/constraint_system.h"
 

@@ -6,7 +6,7 @@
 
 #include <random>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/motion/state_certificate.h"
 
 namespace csgen {

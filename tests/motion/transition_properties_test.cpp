@@ -5,7 +5,7 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/motion/transition.h"
 #include "csgen/topology/hypotheses.h"
 

@@ -7,7 +7,7 @@
 #include <cmath>
 #include <set>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/tracking.h"
 #include "csgen/motion/transition.h"

@@ -3,7 +3,7 @@
 
 #include <gtest/gtest.h>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/classify.h"
 #include "csgen/topology/joint_state.h"

@@ -1,6 +1,6 @@
 #include <gtest/gtest.h>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/contact_formation.h"

@@ -8,7 +8,8 @@
 #include <map>
 #include <random>
 
-#include "construct.h"
+#include "csgen/testing/construct.h"
+#include "csgen/testing/generators.h"
 #include "csgen/topology/classify.h"
 #include "csgen/topology/joint_state.h"
 #include "csgen/topology/pruning_rules.h"
@@ -178,6 +179,37 @@ RC_GTEST_PROP(Classification, LineContactsEndInTouchingEndpointPairs, ()) {
       if (a_ok && b_ok && q != pc && !(q.a.is_edge() && q.b.is_edge())) ++ends;
     }
     RC_ASSERT(ends >= 2);
+  }
+}
+
+// csgen::testing's generators deliver what they promise: a free exact
+// configuration whose CF has a PC of the kind asked for, and a float one
+// within the offset of it.
+RC_GTEST_PROP(TestingGenerators, NearContactConfigurationsHaveTheirKindOfContact, ()) {
+  const Scene scene = *rc::gen::arbitrary<Scene>();
+  const auto kind = *rc::gen::element(testing::ContactKind::VertexOnEdge, testing::ContactKind::VertexOfAOnLink,
+                                      testing::ContactKind::VertexAtVertex, testing::ContactKind::LinkAlongEdge);
+  const testing::FloatConfiguration c = *testing::near_contact(scene, kind, 1e-7);
+  const Classification cl = classify_exact(scene, Configuration::from_vertices(scene.chain, c.origin.vertices));
+  RC_ASSERT(cl.free);
+  bool found = false;
+  for (const auto& pc : cl.cf) {
+    const auto t = pc.type();
+    found = found || (kind == testing::ContactKind::VertexOnEdge && t == PrincipalContact::Type::EV) ||
+            (kind == testing::ContactKind::VertexOfAOnLink && t == PrincipalContact::Type::VE) ||
+            (kind == testing::ContactKind::VertexAtVertex && t == PrincipalContact::Type::VV) ||
+            (kind == testing::ContactKind::LinkAlongEdge && t == PrincipalContact::Type::EE);
+  }
+  RC_ASSERT(found);
+  RC_ASSERT(c.offset <= 1e-7);
+  RC_ASSERT(c.vertices.size() == scene.chain.vertex_count());
+  // (Each coordinate is the rounded exact one plus the move, itself rounded:
+  // within the offset up to a few units in the last place.)
+  for (std::size_t k = 0; k < c.vertices.size(); ++k) {
+    for (int i = 0; i < 2; ++i) {
+      const double origin = to_double(i ? c.origin.vertices[k].y : c.origin.vertices[k].x);
+      RC_ASSERT(std::fabs(c.vertices[k][std::size_t(i)] - origin) <= 1e-7 + 1e-14 * (1 + std::fabs(origin)));
+    }
   }
 }
 

@@ -1,4 +1,4 @@
-#include "construct.h"
+#include "csgen/testing/construct.h"
 
 #include <algorithm>
 
