@@ -251,15 +251,19 @@ void refute_state(const Model& m, const ForeignState& fs, StateValidation& out) 
   std::vector<IPoint> box;
   for (const auto& p : v) box.push_back({{p.x - m.tol, p.x + m.tol}, {p.y - m.tol, p.y + m.tol}});
   auto fixed = [](const ExactPoint& p) { return IPoint{{p.x, p.x}, {p.y, p.y}}; };
+  auto crossing = [](int link, int edge_of_a, int other_link) {
+    Refutation r;
+    r.kind = Refutation::Kind::Crossing;
+    r.link = link;
+    r.edge_of_a = edge_of_a;
+    r.other_link = other_link;
+    return r;
+  };
   const std::size_t n = scene.chain.links();
   for (std::size_t k = 0; k < n; ++k) {
     for (std::size_t i = 0; i < poly.size(); ++i) {
       if (certainly_cross(box[k], box[k + 1], fixed(poly.vertex(i)), fixed(poly.vertex(poly.next(i))))) {
-        Refutation r;
-        r.kind = Refutation::Kind::Crossing;
-        r.link = int(k);
-        r.edge_of_a = int(i);
-        refute(r, "link " + std::to_string(k) + " crosses A's edge e" + std::to_string(i) +
+        refute(crossing(int(k), int(i), -1), "link " + std::to_string(k) + " crosses A's edge e" + std::to_string(i) +
                       " at every configuration within the tolerance: the chain penetrates A");
         return;
       }
@@ -268,11 +272,7 @@ void refute_state(const Model& m, const ForeignState& fs, StateValidation& out) 
   for (std::size_t k = 0; k < n; ++k) {
     for (std::size_t l = k + 2; l < n; ++l) {
       if (certainly_cross(box[k], box[k + 1], box[l], box[l + 1])) {
-        Refutation r;
-        r.kind = Refutation::Kind::Crossing;
-        r.link = int(k);
-        r.other_link = int(l);
-        refute(r, "links " + std::to_string(k) + " and " + std::to_string(l) +
+        refute(crossing(int(k), -1, int(l)), "links " + std::to_string(k) + " and " + std::to_string(l) +
                       " cross at every configuration within the tolerance: the chain penetrates itself");
         return;
       }
