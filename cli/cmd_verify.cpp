@@ -1,4 +1,4 @@
-// csgen verify graph.json [--all] [--threads N] [--json]
+// csgen verify FILE [--all] [--threads N] [--json] [--scene SCENE]
 //
 // The independent checker (proofs/): exit 0 when every certificate checks,
 // 1 when one fails (the first failing item and why; --all lists all), 2 when
@@ -20,6 +20,7 @@ struct VerifyCliOptions {
   std::string graph;
   bool all = false, json = false;
   int threads = 1;
+  std::string scene;
 };
 
 int run_verify(const VerifyCliOptions& o) {
@@ -27,6 +28,7 @@ int run_verify(const VerifyCliOptions& o) {
   proofs::VerifyOptions opts;
   opts.all = o.all;
   opts.threads = o.threads;
+  opts.scene = o.scene;
   const proofs::VerifyReport r = proofs::verify_graph_file(o.graph, opts);
   if (o.json) {
     nlohmann::json j = {{"ok", r.ok},
@@ -63,10 +65,12 @@ int run_verify(const VerifyCliOptions& o) {
 
 Runner add_verify(CLI::App& app) {
   auto o = std::make_shared<VerifyCliOptions>();
-  app.add_option("graph", o->graph, "graph file (csgen-graph/1)")->required();
+  app.add_option("graph", o->graph, "graph file (csgen-graph/1) or validation report (csgen-validation/1)")->required();
   app.add_flag("--all", o->all, "check everything and list every failure");
   app.add_option("--threads", o->threads, "worker threads for the transitions (default 1)");
   app.add_flag("--json", o->json, "print the report as JSON");
+  app.add_option("--scene", o->scene,
+                 "your scene file (or 'paper'): the file's embedded scene must equal it exactly (names and units aside)");
   return [o]() { return run_verify(*o); };
 }
 

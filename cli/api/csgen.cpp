@@ -18,12 +18,23 @@
 
 namespace csgen {
 
-Scene load_scene(const std::string& path_or_paper) {
-  if (path_or_paper.empty() || path_or_paper == "paper") return builtin_paper_scene();
-  return read_scene_file(path_or_paper);
+namespace {
+
+// Every command validates all of a scene: its seeds' PCs too (a PC of an
+// element the scene lacks is bad input wherever the scene is read).
+Scene validated(Scene scene) {
+  parse_seeds(scene);
+  return scene;
 }
 
-Scene scene_from_text(std::string_view json_text, const std::string& name) { return parse_scene_text(json_text, name); }
+}  // namespace
+
+Scene load_scene(const std::string& path_or_paper) {
+  if (path_or_paper.empty() || path_or_paper == "paper") return builtin_paper_scene();
+  return validated(read_scene_file(path_or_paper));
+}
+
+Scene scene_from_text(std::string_view json_text, const std::string& name) { return validated(parse_scene_text(json_text, name)); }
 
 Scene make_scene(const std::vector<ExactPoint>& polygon, const std::vector<Rational>& links,
                  const std::vector<JointLimit>& joint_limits, const std::string& name) {

@@ -180,6 +180,9 @@ FileTransition GraphFile::convert_transition(std::size_t i) const {
   t.from = int(r.integer(r.member(tj, "from", place), place + ".from", 0, states - 1));
   t.to = int(r.integer(r.member(tj, "to", place), place + ".to", 0, states - 1));
   t.kind = r.string(r.member(tj, "kind", place), place + ".kind");
+  if (t.kind != "arrival" && t.kind != "departure") {
+    r.fail(place + ".kind", "expected \"arrival\" or \"departure\", got \"" + t.kind.substr(0, 40) + "\"");
+  }
   t.certified = r.boolean(r.member(tj, "certified", place), place + ".certified");
   const json& ch = r.array(r.member(tj, "changes", place), place + ".changes", 64);
   for (std::size_t k = 0; k < ch.size(); ++k) {

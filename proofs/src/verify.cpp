@@ -594,6 +594,10 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
   const Catalogue cat(scene);
   auto record = [&](std::string item, std::string reason) { out.failures.push_back({std::move(item), std::move(reason)}); };
 
+  // An empty graph certifies nothing: not a verified one. (A validation
+  // report's certified items may be none: it has its own claims.)
+  if (!names && file.state_count() == 0) record("graph", "the file has no state: it certifies nothing");
+
   // States: ids in order, CFs distinct, every certificate checked.
   std::map<std::set<Pc>, int> by_cf;
   for (std::size_t i = 0; i < file.state_count(); ++i) {
@@ -696,6 +700,21 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
       why = "to_region " + std::to_string(me.to_region) + " is not the region its reverse leaves";
     if (!why.empty()) results[i] = VerifyFailure{me.item, why};
   }
+  // A transition is identified by its two states: a second one is a
+  // duplicate (in a validation report, edges of duplicated foreign states
+  // may share their CFs: not checked there).
+  if (!names) {
+    std::map<std::pair<int, int>, std::size_t> seen;
+    for (std::size_t i = 0; i < count; ++i) {
+      const Summary& me = summaries[i];
+      if (!me.read || results[i]) continue;
+      auto [it, fresh] = seen.emplace(std::pair{me.from, me.to}, i);
+      if (!fresh) {
+        results[i] = VerifyFailure{me.item, "duplicates transition " + std::to_string(it->second) +
+                                                " (a transition is identified by its two states)"};
+      }
+    }
+  }
   for (std::size_t i = 0; i < count; ++i) {
     ++out.transitions;
     out.segments += counts[i].segments;
@@ -710,12 +729,58 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
   return out;
 }
 
+namespace {
+
+// The first difference between the file's embedded scene and the user's
+// (exact values; names, descriptions and units are not compared).
+std::string first_scene_difference(const Scene& file, const Scene& user) {
+  auto point = [](const Point2<Rational>& p) { return "(" + to_exact_string(p.x) + ", " + to_exact_string(p.y) + ")"; };
+  const Polygon &a = file.polygon, &b = user.polygon;
+  if (a.size() != b.size()) return "polygon: " + std::to_string(a.size()) + " vertices in the file, " + std::to_string(b.size()) + " in the scene";
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a.vertex(i) != b.vertex(i)) return "polygon vertex " + std::to_string(i) + ": " + point(a.vertex(i)) + " in the file, " + point(b.vertex(i)) + " in the scene";
+  }
+  const Chain &c = file.chain, &d = user.chain;
+  if (c.links() != d.links()) return "chain: " + std::to_string(c.links()) + " links in the file, " + std::to_string(d.links()) + " in the scene";
+  for (std::size_t k = 0; k < c.links(); ++k) {
+    if (c.length(k) != d.length(k)) return "link " + std::to_string(k) + ": length " + to_exact_string(c.length(k)) + " in the file, " + to_exact_string(d.length(k)) + " in the scene";
+  }
+  if (c.joint_limits().size() != d.joint_limits().size()) return "joint limits: given in one, not in the other";
+  for (std::size_t j = 1; j <= c.joint_limits().size(); ++j) {
+    const JointLimit &x = c.joint_limit(j), &y = d.joint_limit(j);
+    if (x.lo_deg != y.lo_deg || x.hi_deg != y.hi_deg) return "joint v" + std::to_string(j) + ": limits differ";
+  }
+  if (file.seeds.size() != user.seeds.size()) return "seeds: " + std::to_string(file.seeds.size()) + " in the file, " + std::to_string(user.seeds.size()) + " in the scene";
+  for (std::size_t k = 0; k < file.seeds.size(); ++k) {
+    std::vector<std::string> p = file.seeds[k].pcs, q = user.seeds[k].pcs;
+    std::sort(p.begin(), p.end());
+    std::sort(q.begin(), q.end());
+    if (p != q) return "seeds[" + std::to_string(k) + "]: another CF";
+    if (file.seeds[k].guess != user.seeds[k].guess) return "seeds[" + std::to_string(k) + "]: another guess";
+  }
+  return "";
+}
+
+}  // namespace
+
 VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
   using json = nlohmann::json;
   const auto t0 = std::chrono::steady_clock::now();
   json root = read_json_file_exact(path);
   const json* format = root.is_object() ? &root["format"] : nullptr;
   VerifyReport out;
+  if (!options.scene.empty()) {
+    // The user's scene, and the file's (read again below with the rest).
+    const Scene user = options.scene == "paper" ? builtin_paper_scene() : read_scene_file(options.scene);
+    auto it = root.is_object() ? root.find("scene") : root.end();
+    if (it == root.end()) throw InputError(path, "", "missing \"scene\"");
+    const std::string difference = first_scene_difference(scene_from_json(*it, path, "scene"), user);
+    if (!difference.empty()) {
+      out.failures.push_back({"scene", "the file's scene is not " + options.scene + ": " + difference});
+      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+      return out;
+    }
+  }
   if (format && format->is_string() && format->get<std::string>() == "csgen-validation/1") {
     out = verify_validation_report(std::move(root), path, options);
   } else {

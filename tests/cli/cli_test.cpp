@@ -320,3 +320,19 @@ TEST(Cli, ValidateConfirmsEveryStateOfTheFloatOnlyPaperGraph) {
   std::remove(graph.c_str());
   std::remove(report.c_str());
 }
+
+TEST(Cli, EveryCommandValidatesTheWholeScene) {
+  // Issue 15: `classify` with a scene whose seed names a PC of an element the
+  // triangle lacks (v7) exited 0 while `generate` refused it. Every command
+  // reading a scene now refuses it the same way: exit 2, one line naming the
+  // file and the seed.
+  const std::string bad = write_temp("bad_seed_pc", R"({"polygon": {"vertices": [["0", "0"], ["6", "0"], ["2", "3"]]},
+      "chain": {"links": ["2.5"]}, "seeds": [{"cf": ["v7-e0"]}]})");
+  for (const std::string& args : {"classify " + bad + " --vertices '3,0 3,-5/2'", "generate " + bad + " -q",
+                                  "certify " + bad + " --cf '{e0-v0}'"}) {
+    CommandResult r = run(args);
+    EXPECT_EQ(r.code, 2) << args;
+    EXPECT_EQ(r.err, "csgen: error: " + bad + ": seeds[0].cf: PC \"v7-e0\": polygon A has no vertex v7 (it has v0..v2)\n") << args;
+  }
+  std::remove(bad.c_str());
+}

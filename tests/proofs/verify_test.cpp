@@ -600,6 +600,64 @@ TEST(Verify, HostileFilesAreInputErrors) {
     std::string deep(100000, '[');
     expect_input_error(deep, "");
   }
+  {
+    // A kind spelled wrong is unreadable input (exit 2), not a refutation.
+    json g = original;
+    g["transitions"][0]["kind"] = "Arrival";
+    expect_input_error(g.dump(), "transitions[0].kind: expected \"arrival\" or \"departure\", got \"Arrival\"");
+  }
+}
+
+TEST(Verify, DuplicatesAndEmptyGraphsAreRefuted) {
+  // Issue 15: a transition given twice verified; an empty graph printed
+  // "verified 0 states". Both are refutations now, naming what is wrong.
+  std::ifstream in(generated("segment_triangle.json"));
+  const json original = json::parse(in);
+  const std::string path = temp_path("duplicates");
+  {
+    json g = original;
+    json copy = g["transitions"][3];
+    copy["id"] = g["transitions"].size();
+    g["transitions"].push_back(copy);
+    write(path, g.dump());
+    const proofs::VerifyReport r = verify(path);
+    ASSERT_FALSE(r.ok);
+    EXPECT_EQ(r.failures[0].reason, "duplicates transition 3 (a transition is identified by its two states)");
+  }
+  {
+    json g = original;
+    g["states"] = json::array();
+    g["transitions"] = json::array();
+    write(path, g.dump());
+    const proofs::VerifyReport r = verify(path);
+    ASSERT_FALSE(r.ok);
+    EXPECT_EQ(r.failures[0].item, "graph");
+    EXPECT_EQ(r.failures[0].reason, "the file has no state: it certifies nothing");
+  }
+  std::remove(path.c_str());
+}
+
+TEST(Verify, TheEmbeddedSceneMustBeTheUsersScene) {
+  // --scene: the segment-triangle graph checked against its own scene file
+  // (equal), against the same scene with its numbers written otherwise
+  // (2.5 as 5/2, 6 as 6.0: equal values), and against the paper (another
+  // polygon: the first difference named).
+  const std::string graph = generated("segment_triangle.json");
+  proofs::VerifyOptions o;
+  o.scene = std::string(CSGEN_SOURCE_DIR) + "/scenes/segment_triangle.json";
+  EXPECT_TRUE(proofs::verify_graph_file(graph, o).ok);
+  const std::string respelled = temp_path("respelled_scene");
+  write(respelled, R"({"name": "another name", "polygon": {"vertices": [["0", "0"], ["6.0", "0"], [2, "3"]]},
+                       "chain": {"links": ["5/2"]}, "seeds": [{"cf": ["v2-e0"]}]})");
+  o.scene = respelled;
+  EXPECT_TRUE(proofs::verify_graph_file(graph, o).ok);
+  o.scene = "paper";
+  const proofs::VerifyReport r = proofs::verify_graph_file(graph, o);
+  ASSERT_FALSE(r.ok);
+  EXPECT_EQ(r.failures[0].item, "scene");
+  EXPECT_EQ(r.failures[0].reason,
+            "the file's scene is not paper: polygon vertex 0: (0, 0) in the file, (1.996667, 2.99555) in the scene");
+  std::remove(respelled.c_str());
 }
 
 TEST(Verify, RejectsReversalsThatAreNotTheOppositeMotion) {

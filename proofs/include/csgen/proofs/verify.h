@@ -12,6 +12,9 @@ namespace csgen::proofs {
 struct VerifyOptions {
   bool all = false;     // report every failure, not just the first
   int threads = 1;      // transitions checked in parallel
+  // The user's own scene file (or "paper"): the file's embedded scene must
+  // equal it exactly (numbers compared as the exact values they write).
+  std::string scene;
 };
 
 struct VerifyFailure {
