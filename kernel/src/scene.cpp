@@ -1,5 +1,8 @@
 #include "csgen/kernel/scene.h"
 
+#include <algorithm>
+#include <optional>
+
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/interval.h"
 
@@ -35,12 +38,28 @@ Polygon::Polygon(std::vector<ExactPoint> vertices, const std::string& file, cons
   if (m < 3) {
     throw InputError(file, vplace, "a polygon needs at least 3 vertices, got " + std::to_string(m));
   }
-  for (std::size_t i = 0; i < m; ++i) {
-    for (std::size_t j = i + 1; j < m; ++j) {
-      if (vertices_[i] == vertices_[j]) {
-        throw InputError(file, vplace + "[" + std::to_string(j) + "]",
-                         "repeats vertex v" + std::to_string(i) + " " + point_text(vertices_[i]));
-      }
+  // Repeated vertices: sorted by position, equal ones are neighbours; the
+  // first repetition in the user's numbering is named (O(m log m)).
+  {
+    std::vector<std::size_t> order(m);
+    for (std::size_t i = 0; i < m; ++i) order[i] = i;
+    auto less = [&](std::size_t a, std::size_t b) {
+      const ExactPoint &p = vertices_[a], &q = vertices_[b];
+      if (p.x != q.x) return p.x < q.x;
+      if (p.y != q.y) return p.y < q.y;
+      return a < b;
+    };
+    std::sort(order.begin(), order.end(), less);
+    std::optional<std::pair<std::size_t, std::size_t>> first;  // (i, j), i < j, the smallest such pair
+    for (std::size_t k = 0; k + 1 < m; ++k) {
+      const std::size_t a = order[k], b = order[k + 1];
+      if (vertices_[a] != vertices_[b]) continue;
+      if (k > 0 && vertices_[order[k - 1]] == vertices_[a]) continue;  // not the group's first two
+      if (!first || std::pair{a, b} < *first) first = std::pair{a, b};
+    }
+    if (first) {
+      throw InputError(file, vplace + "[" + std::to_string(first->second) + "]",
+                       "repeats vertex v" + std::to_string(first->first) + " " + point_text(vertices_[first->first]));
     }
   }
   for (std::size_t i = 0; i < m; ++i) {
@@ -50,14 +69,39 @@ Polygon::Polygon(std::vector<ExactPoint> vertices, const std::string& file, cons
                            std::to_string(next(i)) + " are collinear (three consecutive collinear vertices)");
     }
   }
-  for (std::size_t i = 0; i < m; ++i) {
-    for (std::size_t j = i + 2; j < m; ++j) {
-      if (i == 0 && j == m - 1) continue;  // e0 and e(m-1) share v0
-      if (closed_segments_meet(vertex(i), vertex(i + 1), vertex(j), vertex(j + 1))) {
-        throw InputError(file, place,
-                         "edges e" + std::to_string(i) + " and e" + std::to_string(j) +
-                             " intersect (the polygon must be simple)");
+  for (const auto& p : vertices_) {
+    Interval x = to_interval(p.x), y = to_interval(p.y);
+    bounds_.push_back({x.inf(), x.sup(), y.inf(), y.sup()});
+  }
+  // Simplicity: non-adjacent edges must not meet. A sweep over the edges'
+  // double bounding boxes (outward-rounded enclosures of the exact ones, so
+  // boxes apart means edges apart) leaves the exact test to the pairs whose
+  // boxes overlap; the first such pair in the user's numbering is named.
+  {
+    struct EdgeBox {
+      double xlo, xhi, ylo, yhi;
+      std::size_t edge;
+    };
+    std::vector<EdgeBox> boxes;
+    for (std::size_t i = 0; i < m; ++i) {
+      const auto &a = bounds_[i], &b = bounds_[next(i)];
+      boxes.push_back({std::min(a[0], b[0]), std::max(a[1], b[1]), std::min(a[2], b[2]), std::max(a[3], b[3]), i});
+    }
+    std::sort(boxes.begin(), boxes.end(), [](const EdgeBox& a, const EdgeBox& b) { return a.xlo < b.xlo; });
+    std::optional<std::pair<std::size_t, std::size_t>> first;
+    for (std::size_t k = 0; k < m; ++k) {
+      for (std::size_t l = k + 1; l < m && boxes[l].xlo <= boxes[k].xhi; ++l) {
+        if (boxes[l].ylo > boxes[k].yhi || boxes[k].ylo > boxes[l].yhi) continue;
+        const std::size_t i = std::min(boxes[k].edge, boxes[l].edge), j = std::max(boxes[k].edge, boxes[l].edge);
+        if (j == i + 1 || (i == 0 && j == m - 1)) continue;  // adjacent edges share a vertex
+        if (first && std::pair{i, j} >= *first) continue;
+        if (closed_segments_meet(vertex(i), vertex(i + 1), vertex(j), vertex(j + 1))) first = std::pair{i, j};
       }
+    }
+    if (first) {
+      throw InputError(file, place,
+                       "edges e" + std::to_string(first->first) + " and e" + std::to_string(first->second) +
+                           " intersect (the polygon must be simple)");
     }
   }
   Rational twice_area = 0;
@@ -65,10 +109,6 @@ Polygon::Polygon(std::vector<ExactPoint> vertices, const std::string& file, cons
     twice_area += vertex(i).x * vertex(i + 1).y - vertex(i + 1).x * vertex(i).y;
   }
   orientation_ = sgn(twice_area) > 0 ? 1 : -1;
-  for (const auto& p : vertices_) {
-    Interval x = to_interval(p.x), y = to_interval(p.y);
-    bounds_.push_back({x.inf(), x.sup(), y.inf(), y.sup()});
-  }
   convex_.resize(m);
   all_convex_ = true;
   for (std::size_t i = 0; i < m; ++i) {

@@ -216,5 +216,50 @@ TEST(ExactJson, CountOnlyKeysKeepTheirSizeNotTheirContent) {
   EXPECT_THROW(parse_json_exact(R"({"pieces": [1, }]})", "t.json", {}, {"pieces"}), InputError);
 }
 
+// Large polygons (issue 15): validation sorts the vertices to find
+// repetitions and sweeps the edges' bounding boxes for crossings, where it
+// compared every pair (10 000 vertices took about a minute in exact
+// arithmetic). The polygon: A's vertices on the strictly convex parabola
+// arc y = x^2 / m for x = 0..m-1 (no three collinear), closed by the chord
+// back to (0, 0): simple and convex.
+std::vector<ExactPoint> parabola(int m) {
+  std::vector<ExactPoint> v;
+  for (int k = 0; k < m; ++k) v.push_back({Rational(k), Rational(k) * Rational(k) / Rational(m)});
+  return v;
+}
+
+TEST(LargePolygons, TenThousandVerticesValidate) {
+  const Polygon p(parabola(10000));
+  EXPECT_EQ(p.size(), 10000u);
+  EXPECT_TRUE(p.is_convex());
+}
+
+TEST(LargePolygons, TheFirstFaultInTheUsersNumberingIsNamed) {
+  // A repetition: v7000 moved onto v20 (and v9000 onto v20 too): v20 is
+  // repeated first at v7000.
+  std::vector<ExactPoint> v = parabola(10000);
+  v[7000] = v[20];
+  v[9000] = v[20];
+  try {
+    Polygon p(v, "big.json", "polygon");
+    FAIL() << "accepted a repeated vertex";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.place(), "polygon.vertices[7000]");
+    EXPECT_EQ(e.problem(), "repeats vertex v20 (20, 0.04)");
+  }
+  // A crossing: the polygon lies between the arc and the chord e9999 from
+  // (9999, 9999^2/m) back to (0, 0), y = 0.9999 x; v5000 pulled up to
+  // (5000, 100000), above the chord: its edges e4999 and e5000 cross e9999,
+  // and the first pair in the numbering is (e4999, e9999).
+  v = parabola(10000);
+  v[5000] = {Rational(5000), Rational(100000)};
+  try {
+    Polygon p(v, "big.json", "polygon");
+    FAIL() << "accepted a self-intersecting polygon";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problem(), "edges e4999 and e9999 intersect (the polygon must be simple)");
+  }
+}
+
 }  // namespace
 }  // namespace csgen
