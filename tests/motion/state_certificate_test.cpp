@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include "csgen/testing/construct.h"
+#include "certify_guess.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/state_certificate.h"
 
@@ -12,14 +13,7 @@ namespace {
 Scene scene(const std::string& file) { return read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/" + file); }
 ContactFormation cf(const Scene& s, const std::string& text) { return parse_contact_formation(text, s, "", ""); }
 
-CertifyOptions guess(const std::string& vertices, bool prefer_exact = true) {
-  CertifyOptions o;
-  std::vector<std::array<double, 2>> g;
-  for (const auto& p : parse_vertex_list(vertices)) g.push_back({to_double(p.x), to_double(p.y)});
-  o.guess = g;
-  o.prefer_exact = prefer_exact;
-  return o;
-}
+using testing::guess_at;
 
 TEST(CertifyState, ThePapersSeedFromItsGuess) {
   const Scene& s = builtin_paper_scene();
@@ -92,7 +86,7 @@ TEST(CertifyState, SingleVertexVertexContactIsExactRational) {
   // segment_triangle, {v2-v0}: the link's end at the apex (2,3), pointing up
   // and away: rational directions exist, so the certificate is exact.
   Scene s = scene("segment_triangle.json");
-  CertifyResult r = certify_state(s, cf(s, "{v2-v0}"), guess("2,3 2.3,5.48"));
+  CertifyResult r = certify_state(s, cf(s, "{v2-v0}"), guess_at("2,3 2.3,5.48"));
   ASSERT_TRUE(r.certified) << r.reason;
   EXPECT_EQ(r.certificate->kind, StateCertificate::Kind::Exact);
   EXPECT_EQ(r.certificate->dimension, 1);  // 4 unknowns - (length + 2 pins)
@@ -107,10 +101,10 @@ TEST(CertifyState, SingleVertexVertexContactIsExactRational) {
 TEST(CertifyState, ExactAndBoxCertificatesForTheSameState) {
   // {e0-v0} on segment_triangle: exact when allowed, a box when not.
   Scene s = scene("segment_triangle.json");
-  CertifyResult exact = certify_state(s, cf(s, "{e0-v0}"), guess("3,0 3.1,-2.4"));
+  CertifyResult exact = certify_state(s, cf(s, "{e0-v0}"), guess_at("3,0 3.1,-2.4"));
   ASSERT_TRUE(exact.certified);
   EXPECT_EQ(exact.certificate->kind, StateCertificate::Kind::Exact);
-  CertifyResult box = certify_state(s, cf(s, "{e0-v0}"), guess("3,0 3.1,-2.4", false));
+  CertifyResult box = certify_state(s, cf(s, "{e0-v0}"), guess_at("3,0 3.1,-2.4", false));
   ASSERT_TRUE(box.certified) << box.reason;
   EXPECT_EQ(box.certificate->kind, StateCertificate::Kind::Box);
   EXPECT_EQ(box.certificate->dimension, 2);  // slide along e0 and turn
@@ -130,14 +124,14 @@ TEST(CertifyState, NotchSeedAsABoxCertifiesTheJointLimits) {
   // The joint at the V's reflex tip v4 with link 0 straight up the V and
   // link 1 back up along (-7/25, 24/25): a turn of -163.7 degrees (see
   // topology/classify_test), below the lower limit; small moves do not help.
-  CertifyResult t = certify_state(s, cf(s, "{v4-v1}"), guess("3,4.5 3,1.5 2.44,3.42"));
+  CertifyResult t = certify_state(s, cf(s, "{v4-v1}"), guess_at("3,4.5 3,1.5 2.44,3.42"));
   EXPECT_FALSE(t.certified);
   EXPECT_EQ(t.reason, "the certified configuration is not free: joint v1 turns below its lower limit -150 deg");
 }
 
 TEST(CertifyState, CornerWrapIsRigidAndCertifies) {
   Scene sq = testing::make_scene({{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {Rational(1), Rational(1)});
-  CertifyResult r = certify_state(sq, cf(sq, "{e0-e0, e1-e1, v1-v1}"), guess("1.1,0.01 2,0 2.01,0.9", false));
+  CertifyResult r = certify_state(sq, cf(sq, "{e0-e0, e1-e1, v1-v1}"), guess_at("1.1,0.01 2,0 2.01,0.9", false));
   ASSERT_TRUE(r.certified) << r.reason;
   EXPECT_EQ(r.certificate->dimension, 0);
   EXPECT_TRUE(r.certificate->slices.empty());
@@ -179,7 +173,7 @@ TEST(CertifySoundness, ACfWhoseSolutionsPenetrateIsNotCertifiedAndSaysWhy) {
   // and then the link is a chord across the corner v1: inside A. From the guess
   // p0 = (5,0), p1 = (3.42, 1.936) (on e1, |p1 - p0| = 2.5).
   Scene s = scene("segment_triangle.json");
-  CertifyResult r = certify_state(s, cf(s, "{e0-v0, e1-v1}"), guess("5,0 3.42,1.936"));
+  CertifyResult r = certify_state(s, cf(s, "{e0-v0, e1-v1}"), guess_at("5,0 3.42,1.936"));
   EXPECT_FALSE(r.certified);
   EXPECT_NE(r.reason.find("not free"), std::string::npos) << r.reason;
   EXPECT_NE(r.reason.find("link e0"), std::string::npos) << r.reason;
@@ -197,7 +191,7 @@ Scene pocket_scene() {
 
 TEST(CertifySoundness, NearSingularSystemEscalatesToMpfi) {
   Scene s = pocket_scene();
-  CertifyResult r = certify_state(s, cf(s, "{v3-v0, e4-v1}"), guess("6,5 6.000001,2", false));
+  CertifyResult r = certify_state(s, cf(s, "{v3-v0, e4-v1}"), guess_at("6,5 6.000001,2", false));
   ASSERT_TRUE(r.certified) << r.reason;
   const StateCertificate& c = *r.certificate;
   EXPECT_EQ(c.dimension, 0);
@@ -209,7 +203,7 @@ TEST(CertifySoundness, NearSingularSystemEscalatesToMpfi) {
 TEST(CertifySoundness, ExactlySingularFailsHonestly) {
   // From exactly between the two zeros the Jacobian is singular everywhere Newton looks.
   Scene s = pocket_scene();
-  CertifyResult r = certify_state(s, cf(s, "{v3-v0, e4-v1}"), guess("6,5 6,2", false));
+  CertifyResult r = certify_state(s, cf(s, "{v3-v0, e4-v1}"), guess_at("6,5 6,2", false));
   EXPECT_FALSE(r.certified);
   EXPECT_NE(r.reason.find("singular"), std::string::npos) << r.reason;
 }

@@ -8,6 +8,7 @@
 #include <set>
 
 #include "csgen/testing/construct.h"
+#include "certify_guess.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/tracking.h"
 #include "csgen/motion/transition.h"
@@ -32,15 +33,7 @@ State certified(const Scene& s, const ContactFormation& c, CertifyOptions o = {}
   return State{*r.certificate, ConstraintSystem(s, c)};
 }
 
-// Certify options snapping the guess "x0,y0 x1,y1 ..." (exact first, or a box).
-CertifyOptions at(const std::string& vertices, bool prefer_exact = true) {
-  CertifyOptions o;
-  std::vector<std::array<double, 2>> g;
-  for (const auto& p : parse_vertex_list(vertices)) g.push_back({to_double(p.x), to_double(p.y)});
-  o.guess = g;
-  o.prefer_exact = prefer_exact;
-  return o;
-}
+using testing::guess_at;
 
 TEST(Transitions, SegmentAgainstTriangleEveryNeighbourIsReachable) {
   // segment_triangle: A = v0 (0,0), v1 (6,0), v2 (2,3), all convex; one link
@@ -581,7 +574,7 @@ TEST(Joins, ALinkTurningAboutACornerGoesTheLongWayRound) {
   const Scene s = scene("segment_triangle.json");
   const ContactFormation c = cf(s, "{v1-v0}");
   for (bool exact : {true, false}) {
-    const State a = certified(s, c, at("6,0 4.5,2", exact)), b = certified(s, c, at("6,0 4.5,-2", exact));
+    const State a = certified(s, c, guess_at("6,0 4.5,2", exact)), b = certified(s, c, guess_at("6,0 4.5,-2", exact));
     const JoinOutcome j = join_representatives(s, a.anchor(), b.anchor());
     ASSERT_TRUE(j.joined) << (exact ? "exact: " : "boxes: ") << j.reason;
     // Every sample keeps p0 at v1; some pass right of it (x > 6): the long way.
@@ -605,7 +598,7 @@ TEST(Joins, TheTwoOrientationsOfALinkThroughACornerAreNotJoined) {
   const ContactFormation c = cf(s, "{v2-e0}");
   // p0 = (0.5, 3), p1 = (3, 3): horizontal to the right, v2 at 0.6 of the link;
   // p0 = (3.5, 3), p1 = (1, 3): horizontal to the left.
-  const State a = certified(s, c, at("0.5,3 3,3")), b = certified(s, c, at("3.5,3 1,3"));
+  const State a = certified(s, c, guess_at("0.5,3 3,3")), b = certified(s, c, guess_at("3.5,3 1,3"));
   const JoinOutcome j = join_representatives(s, a.anchor(), b.anchor());
   EXPECT_FALSE(j.joined) << j.reason;
 }
