@@ -9,6 +9,7 @@ add_library(csgen_proofs
   src/krawczyk.cpp
   src/graph_file.cpp
   src/verify.cpp
+  src/views.cpp
   src/validation_file.cpp
 )
 csgen_install_module(csgen_proofs proofs)

@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <map>
 #include <thread>
 #include <sstream>
 #include <stdexcept>
@@ -327,6 +328,21 @@ void write_graph_file(const std::string& path, const ContactStateGraph& graph, i
   write_file_atomically(path, [&](std::ostream& out) { write_graph(out, graph, threads); });
 }
 
+namespace {
+// What pictures draw of a transition: its certified witness's samples
+// (inside its tubes; csgen verify checks them there), a transition
+// certified as another's reverse the reverse's samples backwards, and a
+// float-only one the numeric path's.
+std::vector<std::vector<double>> drawn_samples(const ContactStateGraph& g, const Transition& t) {
+  if (t.witness) return t.witness->samples;
+  if (t.reverse_of >= 0) {
+    const Transition& r = g.transitions[std::size_t(t.reverse_of)];
+    if (r.witness) return {r.witness->samples.rbegin(), r.witness->samples.rend()};
+  }
+  return t.samples;
+}
+}  // namespace
+
 json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
   json j;
   j["format"] = "csgen-graph/1";
@@ -375,7 +391,7 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
     json tj = {{"id", t.id},         {"from", t.from},         {"to", t.to},
                {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
                {"changes", assignment_to_json(t.assignment)}, {"variant", t.variant},
-               {"certified", t.certified}, {"samples", t.samples}};
+               {"certified", t.certified}, {"samples", drawn_samples(g, t)}};
     if (t.from_representative != 0) tj["from_representative"] = t.from_representative;
     if (t.reverse_of >= 0) tj["reverse_of"] = t.reverse_of;
     // The regions it leaves and reaches, where certified: a witness leaves
@@ -392,6 +408,15 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
   }
   j["transitions"] = transitions;
   j["stats"] = stats_to_json(g.stats);
+  // The counts of what the file holds, from the file's own lists (csgen
+  // verify recounts them).
+  json by_card = json::object();
+  std::map<std::size_t, std::size_t> cardinalities;
+  for (const auto& s : g.states) ++cardinalities[s.cf.cardinality()];
+  for (const auto& [k, v] : cardinalities) by_card[std::to_string(k)] = v;
+  j["stats"]["states"] = g.states.size();
+  j["stats"]["transitions"] = g.transitions.size();
+  j["stats"]["states_by_cardinality"] = by_card;
   return j;
 }
 

@@ -87,15 +87,10 @@ std::string certificate_summary(const ViewReader& r, const json& c, const std::s
       radius = std::max(radius, (r.real(box[i][1], p) - r.real(box[i][0], p)) / 2);
     }
     out += ", Krawczyk radius " + short_number(radius);
-    if (auto b = c.find("precision_bits"); b != c.end() && b->is_number_integer()) {
-      const int bits = b->get<int>();
-      out += bits == 53 ? ", double intervals" : ", MPFI " + std::to_string(bits) + " bits";
-    }
     if (auto s = c.find("slices"); s != c.end() && s->is_array()) out += ", " + std::to_string(s->size()) + " slice(s)";
   }
-  if (auto red = c.find("redundant_incidences"); red != c.end() && red->is_array() && !red->empty()) {
-    out += ", " + std::to_string(red->size()) + " redundant incidence(s)";
-  }
+  // (Only what csgen verify checks: the box and its slices. The generator's
+  // precision and its list of redundant incidences are its own account.)
   return out;
 }
 

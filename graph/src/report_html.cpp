@@ -145,7 +145,11 @@ ReportResult report_html(const GraphView& g, const ReportOptions& options) {
   o << "<table class=\"summary\">";
   for (const auto& [label, value] : g.stats) o << "<tr><td>" << esc(label) << "</td><td>" << esc(value) << "</td></tr>";
   o << "</table><p class=\"muted\">Counts are defined in docs/statistics.md. Every state and transition shown is "
-    << (g.mode == "float-only" ? "a floating-point result, <b>not certified</b>." : "certified; <code>csgen verify</code> re-checks them independently.")
+    << (g.mode == "float-only" ? "a floating-point result, <b>not certified</b>."
+                               : "certified; <code>csgen verify</code> re-checks them independently, and with them what this page "
+                                 "shows of them (float views, labels, drawn paths, motions, seed flags, the counts of states and "
+                                 "transitions). The search counters, times and the variant that found a motion are the "
+                                 "generator's own account.")
     << " Pictures are float views of the certified configurations; PCs are marked in amber (dots: point contacts, "
        "bands: line contacts), joint states are written at the joints.</p></section>\n";
 

@@ -177,10 +177,7 @@ JoinOutcome join_representatives(const Scene& scene, const StateAnchor& a, const
         out.reason = "the certified path's end is not shown to be the representative's configuration";
         continue;
       }
-      std::vector<std::vector<double>> points;
-      for (const auto& tr : cand->tracks) points.insert(points.end(), tr.q.begin(), tr.q.end());
-      for (std::size_t i : subsample(points.size(), std::min<std::size_t>(16, points.size() - 1)))
-        cp.path.samples.push_back(points[i]);
+      cp.path.samples = drawing_samples(cp.path, 17);
       out.joined = true;
       out.reason = "certified CF-compliant path (" + std::to_string(cp.pieces) + " pieces)";
       out.path = std::move(cp.path);

@@ -136,7 +136,7 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
     ++tally.valid;
     o.status = TransitionOutcome::Status::Valid;
     o.reason = "certified witness path (" + attempt.variant + ")";
-    cp.path.samples = o.samples;
+    cp.path.samples = drawing_samples(cp.path);
     o.path = std::move(cp.path);
     return o;
   }
@@ -165,12 +165,33 @@ bool certify_grazing(const Scene& scene, const StateAnchor& from, const Constrai
   o.reason = "certified witness path (" + o.variant + ", pieces down to 2^-" + std::to_string(kGrazingDepth) + ")";
   o.pieces = cp.pieces;
   o.mpfi_pieces = cp.mpfi_pieces;
-  cp.path.samples = o.samples;
+  cp.path.samples = drawing_samples(cp.path);
   o.path = std::move(cp.path);
   return true;
 }
 
 }  // namespace
+
+std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::size_t count) {
+  std::vector<const Tube*> tubes;
+  for (const auto& seg : path.segments)
+    for (const auto& piece : seg.pieces) tubes.push_back(&piece.tube);
+  std::vector<std::vector<double>> out;
+  if (tubes.empty() || count < 2) return out;
+  // Spread evenly over the pieces (x in [0, P] pieces), each on its piece's
+  // centre line c + (s - s_mid) t: from the path's start to its end.
+  const double P = double(tubes.size());
+  for (std::size_t k = 0; k < count; ++k) {
+    const double x = P * double(k) / double(count - 1);
+    const std::size_t i = std::min(tubes.size() - 1, std::size_t(x));
+    const Tube& tube = *tubes[i];
+    const double s = tube.s_lo + (x - double(i)) * (tube.s_hi - tube.s_lo);
+    std::vector<double> q = tube.centre;
+    for (std::size_t v = 0; v < q.size(); ++v) q[v] += (s - tube.s_mid()) * tube.tangent[v];
+    out.push_back(std::move(q));
+  }
+  return out;
+}
 
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                                   const TransitionOptions& options) {

@@ -30,6 +30,15 @@ struct MeanValueEnd {
   const std::vector<Rational>* exact = nullptr;
 };
 
+// What a graph file's pictures label (DESIGN §4: each joint's turn, each
+// chain vertex's convexity relative to A), in the generator's names:
+// joints "--", "-", "0", "+", "++", "fold", or "?" where undecided; chain
+// vertices "no contact", "convex", "concave", or "undecided".
+struct ViewLabels {
+  std::vector<std::string> joint_states;  // joints v1 .. v(n-1)
+  std::vector<std::string> b_labels;      // chain vertices v0 .. vn
+};
+
 struct ClassificationResult {
   bool decided = true;
   std::string undecided_at;
@@ -62,6 +71,15 @@ class Classifier {
     if (out_.decided) principal();
     if (out_.decided) freeness();
     return out_;
+  }
+
+  // The labels (ViewLabels) of this configuration, from its own signs.
+  ViewLabels labels() {
+    touching_pairs();
+    ViewLabels out;
+    for (int j = 1; j < n_; ++j) out.joint_states.push_back(joint_state(j));
+    for (int j = 0; j <= n_; ++j) out.b_labels.push_back(b_label(j));
+    return out;
   }
 
  private:
@@ -377,6 +395,55 @@ class Classifier {
     const Tri left_of_prev = strictly_interior(orient(A(prev(v)), A(v), x));
     return A_.vertex_convex(std::size_t(v)) ? tri_and(left_of_next, left_of_prev) : tri_or(left_of_next, left_of_prev);
   }
+  static Tri sign_is(Sgn s, Sgn expected) { return s == Sgn::Unknown ? Tri::Unknown : s == expected ? Tri::True : Tri::False; }
+  template <class F>
+  static Tri tri_and_then(Tri a, F&& b) {
+    if (a == Tri::False) return Tri::False;
+    const Tri second = b();
+    return a == Tri::True ? second : (second == Tri::False ? Tri::False : Tri::Unknown);
+  }
+
+  // Joint vj: turn = cross(u, w) with u = pj - p(j-1), w = p(j+1) - pj,
+  // and u . w, whose sign is that of -dot(pj; p(j-1), p(j+1)): a turn to
+  // the left (+) or right (-), acute when u . w < 0 (++ / --), straight
+  // (0) or folded back (fold) when there is no turn.
+  std::string joint_state(int j) const {
+    const Sgn turn = orient(B(j - 1), B(j), B(j + 1));
+    const Sgn d = dot(B(j), B(j - 1), B(j + 1));
+    if (turn == Sgn::Unknown || d == Sgn::Unknown) return "?";
+    if (turn == Sgn::Zero) return d == Sgn::Neg ? "0" : "fold";
+    const bool acute = d == Sgn::Pos;
+    if (turn == Sgn::Pos) return acute ? "++" : "+";
+    return acute ? "--" : "-";
+  }
+  // Chain vertex j's label at the A element it touches (one at most: a
+  // simple polygon's vertices and open edges are disjoint). The chain's
+  // ends, a vertex on an edge or at a reflex corner of A are convex; at a
+  // convex corner v of A, concave when both of A's edges at v lie in the
+  // chain's closed wedge at j (spanned by p(j-1) - v and p(j+1) - v).
+  std::string b_label(int j) const {
+    for (const std::set<Pc>* pairs : {&touch_, &unsure_})
+      for (const Pc& pc : *pairs) {
+        if (pc.kind_b != 'v' || pc.b != j) continue;
+        if (pairs == &unsure_) return "undecided";
+        if (j == 0 || j == n_ || pc.kind_a != 'v' || !A_.vertex_convex(std::size_t(pc.a))) return "convex";
+        const int o = A(pc.a), back = B(j - 1), fwd = B(j + 1);
+        const Sgn wedge = orient(o, back, fwd);
+        if (wedge == Sgn::Unknown) return "undecided";
+        if (wedge == Sgn::Zero) return "convex";  // a straight or folded joint
+        auto in_closed_wedge = [&](int x) {
+          const Sgn c1 = orient(o, back, x), c2 = orient(o, x, fwd);
+          const Tri strictly = tri_and(sign_is(c1, wedge), sign_is(c2, wedge));
+          const Tri on_back = tri_and_then(sign_is(c1, Sgn::Zero), [&] { return sign_is(dot(o, back, x), Sgn::Pos); });
+          const Tri on_fwd = tri_and_then(sign_is(c2, Sgn::Zero), [&] { return sign_is(dot(o, x, fwd), Sgn::Pos); });
+          return tri_or(strictly, tri_or(on_back, on_fwd));
+        };
+        const Tri concave = tri_and_then(in_closed_wedge(A(next(pc.a))), [&] { return in_closed_wedge(A(prev(pc.a))); });
+        return concave == Tri::Unknown ? "undecided" : concave == Tri::True ? "concave" : "convex";
+      }
+    return "no contact";
+  }
+
   void settle(Tri enters, const Pc& pc, const std::string& what) {
     if (enters == Tri::True) violation(what);
     else if (enters == Tri::Unknown) undecided("penetration at " + to_string(pc));
@@ -584,6 +651,11 @@ template <class NT>
 ClassificationResult classify_configuration(const Scene& scene, const Incidences& inc, const std::vector<NT>& coords,
                                             const MeanValueEnd<NT>* mv = nullptr) {
   return Classifier<NT>(scene, inc, coords, mv).run();
+}
+
+template <class NT>
+ViewLabels view_labels(const Scene& scene, const Incidences& inc, const std::vector<NT>& coords) {
+  return Classifier<NT>(scene, inc, coords, nullptr).labels();
 }
 
 }  // namespace csgen::proofs

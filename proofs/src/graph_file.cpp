@@ -42,6 +42,41 @@ void read_certificate(const Reader& r, const json& c, const std::string& cp, Fil
   }
 }
 
+// Drawn configurations: [[x0, y0, x1, ...], ...].
+std::vector<std::vector<Rational>> read_samples(const Reader& r, const json& j, const std::string& place) {
+  const json& list = r.array(j, place, r.limits.max_samples);
+  std::vector<std::vector<Rational>> out;
+  for (std::size_t k = 0; k < list.size(); ++k) out.push_back(r.numbers(list[k], place + "[" + std::to_string(k) + "]", r.variables));
+  return out;
+}
+
+std::vector<std::string> read_strings(const Reader& r, const json& j, const std::string& place, std::size_t count) {
+  const json& list = r.array(j, place, count);
+  if (list.size() != count) r.fail(place, "expected " + std::to_string(count) + " entries, found " + std::to_string(list.size()));
+  std::vector<std::string> out;
+  for (std::size_t k = 0; k < list.size(); ++k) out.push_back(r.string(list[k], place + "[" + std::to_string(k) + "]"));
+  return out;
+}
+
+// The certificate's copies of the CF and the dimension, and (`sj`: the
+// state's or representative's object) the float view.
+void read_views(const Reader& r, const json& sj, const json& cert, const std::string& place, const Scene& scene, StateViews& v) {
+  if (const json* vs = r.optional_member(sj, "vertices")) {
+    const json& points = r.array(*vs, place + ".vertices", r.variables / 2);
+    if (points.size() != r.variables / 2) r.fail(place + ".vertices", "expected " + std::to_string(r.variables / 2) + " chain vertices");
+    std::vector<Rational> flat;
+    for (std::size_t k = 0; k < points.size(); ++k) {
+      std::vector<Rational> xy = r.numbers(points[k], place + ".vertices[" + std::to_string(k) + "]", 2);
+      flat.push_back(std::move(xy[0]));
+      flat.push_back(std::move(xy[1]));
+    }
+    v.vertices = std::move(flat);
+  }
+  const std::string cp = place + ".certificate";
+  if (const json* cf = r.optional_member(cert, "cf")) v.certificate_cf = r.cf(*cf, cp + ".cf", scene);
+  if (const json* d = r.optional_member(cert, "dimension")) v.certificate_dimension = int(r.integer(*d, cp + ".dimension", 0, long(r.variables)));
+}
+
 // A witness path (a transition's or a join's certificate) at `cp`.
 FileWitness read_witness(const Reader& r, const json& cert, const std::string& cp, const Scene& scene) {
   FileWitness w;
@@ -123,6 +158,11 @@ GraphFile::GraphFile(nlohmann::json root, const std::string& path, const Limits&
     s.cf = r.cf(r.member(sj, "cf", place), place + ".cf", scene_);
     s.dimension = int(r.integer(r.member(sj, "dimension", place), place + ".dimension", 0, long(r.variables)));
     read_certificate(r, r.member(sj, "certificate", place), place + ".certificate", s, limits_);
+    read_views(r, sj, sj["certificate"], place, scene_, s.views);
+    if (const json* seed = r.optional_member(sj, "seed")) s.views.seed = r.boolean(*seed, place + ".seed");
+    const std::size_t n = scene_.chain.links();
+    if (const json* js = r.optional_member(sj, "joint_states")) s.views.joint_states = read_strings(r, *js, place + ".joint_states", n - 1);
+    if (const json* bl = r.optional_member(sj, "b_vertex_labels")) s.views.b_labels = read_strings(r, *bl, place + ".b_vertex_labels", n + 1);
     if (const json* reps = r.optional_member(sj, "representatives")) {
       const json& rs = r.array(*reps, place + ".representatives", limits_.max_representatives);
       for (std::size_t k = 0; k < rs.size(); ++k) {
@@ -132,6 +172,7 @@ GraphFile::GraphFile(nlohmann::json root, const std::string& path, const Limits&
         rep.cf = s.cf;
         rep.dimension = s.dimension;
         read_certificate(r, r.member(rs[k], "certificate", rp), rp + ".certificate", rep, limits_);
+        read_views(r, rs[k], rs[k]["certificate"], rp, scene_, rep.views);
         s.representatives.push_back(std::move(rep));
       }
     }
@@ -155,6 +196,7 @@ GraphFile::GraphFile(nlohmann::json root, const std::string& path, const Limits&
         j.from = int(r.integer(r.member(joins[k], "from", jp), jp + ".from", 0, reps - 1));
         j.to = int(r.integer(r.member(joins[k], "to", jp), jp + ".to", 0, reps - 1));
         j.witness = read_witness(r, r.member(joins[k], "certificate", jp), jp + ".certificate", scene_);
+        if (const json* sm = r.optional_member(joins[k], "samples")) j.samples = read_samples(r, *sm, jp + ".samples");
         s.joins.push_back(std::move(j));
       }
     }
@@ -162,6 +204,35 @@ GraphFile::GraphFile(nlohmann::json root, const std::string& path, const Limits&
   }
   r.array(r.member(root_, "transitions", ""), "transitions", limits_.max_transitions);
   transitions_json_ = &root_.at("transitions");
+  if (const json* st = r.optional_member(root_, "stats")) read_stats(r, *st);
+}
+
+void GraphFile::read_stats(const Reader& r, const json& st) {
+  if (!st.is_object()) r.fail("stats", "expected an object");
+  const long most = long(std::max(limits_.max_states, limits_.max_transitions));
+  if (const json* n = r.optional_member(st, "states")) stats_.states = r.integer(*n, "stats.states", 0, most);
+  if (const json* n = r.optional_member(st, "transitions")) stats_.transitions = r.integer(*n, "stats.transitions", 0, most);
+  if (const json* by = r.optional_member(st, "states_by_cardinality")) {
+    if (!by->is_object()) r.fail("stats.states_by_cardinality", "expected an object");
+    std::map<int, long> counts;
+    for (const auto& [key, value] : by->items()) {
+      const std::string place = "stats.states_by_cardinality." + key.substr(0, 20);
+      if (key.empty() || key.size() > 2 || key.find_first_not_of("0123456789") != std::string::npos) r.fail(place, "expected a cardinality");
+      counts[std::stoi(key)] = r.integer(value, place, 0, most);
+    }
+    stats_.states_by_cardinality = std::move(counts);
+  }
+  if (const json* seeds = r.optional_member(st, "seeds")) {
+    const json& list = r.array(*seeds, "stats.seeds", limits_.max_states);
+    for (std::size_t k = 0; k < list.size(); ++k) {
+      const std::string place = "stats.seeds[" + std::to_string(k) + "]";
+      const json* automatic = r.optional_member(list[k], "automatic");
+      const json* certified = r.optional_member(list[k], "certified");
+      if (!automatic || !certified || !r.boolean(*automatic, place + ".automatic") || !r.boolean(*certified, place + ".certified")) continue;
+      // (The generator writes a seed's CF as one string, "{v0-e0, v1-e1}".)
+      stats_.automatic_seeds.insert(r.cf_text(r.member(list[k], "cf", place), place + ".cf", scene_));
+    }
+  }
 }
 
 FileTransition GraphFile::take_transition(std::size_t i) {
@@ -184,6 +255,14 @@ FileTransition GraphFile::convert_transition(std::size_t i) const {
     r.fail(place + ".kind", "expected \"arrival\" or \"departure\", got \"" + t.kind.substr(0, 40) + "\"");
   }
   t.certified = r.boolean(r.member(tj, "certified", place), place + ".certified");
+  if (const json* c = r.optional_member(tj, "categories")) {
+    const json& list = r.array(*c, place + ".categories", 64);
+    std::vector<int> cats;
+    for (std::size_t k = 0; k < list.size(); ++k) cats.push_back(int(r.integer(list[k], place + ".categories[" + std::to_string(k) + "]", 0, 64)));
+    t.categories = std::move(cats);
+  }
+  if (const json* m = r.optional_member(tj, "motion")) t.motion = r.string(*m, place + ".motion");
+  if (const json* sm = r.optional_member(tj, "samples")) t.samples = read_samples(r, *sm, place + ".samples");
   const json& ch = r.array(r.member(tj, "changes", place), place + ".changes", 64);
   for (std::size_t k = 0; k < ch.size(); ++k) {
     const std::string cp = place + ".changes[" + std::to_string(k) + "]";

@@ -5,6 +5,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <map>
 #include <optional>
 #include <string>
 #include <vector>
@@ -15,6 +16,8 @@
 
 namespace csgen::proofs {
 
+struct Reader;  // reader.h
+
 struct Limits {
   std::size_t max_states = 100000;
   std::size_t max_transitions = 1000000;
@@ -23,6 +26,7 @@ struct Limits {
   std::size_t max_terms = 64;          // per polynomial
   std::size_t max_slices = 64;
   std::size_t max_representatives = 64;  // per state
+  std::size_t max_samples = 4096;        // drawn configurations per transition or join
   int max_precision_bits = 1024;
 };
 
@@ -63,6 +67,19 @@ struct FileWitness {
 struct FileJoin {
   int from = 0, to = 0;
   FileWitness witness;
+  std::vector<std::vector<Rational>> samples;  // drawn; each x0, y0, x1, ... (views.cpp checks them)
+};
+
+// A graph file's fields that pictures and users read beside the
+// certificates: read exactly (the values their decimal text denotes) and
+// checked against the certified data in views.cpp. Absent ones are not
+// checked (and not drawn).
+struct StateViews {
+  std::optional<std::vector<Rational>> vertices;  // the float view, x0, y0, x1, ...
+  std::optional<bool> seed;
+  std::optional<std::vector<std::string>> joint_states, b_labels;
+  std::optional<std::set<Pc>> certificate_cf;  // the certificate's copy of the CF
+  std::optional<int> certificate_dimension;
 };
 
 struct FileState {
@@ -74,6 +91,7 @@ struct FileState {
   std::vector<Poly> system, slices;
   RBox box;
   std::vector<Rational> centre;
+  StateViews views;
   // Representatives 1, 2, ... of the same CF (this one is 0), each with its
   // own certificate.
   std::vector<FileState> representatives;
@@ -93,6 +111,18 @@ struct FileTransition {
   bool certified = false;
   int from_region = -1, to_region = -1;  // -1: not given
   FileWitness witness;
+  // Drawn and read beside the certificate (views.cpp checks them).
+  std::optional<std::vector<int>> categories;
+  std::optional<std::string> motion;
+  std::vector<std::vector<Rational>> samples;
+};
+
+// The file's statistics that can be recounted (the rest is the generator's
+// account of its search: not read).
+struct FileStats {
+  std::optional<long> states, transitions;
+  std::optional<std::map<int, long>> states_by_cardinality;
+  std::set<std::set<Pc>> automatic_seeds;  // stats.seeds entries with automatic and certified true
 };
 
 class GraphFile {
@@ -104,6 +134,7 @@ class GraphFile {
   std::size_t state_count() const { return states_.size(); }
   std::size_t transition_count() const { return transitions_json_->size(); }
   const FileState& state(std::size_t i) const { return states_[i]; }
+  const FileStats& stats() const { return stats_; }
   // Converted on demand (the file's transitions are most of it), and the
   // transition's JSON released once converted, so the DOM shrinks as the
   // check goes and its teardown is spread over the workers. Safe to call
@@ -112,12 +143,14 @@ class GraphFile {
 
  private:
   FileTransition convert_transition(std::size_t i) const;
+  void read_stats(const Reader& r, const nlohmann::json& stats);
 
   std::string path_;
   Limits limits_;
   nlohmann::json root_;
   Scene scene_;
   std::vector<FileState> states_;
+  FileStats stats_;
   nlohmann::json* transitions_json_ = nullptr;
 };
 

@@ -123,6 +123,24 @@ struct Reader {
     return Poly::from_terms(std::move(terms));
   }
 
+  // A CF written as one string, "{v0-e0, v1-e1}" (stats.seeds).
+  std::set<Pc> cf_text(const json& j, const std::string& place, const Scene& scene) const {
+    const std::string text = string(j, place);
+    if (text.size() < 2 || text.front() != '{' || text.back() != '}') fail(place, "expected a CF such as \"{v0-e0, v1-e1}\"");
+    std::set<Pc> out;
+    std::size_t at = 1;
+    while (at < text.size() - 1) {
+      std::size_t end = text.find(", ", at);
+      if (end == std::string::npos || end > text.size() - 1) end = text.size() - 1;
+      const std::string name = text.substr(at, end - at);
+      std::optional<Pc> pc = parse_pc(name, scene);
+      if (!pc) fail(place, "not a PC of this scene: \"" + name.substr(0, 40) + "\"");
+      if (!out.insert(*pc).second) fail(place, "repeated PC " + to_string(*pc));
+      at = end + 2;
+    }
+    return out;
+  }
+
   std::set<Pc> cf(const json& j, const std::string& place, const Scene& scene) const {
     array(j, place, 64);
     std::set<Pc> out;

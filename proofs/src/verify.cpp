@@ -16,6 +16,7 @@
 #include "validation_file.h"
 #include "krawczyk.h"
 #include "model.h"
+#include "views.h"
 
 namespace csgen::proofs {
 namespace {
@@ -181,7 +182,17 @@ void require_classified(const ClassificationResult& c, const std::set<Pc>& expec
 
 // ------------------------------------------------------------------ states
 
-void check_state(const Scene& scene, const Catalogue& cat, const FileState& s) {
+// What pictures and users read of a state beside its certificate: the float
+// view near the certified box or point, the certificate's copies of CF and
+// dimension, and the labels recomputed from the same box or point.
+template <class NT>
+void check_state_views(const Scene& scene, const Incidences& inc, const FileState& s, const std::vector<NT>& coords, const Rational& slack) {
+  if (auto why = state_view_problem(s, slack)) fail(*why);
+  if (!s.views.joint_states && !s.views.b_labels) return;
+  if (auto why = label_problem(s.views, view_labels<NT>(scene, inc, coords))) fail(*why);
+}
+
+void check_state(const Scene& scene, const Catalogue& cat, const FileState& s, const Rational& slack) {
   const std::size_t vars = 2 * (scene.chain.links() + 1);
   std::vector<Poly> cf_equations;
   for (const Fact& f : cat.lengths()) cf_equations.push_back(f.poly);
@@ -194,6 +205,7 @@ void check_state(const Scene& scene, const Catalogue& cat, const FileState& s) {
     if (dimension != s.dimension) fail("dimension " + std::to_string(s.dimension) + " claimed, " + std::to_string(dimension) + " found");
     Incidences inc = closure_of(scene, cat, cf_equations);
     require_classified(classify_configuration<Rational>(scene, inc, s.vertices), s.cf, "the exact configuration");
+    check_state_views(scene, inc, s, s.vertices, slack);
     return;
   }
   // The system is the CF's (rebuilt here), no more and no less; with the
@@ -208,7 +220,9 @@ void check_state(const Scene& scene, const Catalogue& cat, const FileState& s) {
   std::vector<Poly> square = s.system;
   square.insert(square.end(), s.slices.begin(), s.slices.end());
   if (!point_krawczyk(square, s.box, s.centre)) fail("the Krawczyk test fails on the box");
-  require_classified(classify_configuration<Ival>(scene, inc, hull_of(s.box)), s.cf, "the box");
+  const std::vector<Ival> box = hull_of(s.box);
+  require_classified(classify_configuration<Ival>(scene, inc, box), s.cf, "the box");
+  check_state_views(scene, inc, s, box, slack);
 }
 
 // ------------------------------------------------------------- transitions
@@ -483,11 +497,12 @@ int region_index(const FileState& s, int representative) {
 }
 
 void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile& file, const FileTransition& t,
-                      TransitionCounts& counts) {
+                      TransitionCounts& counts, const Rational& slack) {
   if (!t.certified) fail("marked uncertified");
   const FileState& from_state = file.state(std::size_t(t.from));
   const FileState& to = file.state(std::size_t(t.to));
   check_claims(scene, t, from_state.cf, to.cf);
+  if (auto why = transition_view_problem(t)) fail(*why);
   if (t.reverse_of >= 0) {
     // Certified as another transition run backwards: that one must be the
     // opposite motion (to -> from) with a witness of its own, and verifies
@@ -525,6 +540,7 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
   }
   const Start end = follow_path(scene, cat, from, segments, counts);
   check_endpoint(scene, cat, t.witness, end, to.cf);
+  if (auto why = samples_problem(segments, t.samples, slack)) fail(*why);
 }
 
 // A join: a path within the state's CF from representative `from` to
@@ -532,7 +548,9 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
 // its system and its box lies in the last tube at s = 1 (one zero of G(., 1)
 // there) or holds the path's end (one zero of that system there); for an
 // exact representative, its point is a zero of G(., 1) in that tube.
-void check_join(const Scene& scene, const Catalogue& cat, const FileState& s, const FileJoin& j, TransitionCounts& counts) {
+void check_join(const Scene& scene, const Catalogue& cat, const FileState& s, const FileJoin& j, TransitionCounts& counts,
+                const Rational& slack) {
+  if (auto why = samples_problem(j.witness.segments, j.samples, slack)) fail(*why);
   if (j.from == j.to) fail("joins a representative to itself");
   const FileState& from = s.representative(j.from);
   const FileState& to = s.representative(j.to);
@@ -592,6 +610,7 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
   VerifyReport out;
   const Scene& scene = file.scene();
   const Catalogue cat(scene);
+  const Rational slack = float_view_slack(scene);
   auto record = [&](std::string item, std::string reason) { out.failures.push_back({std::move(item), std::move(reason)}); };
 
   // An empty graph certifies nothing: not a verified one. (A validation
@@ -608,10 +627,11 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
       if (s.id != int(i)) fail("its id is not its position " + std::to_string(i));
       auto [it, fresh] = by_cf.emplace(s.cf, s.id);
       if (!fresh) fail("duplicates state " + std::to_string(it->second) + " (states are identified by their CF)");
-      check_state(scene, cat, s);
+      check_state(scene, cat, s, slack);
+      if (auto why = seed_problem(file, s)) fail(*why);
       for (std::size_t k = 0; k < s.representatives.size(); ++k) {
         try {
-          check_state(scene, cat, s.representatives[k]);
+          check_state(scene, cat, s.representatives[k], slack);
         } catch (const Failed& f) {
           fail("representative " + std::to_string(k + 1) + ": " + f.reason);
         }
@@ -621,7 +641,7 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
       for (std::size_t k = 0; k < s.joins.size(); ++k) {
         try {
           TransitionCounts join_counts;
-          check_join(scene, cat, s, s.joins[k], join_counts);
+          check_join(scene, cat, s, s.joins[k], join_counts, slack);
         } catch (const Failed& f) {
           fail("join " + std::to_string(k) + " (" + std::to_string(s.joins[k].from) + " -> " + std::to_string(s.joins[k].to) + "): " + f.reason);
         }
@@ -645,6 +665,7 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
     int from = 0, to = 0, reverse_of = -1, from_representative = 0, to_region = -1;
     std::string kind;
     std::string item;
+    std::vector<std::vector<Rational>> samples;  // drawn (a reversed one's are its reverse's, backwards)
   };
   std::vector<Summary> summaries(count);
   std::atomic<std::size_t> next{0};
@@ -658,9 +679,9 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
       try {
         FileTransition t = file.take_transition(i);
         if (!names) item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
-        summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.from_representative, t.to_region, t.kind, item};
+        summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.from_representative, t.to_region, t.kind, item, t.samples};
         if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
-        check_transition(scene, cat, file, t, counts[i]);
+        check_transition(scene, cat, file, t, counts[i], slack);
       } catch (const Failed& f) {
         results[i] = VerifyFailure{item, f.reason};
         if (!options.all) stop = true;
@@ -698,6 +719,8 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
     else if (results[std::size_t(me.reverse_of)]) why = "its reverse, transition " + std::to_string(me.reverse_of) + ", fails";
     else if (me.to_region >= 0 && me.to_region != region_index(file.state(std::size_t(me.to)), other.from_representative))
       why = "to_region " + std::to_string(me.to_region) + " is not the region its reverse leaves";
+    else if (!me.samples.empty() && !std::equal(me.samples.begin(), me.samples.end(), other.samples.rbegin(), other.samples.rend()))
+      why = "its samples (drawn) are not those of its reverse, transition " + std::to_string(me.reverse_of) + ", backwards";
     if (!why.empty()) results[i] = VerifyFailure{me.item, why};
   }
   // A transition is identified by its two states: a second one is a
@@ -723,6 +746,11 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
       ++out.transitions_failed;
       if (options.all || out.failures.empty()) out.failures.push_back(*results[i]);
     }
+  }
+  // The statistics that can be recounted (a validation report's synthetic
+  // graph has none).
+  if (options.all || out.failures.empty()) {
+    if (auto why = stats_problem(file)) record("stats", *why);
   }
   out.ok = out.failures.empty();
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

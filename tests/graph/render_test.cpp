@@ -179,7 +179,9 @@ TEST_F(GraphViewTest, ReadsWhatWasWritten) {
     for (const auto& seg : t.witness->segments) pieces += seg.pieces.size();
     EXPECT_EQ(v.transitions[i].pieces, int(pieces)) << i;  // counted while skipping them
     EXPECT_EQ(v.transitions[i].segments, int(t.witness->segments.size()));
-    EXPECT_EQ(v.transitions[i].samples.size(), t.samples.size());
+    // What is drawn is the certified path: 12 configurations along its pieces.
+    EXPECT_EQ(v.transitions[i].samples.size(), t.witness->samples.size());
+    EXPECT_EQ(v.transitions[i].samples.size(), 12u);
   }
   // The summary's piece count is what the file holds (what csgen verify checks).
   std::size_t pieces = 0;

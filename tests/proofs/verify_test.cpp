@@ -5,9 +5,13 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
+#include <array>
+#include <cmath>
 #include <cstdio>
 #include <fstream>
 #include <iterator>
+#include <map>
 #include <functional>
 #include <string>
 
@@ -16,6 +20,7 @@
 #include "csgen/graph/graph_io.h"
 #include "csgen/motion/transition.h"
 #include "csgen/kernel/input_error.h"
+#include "csgen/kernel/rational.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/proofs/verify.h"
 
@@ -114,7 +119,11 @@ struct OneTransition {
 OneTransition verify_one(const Scene& s, const std::string& from, const std::vector<std::array<double, 2>>& from_vertices,
                          const std::string& to) {
   OneTransition out;
-  ContactStateGraph g{s, true, {}, {}, {}};
+  // (A graph of these two states alone: not one grown from the scene's
+  // seeds, whose states would be flagged `seed`.)
+  Scene unseeded = s;
+  unseeded.seeds.clear();
+  ContactStateGraph g{unseeded, true, {}, {}, {}};
   const ContactFormation cf_i = parse_contact_formation(from, s, "", ""), cf_j = parse_contact_formation(to, s, "", "");
   CertifyOptions co;
   co.guess = from_vertices;
@@ -560,6 +569,189 @@ void expect_input_error(const std::string& text, const std::string& fragment) {
   std::remove(path.c_str());
 }
 
+// ------------------------------------------ what pictures and users read
+
+// Two links against a triangle: joints that turn both ways, a chain vertex
+// concave at a corner of A, representatives joined into regions; under a
+// second to generate and check.
+const char* kTwoLinksTriangle = R"({"name": "two links against a triangle",
+  "polygon": {"vertices": [["0","0"],["4","0"],["1","3"]]},
+  "chain": {"links": ["2", "1.5"]}, "seeds": [{"cf": ["v1-e0"]}]})";
+
+json two_links_triangle_graph() {
+  GenerateOptions o;
+  o.threads = 2;
+  return json::parse(graph_file_text(generate_graph(parse_scene_text(kTwoLinksTriangle, "two_links_triangle"), o)));
+}
+
+void expect_every_mutant_rejected(const json& original, const std::vector<Mutation>& mutations) {
+  for (const Mutation& mu : mutations) {
+    json g = original;
+    mu.apply(g);
+    const std::string path = temp_path("mutant");
+    write(path, g.dump());
+    proofs::VerifyReport r;
+    try {
+      r = verify(path);
+    } catch (const InputError& e) {
+      ADD_FAILURE() << mu.name << ": unreadable instead of rejected: " << e.what();
+      continue;
+    }
+    std::remove(path.c_str());
+    if (r.ok) {
+      ADD_FAILURE() << mu.name << ": accepted";
+      continue;
+    }
+    const proofs::VerifyFailure& f = r.failures.at(0);
+    EXPECT_EQ(f.item.rfind(mu.item, 0), 0u) << mu.name << ": named " << f.item << ": " << f.reason;
+    EXPECT_NE(f.reason.find(mu.reason), std::string::npos) << mu.name << ": " << f.item << ": " << f.reason;
+  }
+}
+
+// The index of the first state whose `key` list has `value` at a chain
+// vertex or joint (its position in *at).
+int state_with(const json& g, const char* key, const std::string& value, std::size_t* at) {
+  for (const auto& s : g["states"]) {
+    const json& list = s[key];
+    for (std::size_t k = 0; k < list.size(); ++k)
+      if (list[k] == value) {
+        *at = k;
+        return s["id"].get<int>();
+      }
+  }
+  throw std::runtime_error(std::string("no state with ") + key + " " + value);
+}
+
+TEST(Verify, WhatPicturesDrawMustAgreeWithTheCertificates) {
+  // Issue 15, item 1: verify accepted a file whose float views, labels,
+  // certificate copies of CF and dimension, categories, motion, samples,
+  // seed flags or statistics were changed, and `render` / `report` drew
+  // those. Each such edit is a refutation now, naming the item.
+  const json original = two_links_triangle_graph();
+  {
+    const std::string path = temp_path("views");
+    write(path, original.dump());
+    const proofs::VerifyReport r = verify(path);
+    EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+    std::remove(path.c_str());
+  }
+  std::size_t joint = 0, concave = 0;
+  const int turning = state_with(original, "joint_states", "-", &joint);
+  const int bent = state_with(original, "b_vertex_labels", "concave", &concave);
+  int with_reps = -1, with_joins = -1;
+  for (const auto& s : original["states"]) {
+    if (with_reps < 0 && s.contains("representatives") && !s["representatives"].empty()) with_reps = s["id"].get<int>();
+    if (with_joins < 0 && s.contains("joins") && !s["joins"].empty() && !s["joins"][0]["samples"].empty()) with_joins = s["id"].get<int>();
+  }
+  ASSERT_GE(with_reps, 0);
+  ASSERT_GE(with_joins, 0);
+  auto state = [](int id) { return "state " + std::to_string(id) + " "; };
+  auto add = [](json& x, double d) { x = std::to_string(std::stod(x.is_string() ? x.get<std::string>() : x.dump()) + d); };
+  std::vector<Mutation> m;
+  m.push_back({"shift a state's float view by (+10, -7)",
+               [](json& g) {
+                 for (auto& v : g["states"][2]["vertices"]) v = {v[0].get<double>() + 10, v[1].get<double>() - 7};
+               },
+               state(2), "its float view (\"vertices\") has x0 = "});
+  m.push_back({"shift a representative's float view",
+               [&](json& g) { add(g["states"][std::size_t(with_reps)]["representatives"][0]["vertices"][1][1], 1e-6); },
+               state(with_reps), "representative 1: its float view (\"vertices\") has y1 = "});
+  m.push_back({"turn a joint the other way", [&](json& g) { g["states"][std::size_t(turning)]["joint_states"][joint] = "+"; },
+               state(turning), "joint_states of joint v" + std::to_string(joint + 1) + " is \"+\", the certified configuration's is \"-\""});
+  m.push_back({"call a concave chain vertex convex",
+               [&](json& g) { g["states"][std::size_t(bent)]["b_vertex_labels"][concave] = "convex"; }, state(bent),
+               "b_vertex_labels of chain vertex v" + std::to_string(concave) + " is \"convex\", the certified configuration's is \"concave\""});
+  m.push_back({"label a chain vertex in contact that touches nothing",
+               [&](json& g) { g["states"][0]["b_vertex_labels"][0] = "convex"; }, state(0), "is \"convex\", the certified configuration's is \"no contact\""});
+  m.push_back({"give the certificate another CF", [](json& g) { g["states"][1]["certificate"]["cf"] = g["states"][2]["cf"]; }, state(1),
+               "its certificate names the CF"});
+  m.push_back({"give the certificate another dimension",
+               [](json& g) { g["states"][1]["certificate"]["dimension"] = g["states"][1]["dimension"].get<int>() + 1; }, state(1),
+               "its certificate gives dimension"});
+  m.push_back({"flag a state a seed", [](json& g) { g["states"][1]["seed"] = true; }, state(1), "is flagged a seed"});
+  m.push_back({"unflag the seed", [](json& g) { g["states"][0]["seed"] = false; }, state(0), "is a seed's CF, but not flagged a seed"});
+  m.push_back({"shift a join's drawn sample",
+               [&](json& g) { add(g["states"][std::size_t(with_joins)]["joins"][0]["samples"][0][0], 0.5); }, state(with_joins),
+               "join 0 (" + std::to_string(original["states"][std::size_t(with_joins)]["joins"][0]["from"].get<int>()) + " -> "});
+  m.push_back({"change a transition's categories", [](json& g) { g["transitions"][0]["categories"] = {8}; }, "transition 0 ",
+               "its categories are not those of its changes"});
+  m.push_back({"change a transition's motion", [](json& g) { g["transitions"][0]["motion"] = "keep v0-e0"; }, "transition 0 ",
+               "its motion reads \"keep v0-e0\""});
+  m.push_back({"shift a drawn sample off the path", [&](json& g) { add(g["transitions"][0]["samples"][3][2], 0.25); }, "transition 0 ",
+               "sample 3 (drawn) lies in no certified piece of the path after the one sample 2 lies in"});
+  m.push_back({"draw the path backwards",
+               [](json& g) {
+                 json& s = g["transitions"][0]["samples"];
+                 std::reverse(s.begin(), s.end());
+               },
+               "transition 0 ", "sample 1 (drawn) lies in no certified piece of the path after the one sample 0 lies in"});
+  m.push_back({"count a state more", [](json& g) { g["stats"]["states"] = g["states"].size() + 1; }, "stats", "stats.states is"});
+  m.push_back({"count a transition less", [](json& g) { g["stats"]["transitions"] = g["transitions"].size() - 1; }, "stats",
+               "stats.transitions is"});
+  m.push_back({"move a state to another cardinality",
+               [](json& g) {
+                 json& by = g["stats"]["states_by_cardinality"];
+                 by["1"] = by["1"].get<long>() - 1;
+                 by["2"] = by.value("2", 0L) + 1;
+               },
+               "stats", "stats.states_by_cardinality does not count the file's states"});
+  expect_every_mutant_rejected(original, m);
+
+  // "Undecided" is an honest label: a box that cannot tell may say so.
+  json honest = original;
+  honest["states"][std::size_t(turning)]["joint_states"][joint] = "?";
+  honest["states"][std::size_t(bent)]["b_vertex_labels"][concave] = "undecided";
+  const std::string path = temp_path("honest");
+  write(path, honest.dump());
+  const proofs::VerifyReport r = verify(path);
+  EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+  std::remove(path.c_str());
+}
+
+TEST(Verify, TheConcaveLabelIsTheCornerInsideTheChainsWedge) {
+  // The checker recomputes the labels from the certificate; here a third,
+  // plain computation from the float view confirms the one the file gives
+  // where its margin is large. Chain vertex j at A's convex corner o is
+  // concave when both of A's edges at o lie in the chain's wedge at j:
+  // with b = p(j-1) - o and f = p(j+1) - o, the wedge's sign w = cross(b, f)
+  // and an edge direction x inside it when cross(b, x) and cross(x, f)
+  // both have the sign w. E.g. {v0-v1} of this scene: A's corner (0, 0)
+  // with edges towards (4, 0) and (1, 3), the chain's links leaving towards
+  // about (-1.97, 0.35) and (1.50, -0.07): w = (-1.97)(-0.07) - (0.35)(1.50)
+  // < 0, and both (4, 0) and (1, 3) are clockwise of b and anticlockwise
+  // of f: concave, the chain bends round the corner.
+  const json g = two_links_triangle_graph();
+  const std::vector<std::array<double, 2>> A = {{0, 0}, {4, 0}, {1, 3}};
+  auto cross = [](std::array<double, 2> u, std::array<double, 2> v) { return u[0] * v[1] - u[1] * v[0]; };
+  int checked = 0;
+  for (const auto& s : g["states"]) {
+    for (std::size_t j = 1; j + 1 < s["vertices"].size(); ++j) {
+      const std::string label = s["b_vertex_labels"][j];
+      for (const auto& pc : s["cf"]) {
+        int a = -1, b_vertex = -1;  // "v<a>-v<j>": A's vertex a at chain vertex j
+        if (std::sscanf(pc.get<std::string>().c_str(), "v%d-v%d", &a, &b_vertex) != 2 || b_vertex != int(j)) continue;
+        const std::size_t v = std::size_t(a);
+        const std::array<double, 2> o = A[v], next = A[(v + 1) % 3], prev = A[(v + 2) % 3];
+        auto at = [&](std::size_t k) { return std::array<double, 2>{s["vertices"][k][0].get<double>() - o[0], s["vertices"][k][1].get<double>() - o[1]}; };
+        const std::array<double, 2> b = at(j - 1), f = at(j + 1);
+        const double w = cross(b, f);
+        auto inside = [&](std::array<double, 2> x) { return cross(b, x) * w > 1e-9 && cross(x, f) * w > 1e-9; };
+        auto outside = [&](std::array<double, 2> x) { return cross(b, x) * w < -1e-9 || cross(x, f) * w < -1e-9; };
+        const std::array<double, 2> e1 = {next[0] - o[0], next[1] - o[1]}, e2 = {prev[0] - o[0], prev[1] - o[1]};
+        if (std::abs(w) < 1e-9) continue;
+        if (inside(e1) && inside(e2)) {
+          EXPECT_EQ(label, "concave") << s["id"];
+          ++checked;
+        } else if (outside(e1) || outside(e2)) {
+          EXPECT_EQ(label, "convex") << s["id"];
+          ++checked;
+        }
+      }
+    }
+  }
+  EXPECT_GE(checked, 2);  // the corner contacts {v0-v1}, {v1-v1}, ... of this scene
+}
+
 TEST(Verify, HostileFilesAreInputErrors) {
   std::ifstream in(generated("segment_triangle.json"));
   const json original = json::parse(in);
@@ -689,6 +881,11 @@ TEST(Verify, RejectsReversalsThatAreNotTheOppositeMotion) {
   // representative.
   const std::size_t brace = text.find('{', line) + 1;
   expect_rejected(text.substr(0, brace) + "\"from_region\":0," + text.substr(brace), "leaves no known region");
+  // Drawing it elsewhere: its samples are its reverse's, backwards (issue 15).
+  const std::size_t samples = text.find("\"samples\":[[", line) + std::string("\"samples\":[[").size();
+  ASSERT_LT(samples, text.find('\n', line));
+  const std::size_t number_end = text.find_first_of(",]", samples);
+  expect_rejected(text.substr(0, samples) + "99" + text.substr(number_end), "its samples (drawn) are not those of its reverse");
 }
 
 TEST(Verify, CommandLineExitCodes) {

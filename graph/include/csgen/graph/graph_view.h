@@ -5,8 +5,11 @@
 // transition's endpoints, kind, categories, motion, float samples and
 // certificate size, and the file's statistics as label/value rows.
 // The pieces are skipped while parsing, so a 100 MB file reads in a
-// fraction of its DOM's memory. Nothing read here is checked (that is
-// csgen verify's work); malformed files are InputErrors naming the place.
+// fraction of its DOM's memory. Nothing is checked here: csgen verify
+// checks every field read here against the certified data (proofs/README,
+// "What pictures and users read"), except the statistics beyond the counts
+// of states and transitions and the search variant, which are the
+// generator's account. Malformed files are InputErrors naming the place.
 
 #include <string>
 #include <utility>

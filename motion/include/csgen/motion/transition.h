@@ -50,8 +50,14 @@ struct WitnessPath {
   Box endpoint;
   bool endpoint_tightened = false;  // endpoint from a point Krawczyk test inside the last tube
   std::vector<Rational> endpoint_centre;
-  std::vector<std::vector<double>> samples;  // chain vertex coordinates along the path
+  std::vector<std::vector<double>> samples;  // chain vertex coordinates along the path (drawing_samples)
 };
+
+// What pictures draw of a witness path: `count` configurations in path
+// order, from its start to its end, spread evenly over its certified
+// pieces, each on its piece's centre line (so inside that piece's tube,
+// which csgen verify checks).
+std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::size_t count = 12);
 
 struct TransitionOptions {
   bool certify = true;           // false: the float-only search (no certificates)
