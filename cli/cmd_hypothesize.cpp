@@ -2,8 +2,10 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <cstdio>
 #include <iostream>
+#include <limits>
 #include <memory>
 
 #include "commands.h"
@@ -21,6 +23,15 @@ struct HypothesizeOptions {
 int run_hypothesize(const HypothesizeOptions& o) {
   Scene scene = load_scene(o.scene);
   ContactFormation cf = parse_contact_formation(o.cf, scene, "", "--cf");
+  // The walk is exponential in the CF's size: a long CF is refused here,
+  // as bad input, rather than left to run for hours.
+  if (const std::uint64_t n = hypothesis_assignments(scene, cf); n > kMaxHypothesisAssignments) {
+    throw InputError("", "--cf", to_string(cf) + " has " + std::to_string(cf.cardinality()) + " PCs and " +
+                                     (n == std::numeric_limits<std::uint64_t>::max() ? std::string("more than 2^64")
+                                                                                      : std::to_string(n)) +
+                                     " keep/change/remove assignments; csgen hypothesizes at most " +
+                                     std::to_string(kMaxHypothesisAssignments));
+  }
   HypothesisReport r = hypothesize(scene, cf);
   if (o.json) {
     nlohmann::json j;

@@ -80,6 +80,20 @@ TEST(Cli, BadPcNamesTheElement) {
   EXPECT_EQ(r.err, "csgen: error: --cf: PC \"v7-e0\": polygon A has no vertex v7 (it has v0..v2)\n");
 }
 
+TEST(Cli, HypothesizeRefusesACfTooLongToWalk) {
+  // Found by fuzzing (fuzz/regressions/cf/): 6^9 - 2 = 10 077 694
+  // keep/change/remove assignments (each vi-ej has 4 neighbours), beyond
+  // the 10^6 csgen walks; before the limit the command ran for minutes.
+  CommandResult r = run("hypothesize paper --cf '{v0-e0, v0-e1, v0-e2, v1-e0, v1-e1, v1-e2, v2-e0, v2-e1, v2-e2}'");
+  EXPECT_EQ(r.code, 2);
+  EXPECT_EQ(lines(r.err), 1) << r.err;
+  EXPECT_NE(r.err.find("csgen: error: --cf: {v0-e0, v0-e1, v0-e2, v1-e0, v1-e1, v1-e2, v2-e0, v2-e1, v2-e2} has 9 PCs and "
+                       "10077694 keep/change/remove assignments; csgen hypothesizes at most 1000000"),
+            std::string::npos)
+      << r.err;
+  EXPECT_TRUE(r.out.empty());
+}
+
 TEST(Cli, BadSceneFileIsOneLineWithFileAndPlace) {
   const std::string path = ::testing::TempDir() + "/bad_scene.json";
   FILE* f = std::fopen(path.c_str(), "w");

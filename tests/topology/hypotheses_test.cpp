@@ -1,6 +1,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <stdexcept>
 
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/hypotheses.h"
@@ -95,6 +96,20 @@ TEST(LnNeighbour, FollowsPaperSectionFour) {
   EXPECT_FALSE(is_ln_neighbour(s, seed, seed));                               // not itself
   EXPECT_FALSE(is_ln_neighbour(s, seed, cf(s, "{v0-e2}")));                    // v0-e2 neighbours none of them
   EXPECT_FALSE(is_ln_neighbour(s, cf(s, "{v1-e1}"), cf(s, "{v1-v1, v1-v2}")));  // card grows
+}
+
+TEST(Hypotheses, TooManyAssignmentsIsAnExhaustedResource) {
+  const Scene& s = builtin_paper_scene();
+  // Every vi-ej has 4 neighbours (vi with ej's two end vertices, vi's two
+  // edges with ej: see ThePapersSeed), so 6 actions per PC. The seed: 6^3 - 2.
+  EXPECT_EQ(hypothesis_assignments(s, cf(s, "{v0-e0, v1-e1, v2-e2}")), 214u);
+  // All nine vi-ej of the paper's scene: 6^9 - 2 = 10 077 694 assignments,
+  // beyond the limit of 10^6 (a fuzzer's CF: walking them took minutes).
+  const ContactFormation nine = cf(s, "{v0-e0, v0-e1, v0-e2, v1-e0, v1-e1, v1-e2, v2-e0, v2-e1, v2-e2}");
+  EXPECT_EQ(hypothesis_assignments(s, nine), 10077694u);
+  EXPECT_THROW(hypothesize(s, nine), std::length_error);
+  // Seven of them: 6^7 - 2 = 279 934, within the limit.
+  EXPECT_EQ(hypothesis_assignments(s, cf(s, "{v0-e0, v0-e1, v0-e2, v1-e0, v1-e1, v1-e2, v2-e0}")), 279934u);
 }
 
 }  // namespace

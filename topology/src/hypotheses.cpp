@@ -1,6 +1,9 @@
 #include "csgen/topology/hypotheses.h"
 
+#include <limits>
 #include <set>
+#include <stdexcept>
+#include <string>
 
 #include "csgen/topology/neighbours.h"
 
@@ -58,7 +61,22 @@ class AssignmentWalker {
 
 }  // namespace
 
+std::uint64_t hypothesis_assignments(const Scene& scene, const ContactFormation& cf) {
+  std::uint64_t product = 1;
+  for (const auto& pc : cf) {
+    const std::uint64_t options = 2 + neighbouring_pcs(scene, pc).size();
+    if (product > std::numeric_limits<std::uint64_t>::max() / options) return std::numeric_limits<std::uint64_t>::max();
+    product *= options;
+  }
+  return product >= 2 ? product - 2 : 0;
+}
+
 HypothesisReport hypothesize(const Scene& scene, const ContactFormation& cf) {
+  if (const std::uint64_t n = hypothesis_assignments(scene, cf); n > kMaxHypothesisAssignments) {
+    throw std::length_error("hypothesize " + to_string(cf) + ": " + std::to_string(n) +
+                            " keep/change/remove assignments, more than the " +
+                            std::to_string(kMaxHypothesisAssignments) + " csgen walks");
+  }
   HypothesisReport report;
   std::set<ContactFormation> distinct;
   AssignmentWalker(scene, cf).run(report, distinct);

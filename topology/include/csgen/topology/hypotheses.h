@@ -28,6 +28,18 @@ struct HypothesisReport {
   std::uint64_t pruned() const;
 };
 
+// The number of keep/change/remove assignments hypothesize would walk, the
+// product over PCs of (2 + #neighbours) minus 2, computed without walking
+// (saturating at UINT64_MAX). It grows exponentially with the cardinality:
+// a CF of 10 PCs on the paper's scene has billions, a CF of a certified
+// state (cardinality at most a few) thousands.
+std::uint64_t hypothesis_assignments(const Scene& scene, const ContactFormation& cf);
+
+// The most assignments hypothesize walks (about 2 s); beyond it,
+// hypothesize throws std::length_error (an exhausted resource, exit 3), and
+// commands given a CF by the user reject it first as bad input.
+inline constexpr std::uint64_t kMaxHypothesisAssignments = 1'000'000;
+
 HypothesisReport hypothesize(const Scene& scene, const ContactFormation& cf);
 
 }  // namespace csgen
