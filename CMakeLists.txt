@@ -19,6 +19,27 @@ endif()
 # -frounding-math stops GCC from folding or reordering across those switches.
 add_compile_options(-Wall -Wextra -frounding-math)
 
+# Sanitizer builds (off by default; the default build needs neither clang nor
+# a sanitizer runtime):
+#  - CSGEN_SANITIZE (`make sanitize`, any compiler): everything with ASan and
+#    UBSan, stopping at the first report (-fno-sanitize-recover=all);
+#  - CSGEN_FUZZ (`make fuzz`, clang 16 or later): the libraries instrumented for
+#    libFuzzer with ASan and UBSan, and the fuzz targets in fuzz/ linked with
+#    libFuzzer (fuzz/README.md).
+option(CSGEN_SANITIZE "Build everything with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(CSGEN_FUZZ "Build the libFuzzer targets in fuzz/ (clang 16 or later)" OFF)
+if(CSGEN_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID MATCHES "Clang")
+    message(FATAL_ERROR "CSGEN_FUZZ needs clang (libFuzzer), e.g. -DCMAKE_CXX_COMPILER=clang++-16; the compiler is ${CMAKE_CXX_COMPILER_ID}")
+  endif()
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+if(CSGEN_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-sanitize-recover=all -fno-omit-frame-pointer)
+  add_link_options(-fsanitize=address,undefined -fno-sanitize-recover=all)
+endif()
+
 find_package(PkgConfig REQUIRED)
 find_package(CGAL REQUIRED)
 find_package(nlohmann_json 3 REQUIRED)
@@ -28,8 +49,14 @@ find_package(CLI11 REQUIRED)
 # threads, and glibc's malloc/free were 28 % of a paper run's profile;
 # measured 15 % less wall time (docs/performance.md). Libraries link no
 # allocator: a program using them keeps its own.
-find_library(CSGEN_JEMALLOC NAMES jemalloc)
-if(CSGEN_JEMALLOC)
+# (Not under a sanitizer: ASan brings its own allocator.)
+if(NOT CSGEN_SANITIZE AND NOT CSGEN_FUZZ)
+  find_library(CSGEN_JEMALLOC NAMES jemalloc)
+endif()
+if(CSGEN_SANITIZE OR CSGEN_FUZZ)
+  message(STATUS "csgen: a sanitizer build, executables use the sanitizer's allocator (no jemalloc)")
+  set(CSGEN_JEMALLOC "")
+elseif(CSGEN_JEMALLOC)
   message(STATUS "csgen: executables link ${CSGEN_JEMALLOC}")
 else()
   message(STATUS "csgen: jemalloc not found (libjemalloc-dev), executables use the system allocator")
@@ -130,4 +157,9 @@ option(CSGEN_BUILD_TESTS "Build the test suite" ON)
 if(CSGEN_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+
+# Fuzz targets (CSGEN_FUZZ) and their replay tests (with the tests).
+if(CSGEN_FUZZ OR CSGEN_BUILD_TESTS)
+  add_subdirectory(fuzz)
 endif()
