@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build test demo bench install clean
+.PHONY: all deps configure build test demo bench install clean fuzz sanitize
 
 all: build
 
@@ -42,6 +42,34 @@ bench: build
 PREFIX ?= /usr/local
 install: build
 	@cmake --install $(BUILD_DIR) --prefix $(PREFIX)
+
+# Fuzzing (fuzz/README.md, docs/reliability.md): clang-16 and libFuzzer
+# (installed here, not by `make test`), the libraries with ASan and UBSan,
+# each target run for a fixed number of executions (FUZZ_RUNS_<target>,
+# FUZZ_SCALE) with a per-input time limit, a memory limit and leak checks.
+FUZZ_DIR ?= build-fuzz
+FUZZ_CXX ?= clang++-16
+FUZZ_TARGETS := number scene cf foreign verify
+fuzz:
+	@scripts/install-deps --fuzz
+	@nice -n 10 cmake -S . -B $(FUZZ_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCMAKE_CXX_COMPILER=$(FUZZ_CXX) \
+	  -DCSGEN_FUZZ=ON -DCSGEN_BUILD_TESTS=OFF -DCSGEN_BUILD_BENCH=OFF -DCSGEN_BUILD_PYTHON=OFF >/dev/null
+	@nice -n 10 cmake --build $(FUZZ_DIR) -j $(JOBS) --target $(addprefix fuzz_,$(FUZZ_TARGETS))
+	@nice -n 10 fuzz/run.sh $(FUZZ_DIR) $(FUZZ_TARGETS)
+
+# The whole test suite built with AddressSanitizer and UndefinedBehaviorSanitizer
+# (gcc's; stops at the first report). The Python tests run with gcc's
+# libasan preloaded into Debian's python3 (tests/CMakeLists.txt); the
+# install/consumer test is left out: the installed static libraries carry
+# the instrumentation, which an uninstrumented consumer project cannot link
+# (the normal build tests the package).
+SANITIZE_DIR ?= build-sanitize
+sanitize: deps
+	@nice -n 10 cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSGEN_SANITIZE=ON \
+	  -DCSGEN_BUILD_BENCH=OFF >/dev/null
+	@nice -n 10 cmake --build $(SANITIZE_DIR) -j $(JOBS)
+	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
+	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 nice -n 10 ctest --output-on-failure -j $(JOBS) -E '^Install\.'
 
 clean:
 	rm -rf $(BUILD_DIR)

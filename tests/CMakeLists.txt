@@ -60,6 +60,17 @@ add_dependencies(cli_tests csgen)
 if(CSGEN_BUILD_PYTHON)
   set(_csgen_python_env "PYTHONPATH=${CMAKE_BINARY_DIR}/python" "PYTHONDONTWRITEBYTECODE=1"
                         "CSGEN_BINARY=$<TARGET_FILE:csgen>" "CSGEN_SOURCE_DIR=${PROJECT_SOURCE_DIR}")
+  # Under CSGEN_SANITIZE the module is instrumented but python3 is not: the
+  # ASan runtime has to be loaded first (LD_PRELOAD); the interpreter's own
+  # allocations still held at its exit are not the module's leaks, so leak
+  # detection is off for these two tests (the C++ tests keep it).
+  if(CSGEN_SANITIZE)
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _csgen_libasan
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _csgen_python_env "LD_PRELOAD=${_csgen_libasan}"
+                                  "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
+                                  "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
+  endif()
   add_test(NAME Python.Module COMMAND ${Python3_EXECUTABLE} -m pytest -q -p no:cacheprovider ${PROJECT_SOURCE_DIR}/cli/python/tests)
   add_test(NAME Python.Examples COMMAND ${Python3_EXECUTABLE} -m pytest -q -s -p no:cacheprovider ${PROJECT_SOURCE_DIR}/examples/python)
   set_tests_properties(Python.Module Python.Examples PROPERTIES ENVIRONMENT "${_csgen_python_env}" TIMEOUT 900)
