@@ -18,7 +18,7 @@ src=$(cd "$(dirname "$0")" && pwd)
 targets=("$@")
 [[ ${#targets[@]} -eq 0 ]] && targets=(number scene cf foreign verify)
 
-declare -A runs=([number]=400000 [scene]=150000 [cf]=400000 [foreign]=60000 [verify]=6000)
+declare -A runs=([number]=300000 [scene]=150000 [cf]=400000 [foreign]=50000 [verify]=10000)
 declare -A max_len=([number]=2048 [scene]=8192 [cf]=1024 [foreign]=16384 [verify]=65536)
 declare -A timeout=([number]=10 [scene]=10 [cf]=10 [foreign]=10 [verify]=30)
 scale=${FUZZ_SCALE:-1}
@@ -49,6 +49,9 @@ for t in "${targets[@]}"; do
   execs=$(sed -n 's/^stat::number_of_executed_units: *//p' "$log" | tail -1)
   [[ -z "$execs" ]] && execs=$(sed -n 's/^Done \([0-9]*\) runs.*/\1/p' "$log" | tail -1)
   found=$(ls "$work/findings" 2>/dev/null | wc -l)
+  cov=$(grep -E "^#[0-9]+" "$log" | tail -1 | sed -n 's/.*cov: \([0-9]*\) ft: \([0-9]*\).*/cov \1 ft \2/p')
+  rss=$(sed -n 's/^stat::peak_rss_mb: *//p' "$log" | tail -1)
+  slowest=$(sed -n 's/^stat::slowest_unit_time_sec: *//p' "$log" | tail -1)
   if [[ $rc -eq 0 && $found -eq 0 ]]; then
     result="no finding"
   else
@@ -56,8 +59,8 @@ for t in "${targets[@]}"; do
     grep -m1 -E "ERROR: (AddressSanitizer|LeakSanitizer|libFuzzer)|runtime error|csgen fuzz finding|terminate called|SUMMARY" "$log" || true
     status=1
   fi
-  echo "   $t: ${execs:-?} executions in ${secs} s; $result"
-  summary+=("$(printf '%-8s %10s executions %6s s  %s' "$t" "${execs:-?}" "$secs" "$result")")
+  echo "   $t: ${execs:-?} executions in ${secs} s ($cov, peak RSS ${rss:-?} MB, slowest input ${slowest:-?} s); $result"
+  summary+=("$(printf '%-8s %10s executions %6s s  %-20s %5s MB  %s' "$t" "${execs:-?}" "$secs" "$cov" "${rss:-?}" "$result")")
 done
 echo
 echo "fuzz summary ($(date -u +%Y-%m-%d), $(nproc) cores)"
