@@ -492,7 +492,8 @@ class Classifier {
     const ExactPoint &a0 = A_.vertex(std::size_t(e)), &a1 = A_.vertex(A_.next(std::size_t(e)));
     for (int end : {k, k + 1}) {
       const int other = B(end == k ? k + 1 : k);
-      for (const auto& [u, w] : inc_.fixed_lines_through(B(end))) {
+      for (const auto& line : inc_.fixed_lines_through(B(end))) {
+        const ExactPoint &u = line.first, &w = line.second;  // (not structured bindings: clang before 16 cannot capture those)
         const Sgn side = side_of_line(u, w, other);
         if (side != Sgn::Pos && side != Sgn::Neg) continue;
         auto closed_other_side = [&](const ExactPoint& v) {

@@ -1,7 +1,9 @@
 #include "model.h"
 
-#include "ival.h"
 
+#include <algorithm>
+#include <cmath>
+#include <iterator>
 #include <stdexcept>
 
 #include <array>
@@ -56,21 +58,48 @@ namespace {
 // not one of its ends. Each cross product is first bounded in intervals
 // (most are far from zero) and computed exactly only when that cannot
 // decide. (Quadratic in A's size: about 1 s per million pairs.)
+// f scaled to a leading coefficient 1, written out: proportional
+// polynomials (f = lambda g, lambda != 0) and only they share it.
+std::string monic_key(const Poly& f) {
+  if (f.is_zero()) return "0";
+  Poly g = f;
+  g *= Rational(1) / f.terms()[0].c;
+  return g.to_string();
+}
+
 std::vector<std::pair<int, int>> vertices_on_edge_lines(const Polygon& A) {
+  // Every (vertex, edge) pair: m^2 sign tests, so a static filter in
+  // doubles first, exact rationals where it cannot tell.
+  //
+  // The filter's bound: each coordinate's double x' = mpq_get_d(x) is x
+  // truncated, |x' - x| < 2^-52 |x| <= 2^-52 M with M the largest |x'|
+  // (rounded up below). A difference of two of them is off by at most
+  // 2 2^-52 M before and 2^-53 (2M) after its rounding: 3 2^-52 M, and at
+  // most 2M (1 + 2^-52) in size. A product of two differences is then off by
+  // at most 2 (2M) (3 2^-52 M) + 2^-53 4M^2 (1 + 2^-50) < 14 2^-52 M^2, the
+  // cross product of two such, with its own rounding of at most
+  // 2^-53 8M^2 (1 + 2^-50), by less than 33 2^-52 M^2. A computed |cross|
+  // above 64 2^-52 M^2 is therefore certainly not zero. (Below 2^-400, M
+  // would let underflow in: no filter.)
   const int m = int(A.size());
-  std::vector<Ival> x, y;
+  std::vector<double> x(static_cast<std::size_t>(m)), y(static_cast<std::size_t>(m));
+  double M = 0;
   for (int v = 0; v < m; ++v) {
-    x.push_back(Ival(A.vertex(std::size_t(v)).x, A.vertex(std::size_t(v)).x));
-    y.push_back(Ival(A.vertex(std::size_t(v)).y, A.vertex(std::size_t(v)).y));
+    x[std::size_t(v)] = A.vertex(std::size_t(v)).x.get_d();
+    y[std::size_t(v)] = A.vertex(std::size_t(v)).y.get_d();
+    M = std::max({M, std::abs(x[std::size_t(v)]), std::abs(y[std::size_t(v)])});
   }
+  M *= 1 + std::ldexp(1.0, -40);
+  const bool filter = M > std::ldexp(1.0, -400) && M < std::ldexp(1.0, 400);
+  const double bound = std::ldexp(64.0, -52) * M * M * (1 + std::ldexp(1.0, -40));
   std::vector<std::pair<int, int>> out;
   for (int e = 0; e < m; ++e) {
     const int b = int(A.next(std::size_t(e)));
-    const Ival ux = x[std::size_t(b)] - x[std::size_t(e)], uy = y[std::size_t(b)] - y[std::size_t(e)];
+    const double ux = x[std::size_t(b)] - x[std::size_t(e)], uy = y[std::size_t(b)] - y[std::size_t(e)];
     for (int v = 0; v < m; ++v) {
       if (v == e || v == b) continue;
-      const Ival cross = ux * (y[std::size_t(v)] - y[std::size_t(e)]) - uy * (x[std::size_t(v)] - x[std::size_t(e)]);
-      if (cross.certainly_positive() || cross.certainly_negative()) continue;
+      const double cross = ux * (y[std::size_t(v)] - y[std::size_t(e)]) - uy * (x[std::size_t(v)] - x[std::size_t(e)]);
+      if (filter && std::abs(cross) > bound) continue;
       const ExactPoint &a0 = A.vertex(std::size_t(e)), &a1 = A.vertex(std::size_t(b)), &p = A.vertex(std::size_t(v));
       if ((a1.x - a0.x) * (p.y - a0.y) - (a1.y - a0.y) * (p.x - a0.x) == 0) out.push_back({v, e});
     }
@@ -107,7 +136,7 @@ Catalogue::Catalogue(const Scene& scene) : scene_(&scene), a_on_lines_(vertices_
   for (int e = 0; e < m; ++e) {
     const ExactPoint &a0 = A.vertex(std::size_t(e)), &a1 = A.vertex(A.next(std::size_t(e)));
     for (int k = 0; k < links; ++k) {
-      // cross(a1 - a0, p_{k+1} - p_k)
+      // cross(a1 - a0, p_{k+1} - p_k)  (the parallel facts)
       Poly f = c(a1.x - a0.x) * (y_of(k + 1) - y_of(k)) - c(a1.y - a0.y) * (x_of(k + 1) - x_of(k));
       all_.push_back({Fact::Kind::LinkParallelToEdge, k, e, 0, Rational(0), f});
     }
@@ -118,6 +147,17 @@ Catalogue::Catalogue(const Scene& scene) : scene_(&scene), a_on_lines_(vertices_
       all_.push_back({Fact::Kind::ChainAtEdgeEnd, j, e, int(A.next(std::size_t(e))), Rational(0), d - c(A.edge_length_squared(std::size_t(e)))});
     }
   }
+  for (std::size_t k = 0; k < all_.size(); ++k) {
+    by_monic_[monic_key(all_[k].poly)].push_back(k);
+    by_kind_.emplace(std::tuple{int(all_[k].kind), all_[k].p, all_[k].q}, k);
+  }
+  for (int v = 0; v < m; ++v) a_by_position_.emplace(std::pair{A.vertex(std::size_t(v)).x, A.vertex(std::size_t(v)).y}, v);
+}
+
+std::optional<int> Catalogue::a_vertex_at(const ExactPoint& p) const {
+  auto it = a_by_position_.find({p.x, p.y});
+  if (it == a_by_position_.end()) return std::nullopt;
+  return it->second;
 }
 
 std::vector<Fact> Catalogue::lengths() const {
@@ -131,9 +171,9 @@ std::vector<Fact> Catalogue::lengths() const {
 
 std::vector<Fact> Catalogue::of_pc(const Pc& pc) const {
   auto find = [&](Fact::Kind kind, int p, int q) {
-    for (const Fact& f : all_)
-      if (f.kind == kind && f.p == p && f.q == q) return f;
-    throw std::logic_error("catalogue: missing fact");
+    auto it = by_kind_.find({int(kind), p, q});
+    if (it == by_kind_.end()) throw std::logic_error("catalogue: missing fact");
+    return all_[it->second];
   };
   if (pc.kind_a == 'v' && pc.kind_b == 'v') {
     const ExactPoint& v = scene_->polygon.vertex(std::size_t(pc.a));
@@ -162,15 +202,16 @@ std::vector<Fact> Catalogue::recognise(const Poly& f) const {
       out.push_back(Fact{v % 2 == 0 ? Fact::Kind::ChainXAt : Fact::Kind::ChainYAt, v / 2, 0, 0, -c0 / lin->c, f});
     }
   }
-  for (const Fact& g : all_)
-    if (proportional(f, g.poly)) out.push_back(g);
+  if (f.is_zero()) return out;
+  if (auto it = by_monic_.find(monic_key(f)); it != by_monic_.end())
+    for (std::size_t k : it->second) out.push_back(all_[k]);
   return out;
 }
 
 // ------------------------------------------------------------- incidences
 
 Incidences::Incidences(const Scene& scene, const Catalogue& catalogue)
-    : scene_(&scene), m_(int(scene.polygon.size())), n_(int(scene.chain.links())) {
+    : scene_(&scene), catalogue_(&catalogue), m_(int(scene.polygon.size())), n_(int(scene.chain.links())) {
   for (const auto& [v, e] : catalogue.a_vertices_on_edge_lines()) on_.insert({v, e});
   const int points = m_ + n_ + 1, lines = m_ + n_;
   for (int p = 0; p < points; ++p) point_parent_.push_back(p);
@@ -204,6 +245,7 @@ bool Incidences::union_points(int p, int q) {
   q = find_point(q);
   if (p == q) return false;
   if (q < p) std::swap(p, q);  // A's vertices stay roots
+  indexed_ = false;
   point_parent_[std::size_t(q)] = p;
   if (!x_[std::size_t(p)]) x_[std::size_t(p)] = x_[std::size_t(q)];
   if (!y_[std::size_t(p)]) y_[std::size_t(p)] = y_[std::size_t(q)];
@@ -215,6 +257,7 @@ bool Incidences::union_lines(int l, int k) {
   k = find_line(k);
   if (l == k) return false;
   if (k < l) std::swap(l, k);
+  indexed_ = false;
   line_parent_[std::size_t(k)] = l;
   return true;
 }
@@ -231,6 +274,7 @@ void Incidences::add_off_line(int p, int l) {
 
 void Incidences::add(const Fact& f) {
   tabulated_ = false;  // close() again before asking
+  indexed_ = false;
   switch (f.kind) {
     case Fact::Kind::Length: length_known_[std::size_t(f.p)] = true; break;
     case Fact::Kind::LinkParallelToEdge: parallel_.insert({m_ + f.p, f.q}); break;
@@ -267,14 +311,22 @@ bool Incidences::on_line(int point_class, int line_class) const {
 
 std::optional<std::pair<ExactPoint, ExactPoint>> Incidences::fixed_line(int line_class) const {
   std::vector<ExactPoint> fixed;
-  for (const auto& [p, l] : on_) {
-    if (find_line(l) != find_line(line_class)) continue;
+  auto consider = [&](int p) -> std::optional<std::pair<ExactPoint, ExactPoint>> {
     if (auto pos = position(p)) {
       for (const auto& f : fixed)
         if (!(f.x == pos->x && f.y == pos->y)) return std::make_pair(f, *pos);
       fixed.push_back(*pos);
     }
+    return std::nullopt;
+  };
+  if (indexed_) {
+    for (int p : points_of_[std::size_t(find_line(line_class))])
+      if (auto two = consider(p)) return two;
+    return std::nullopt;
   }
+  for (const auto& [p, l] : on_)
+    if (find_line(l) == find_line(line_class))
+      if (auto two = consider(p)) return two;
   return std::nullopt;
 }
 
@@ -300,6 +352,7 @@ void Incidences::close() {
   tabulated_ = false;
   caches_ready_ = false;
   close_rules();
+  index();
   points_ = m_ + n_ + 1;
   // Caches first: positions and fixed lines, per point and per line.
   pos_cache_.assign(std::size_t(points_), std::nullopt);
@@ -307,77 +360,116 @@ void Incidences::close() {
   line_cache_.assign(std::size_t(m_ + n_), std::nullopt);
   for (int l = 0; l < m_ + n_; ++l) line_cache_[std::size_t(l)] = fixed_line(l);
   caches_ready_ = true;
-  coincide_table_.assign(std::size_t(points_ * points_), 0);
-  collinear_table_.assign(std::size_t(points_ * points_ * points_), 0);
-  lines_through_.assign(std::size_t(points_), {});
-  for (int p = 0; p < points_; ++p) {
-    lines_through_[std::size_t(p)] = fixed_lines_through_uncached(p);
-    for (int q = 0; q < points_; ++q) coincide_table_[std::size_t(p * points_ + q)] = coincide_uncached(p, q);
+  // Points coincide exactly when they are one class: the closure has joined
+  // every two at one exact position (A's vertices are distinct).
+  root_.assign(std::size_t(points_), 0);
+  for (int p = 0; p < points_; ++p) root_[std::size_t(p)] = find_point(p);
+  collinear_known_.clear();
+  lines_through_.assign(std::size_t(n_ + 1), {});
+  for (int j = 0; j <= n_; ++j) lines_through_[std::size_t(j)] = fixed_lines_through_uncached(chain_point(j));
+  tabulated_ = true;  // coincide() from root_ from here on; collinear() remembers what it was asked
+}
+
+void Incidences::index() {
+  const int points = m_ + n_ + 1, lines = m_ + n_;
+  lines_of_.assign(std::size_t(points), {});
+  points_of_.assign(std::size_t(lines), {});
+  for (const auto& [p, l] : on_) {  // (normalised: roots; sorted by point, then line)
+    lines_of_[std::size_t(p)].push_back(l);
+    points_of_[std::size_t(l)].push_back(p);
   }
-  tabulated_ = true;  // coincide() from the table from here on; collinear() fills its table when asked
+  indexed_ = true;
+}
+
+std::vector<int> Incidences::common_points(int line_a, int line_b) const {
+  const std::vector<int>&a = points_of_[std::size_t(line_a)], &b = points_of_[std::size_t(line_b)];
+  std::vector<int> out;
+  std::set_intersection(a.begin(), a.end(), b.begin(), b.end(), std::back_inserter(out));
+  return out;
+}
+
+// Two lines known distinct share at most one point: their common points are one.
+bool Incidences::merge_common_points(int line_a, int line_b) {
+  const std::vector<int> common = common_points(line_a, line_b);
+  bool changed = false;
+  for (std::size_t i = 1; i < common.size(); ++i) changed = union_points(common[0], common[i]) || changed;
+  return changed;
 }
 
 void Incidences::close_rules() {
   for (bool changed = true; changed;) {
     changed = false;
-    // Normalise the incidence pairs to the current roots.
+    // Normalise the incidence pairs to the current roots, and index them.
     std::set<std::pair<int, int>> normal;
     for (const auto& [p, l] : on_) normal.insert({find_point(p), find_line(l)});
     on_ = std::move(normal);
-    const int points = m_ + n_ + 1, lines = m_ + n_;
-    // Points at the same exact position are one point.
-    for (int p = 0; p < points; ++p) {
-      for (int q = p + 1; q < points; ++q) {
-        auto a = position(p), b = position(q);
-        if (a && b && a->x == b->x && a->y == b->y && union_points(p, q)) changed = true;
+    index();
+    const int points = m_ + n_ + 1;
+    // Points at the same exact position are one point. (A's vertices are
+    // pairwise distinct, the scene being validated: only chain points join.)
+    for (int j = 0; j <= n_; ++j) {
+      const auto a = position(chain_point(j));
+      if (!a) continue;
+      if (const std::optional<int> v = catalogue_->a_vertex_at(*a); v && union_points(*v, chain_point(j))) changed = true;
+      for (int k = j + 1; k <= n_; ++k) {
+        const auto b = position(chain_point(k));
+        if (b && a->x == b->x && a->y == b->y && union_points(chain_point(j), chain_point(k))) changed = true;
       }
     }
+    if (changed) continue;
     // Two lines through two distinct common points are one line (distinct:
     // different exact positions, the two ends of one link, or known apart).
+    std::set<std::pair<int, int>> apart;
+    for (int k = 0; k < n_; ++k) apart.insert(std::minmax(find_point(chain_point(k)), find_point(chain_point(k + 1))));
+    for (const auto& [u, v] : apart_) apart.insert(std::minmax(find_point(u), find_point(v)));
     auto distinct = [&](int p, int q) {
       if (find_point(p) == find_point(q)) return false;
       auto a = position(p), b = position(q);
       if (a && b) return !(a->x == b->x && a->y == b->y);
-      auto is_pair = [&](int u, int v) {
-        return (find_point(u) == find_point(p) && find_point(v) == find_point(q)) ||
-               (find_point(u) == find_point(q) && find_point(v) == find_point(p));
-      };
-      for (int k = 0; k < n_; ++k)
-        if (is_pair(chain_point(k), chain_point(k + 1))) return true;
-      for (const auto& [u, v] : apart_)
-        if (is_pair(u, v)) return true;
-      return false;
+      return apart.count(std::minmax(find_point(p), find_point(q))) > 0;
     };
-    for (int l = 0; l < lines && !changed; ++l) {
-      for (int k = l + 1; k < lines && !changed; ++k) {
-        if (find_line(l) == find_line(k)) continue;
-        std::vector<int> common;
-        for (const auto& [p, line] : on_)
-          if (line == find_line(l) && on_line(p, k)) common.push_back(p);
-        for (std::size_t i = 0; i < common.size() && !changed; ++i)
-          for (std::size_t j = i + 1; j < common.size() && !changed; ++j)
-            if (distinct(common[i], common[j]) && union_lines(l, k)) changed = true;
+    for (int r = 0; r < points && !changed; ++r) {
+      const std::vector<int>& through = lines_of_[std::size_t(r)];
+      for (std::size_t a = 0; a < through.size() && !changed; ++a) {
+        for (std::size_t b = a + 1; b < through.size() && !changed; ++b) {
+          const std::vector<int> common = common_points(through[a], through[b]);
+          for (std::size_t i = 0; i < common.size() && !changed; ++i)
+            for (std::size_t j = i + 1; j < common.size() && !changed; ++j)
+              if (distinct(common[i], common[j]) && union_lines(through[a], through[b])) changed = true;
+        }
       }
     }
+    if (changed) continue;
     // Two lines known distinct (a point of one is off the other) share at
-    // most one point: their common points are one point.
+    // most one point: their common points are one point. The known facts,
+    // and the scene's own: A's vertex v is off every edge line it is not
+    // exactly on (on_ holds each (v, edge line) that is exact; a line class
+    // holding an edge line has an edge line as its root, the smallest index).
     for (const auto& [p, l] : off_) {
-      if (changed) break;
       const int P = find_point(p), L = find_line(l);
-      for (const auto& [q, k] : on_) {
-        if (q != P || k == L) continue;
-        std::vector<int> common;
-        for (const auto& [r, line] : on_)
-          if (line == L && on_line(r, k)) common.push_back(r);
-        for (std::size_t i = 1; i < common.size(); ++i) changed = union_points(common[0], common[i]) || changed;
+      for (int k : lines_of_[std::size_t(P)])
+        if (k != L && merge_common_points(L, k)) changed = true;
+      if (changed) break;
+    }
+    for (int v = 0; v < m_ && !changed; ++v) {
+      for (int k : lines_of_[std::size_t(v)]) {
+        for (int r : points_of_[std::size_t(k)]) {
+          if (r == v) continue;
+          for (int L : lines_of_[std::size_t(r)]) {
+            if (L == k || L >= m_ || std::binary_search(points_of_[std::size_t(L)].begin(), points_of_[std::size_t(L)].end(), v)) continue;
+            if (merge_common_points(L, k)) changed = true;
+          }
+          if (changed) break;
+        }
         if (changed) break;
       }
     }
+    if (changed) continue;
     // A link parallel to an edge's line through a common point lies on it.
     for (const auto& [link_line, edge_line] : parallel_) {
       if (changed || find_line(link_line) == find_line(edge_line)) continue;
-      for (const auto& [p, l] : on_) {
-        if (l == find_line(link_line) && on_line(p, edge_line) && union_lines(link_line, edge_line)) {
+      for (int p : points_of_[std::size_t(find_line(link_line))]) {
+        if (on_line(p, edge_line) && union_lines(link_line, edge_line)) {
           changed = true;
           break;
         }
@@ -400,12 +492,13 @@ void Incidences::close_rules() {
     // A point on two fixed, non-parallel lines is at their intersection; a
     // point with one coordinate known on a fixed line that is not parallel
     // to that coordinate's axis is at the line's point with that coordinate.
-    for (int p = 0; p < points && !changed; ++p) {
+    // (A's vertices have their positions: only chain points are asked.)
+    for (int j = 0; j <= n_ && !changed; ++j) {
+      const int p = chain_point(j);
       if (position(p) || find_point(p) != p) continue;
       std::vector<std::pair<ExactPoint, ExactPoint>> through;
-      for (const auto& [q, l] : on_)
-        if (q == p)
-          if (auto fl = fixed_line(l)) through.push_back(*fl);
+      for (int l : lines_of_[std::size_t(p)])
+        if (auto fl = fixed_line(l)) through.push_back(*fl);
       auto& x = x_[std::size_t(p)];
       auto& y = y_[std::size_t(p)];
       for (const auto& [a, b] : through) {
@@ -421,9 +514,9 @@ void Incidences::close_rules() {
         }
       }
       for (std::size_t i = 0; i < through.size() && !changed; ++i) {
-        for (std::size_t j = i + 1; j < through.size() && !changed; ++j) {
+        for (std::size_t k = i + 1; k < through.size() && !changed; ++k) {
           const auto &[a, b] = through[i];
-          const auto &[c2, d] = through[j];
+          const auto &[c2, d] = through[k];
           const Rational ux = b.x - a.x, uy = b.y - a.y, vx = d.x - c2.x, vy = d.y - c2.y;
           const Rational det = ux * vy - uy * vx;
           if (det == 0) continue;
@@ -440,35 +533,42 @@ void Incidences::close_rules() {
 
 const std::vector<std::pair<ExactPoint, ExactPoint>>& Incidences::fixed_lines_through(int p) const {
   if (!tabulated_) throw std::logic_error("Incidences::fixed_lines_through before close()");
-  return lines_through_[std::size_t(p)];
+  if (p < m_ || p > m_ + n_) throw std::logic_error("Incidences::fixed_lines_through of a point that is no chain vertex");
+  return lines_through_[std::size_t(p - m_)];
+}
+
+// The lines through p's class (from the index when it is current).
+std::vector<int> Incidences::lines_through_class(int p) const {
+  const int P = find_point(p);
+  if (indexed_) return lines_of_[std::size_t(P)];
+  std::vector<int> out;
+  for (const auto& [point, line] : on_)
+    if (point == P) out.push_back(line);
+  return out;
 }
 
 std::vector<std::pair<ExactPoint, ExactPoint>> Incidences::fixed_lines_through_uncached(int p) const {
   std::vector<std::pair<ExactPoint, ExactPoint>> out;
-  const int P = find_point(p);
-  for (const auto& [point, line] : on_)
-    if (point == P)
-      if (const auto* fl = cached_fixed_line(line)) out.push_back(*fl);
+  for (int line : lines_through_class(p))
+    if (const auto* fl = cached_fixed_line(line)) out.push_back(*fl);
   return out;
 }
 
 bool Incidences::coincide(int p, int q) const {
-  if (tabulated_) return coincide_table_[std::size_t(p * points_ + q)] != 0;
+  if (tabulated_) return root_[std::size_t(p)] == root_[std::size_t(q)];
   return coincide_uncached(p, q);
 }
 
 bool Incidences::collinear(int p, int q, int r) const {
   if (!tabulated_) return collinear_uncached(p, q, r);
-  // 0: not asked yet, 1: no, 2: yes (a closure answers a few of its
-  // triples, for every piece of a segment; filling all of them up front was
-  // a tenth of the checker's time).
-  char& known = collinear_table_[std::size_t((p * points_ + q) * points_ + r)];
-  if (known == 0) {
-    const char c = collinear_uncached(p, q, r) ? 2 : 1;
-    for (auto [a, b, d] : {std::array<int, 3>{p, q, r}, {p, r, q}, {q, p, r}, {q, r, p}, {r, p, q}, {r, q, p}})
-      collinear_table_[std::size_t((a * points_ + b) * points_ + d)] = c;
-  }
-  return known == 2;
+  // Remembered by sorted triple (a closure answers a few of its triples,
+  // for every piece of a segment).
+  std::array<std::uint64_t, 3> t{std::uint64_t(p), std::uint64_t(q), std::uint64_t(r)};
+  std::sort(t.begin(), t.end());
+  const std::uint64_t P = std::uint64_t(points_), key = (t[0] * P + t[1]) * P + t[2];
+  auto it = collinear_known_.find(key);
+  if (it == collinear_known_.end()) it = collinear_known_.emplace(key, collinear_uncached(p, q, r)).first;
+  return it->second;
 }
 
 bool Incidences::coincide_uncached(int p, int q) const {
@@ -480,10 +580,8 @@ bool Incidences::coincide_uncached(int p, int q) const {
 bool Incidences::collinear_uncached(int p, int q, int r) const {
   if (coincide(p, q) || coincide(q, r) || coincide(p, r)) return true;
   const int P = find_point(p), Q = find_point(q), R = find_point(r);
-  for (const auto& [point, line] : on_) {
-    if (point != P) continue;
+  for (int line : lines_through_class(P))
     if (on_line(Q, line) && on_line(R, line)) return true;
-  }
   const ExactPoint *a = cached_position(p), *b = cached_position(q), *c = cached_position(r);
   if (a && b && c) return (b->x - a->x) * (c->y - a->y) - (b->y - a->y) * (c->x - a->x) == 0;
   // Two of them on a fixed line, the third at a known position on it.
@@ -492,8 +590,8 @@ bool Incidences::collinear_uncached(int p, int q, int r) const {
     const int u = pts[s], v = pts[(s + 1) % 3], w = pts[(s + 2) % 3];
     const ExactPoint* pw = cached_position(w);
     if (!pw) continue;
-    for (const auto& [point, line] : on_) {
-      if (point != u || !on_line(v, line)) continue;
+    for (int line : lines_through_class(u)) {
+      if (!on_line(v, line)) continue;
       if (const auto* fl = cached_fixed_line(line)) {
         const auto& [a0, a1] = *fl;
         if ((a1.x - a0.x) * (pw->y - a0.y) - (a1.y - a0.y) * (pw->x - a0.x) == 0) return true;

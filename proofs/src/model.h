@@ -5,7 +5,11 @@
 // common line), closed under the few plane-geometry implications the
 // generator's normalisation relies on.
 
+#include <cstdint>
 #include <deque>
+#include <map>
+#include <tuple>
+#include <unordered_map>
 #include <optional>
 #include <set>
 #include <string>
@@ -60,11 +64,20 @@ class Catalogue {
   // not one of its ends (two edges of a notch's rim on one line): facts of
   // the scene, found once (exact, behind an interval filter).
   const std::vector<std::pair<int, int>>& a_vertices_on_edge_lines() const { return a_on_lines_; }
+  // The vertex of A at exactly this position, if any (A's vertices are
+  // pairwise distinct: the scene is validated).
+  std::optional<int> a_vertex_at(const ExactPoint& p) const;
 
  private:
   const Scene* scene_;
   std::vector<Fact> all_;  // lengths, chain-on-edge-line, A-vertex-on-link
   std::vector<std::pair<int, int>> a_on_lines_;
+  // Lookups that keep the checker linear in A's size: the facts by their
+  // polynomial scaled to a leading coefficient 1 (proportional polynomials
+  // share it), by (kind, p, q), and A's vertices by position.
+  std::map<std::string, std::vector<std::size_t>> by_monic_;
+  std::map<std::tuple<int, int, int>, std::size_t> by_kind_;
+  std::map<std::pair<Rational, Rational>, int> a_by_position_;
 };
 
 // Points: A's vertices 0..m-1, then chain vertices m..m+n. Lines: A's edge
@@ -97,6 +110,7 @@ class Incidences {
   bool fixes_length(int k) const;
   // The fixed lines (each given by two distinct exact points) the point is
   // known to lie on. After close() only (a reference into its table).
+  // (Chain points only: the classification asks for nothing else.)
   const std::vector<std::pair<ExactPoint, ExactPoint>>& fixed_lines_through(int p) const;
   // Chain coordinates fixed by the facts (variable -> value).
   std::map<int, Rational> fixed_coordinates() const;
@@ -113,9 +127,18 @@ class Incidences {
   bool union_points(int p, int q);
   bool union_lines(int l, int k);
   bool on_line(int point_class, int line_class) const;
+  // The incidences by class, from on_ (sorted lists): lines through each
+  // point root, points on each line root. Rebuilt on each round of the
+  // closure and once it is done; the rules and queries walk these instead
+  // of all of on_, so a closure costs time linear in A's size.
+  void index();
+  std::vector<int> lines_through_class(int p) const;
+  std::vector<int> common_points(int line_a, int line_b) const;
+  bool merge_common_points(int line_a, int line_b);
   std::optional<std::pair<ExactPoint, ExactPoint>> fixed_line(int line_class) const;  // two distinct points
 
   const Scene* scene_;
+  const Catalogue* catalogue_;
   int m_, n_;
   mutable std::vector<int> point_parent_, line_parent_;
   std::vector<std::optional<Rational>> x_, y_;  // per point class root (chain points)
@@ -132,10 +155,14 @@ class Incidences {
   std::vector<std::optional<std::pair<ExactPoint, ExactPoint>>> line_cache_;  // by line index
   mutable std::deque<std::optional<ExactPoint>> scratch_positions_;          // (before tabulation)
   mutable std::deque<std::optional<std::pair<ExactPoint, ExactPoint>>> scratch_lines_;
+  bool indexed_ = false;
+  std::vector<std::vector<int>> lines_of_, points_of_;
   int points_ = 0;
-  std::vector<char> coincide_table_;
-  mutable std::vector<char> collinear_table_;  // filled lazily by collinear() (an Incidences is used by one thread)
-  std::vector<std::vector<std::pair<ExactPoint, ExactPoint>>> lines_through_;
+  std::vector<int> root_;  // each point's class root (coincide: same root)
+  // collinear() answers by sorted triple, filled when asked (an Incidences
+  // is used by one thread; a full table would be cubic in A's size).
+  mutable std::unordered_map<std::uint64_t, bool> collinear_known_;
+  std::vector<std::vector<std::pair<ExactPoint, ExactPoint>>> lines_through_;  // by chain vertex
 };
 
 }  // namespace csgen::proofs

@@ -64,10 +64,12 @@ void add_strict_facts(const Scene& scene, Incidences& inc, const RBox& box) {
       if (disjoint(b[std::size_t(p)].x, b[std::size_t(q)].x) || disjoint(b[std::size_t(p)].y, b[std::size_t(q)].y))
         inc.add_apart(p, q);
   // Line l through points u, v (an edge: its vertices; a link: its ends).
+  // (A's vertices off A's edge lines are the scene's own facts, which the
+  // closure knows: Incidences::close_rules.)
   for (int l = 0; l < m + n; ++l) {
     const int u = l < m ? l : m + (l - m), v = l < m ? int(scene.polygon.next(std::size_t(l))) : m + (l - m) + 1;
     const Bounds &U = b[std::size_t(u)], &V = b[std::size_t(v)];
-    for (int p = 0; p < int(b.size()); ++p) {
+    for (int p = l < m ? m : 0; p < int(b.size()); ++p) {
       if (p == u || p == v) continue;
       const Bounds& P = b[std::size_t(p)];
       const RationalInterval cross = (V.x - U.x) * (P.y - U.y) - (V.y - U.y) * (P.x - U.x);

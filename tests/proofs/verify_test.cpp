@@ -752,6 +752,84 @@ TEST(Verify, TheConcaveLabelIsTheCornerInsideTheChainsWedge) {
   EXPECT_GE(checked, 2);  // the corner contacts {v0-v1}, {v1-v1}, ... of this scene
 }
 
+// ------------------------------------------------------- large polygons
+
+// The segment-against-triangle graph moved onto a polygon of `m` vertices:
+// A' keeps the triangle's v0 = (0, 0), v1 = (6, 0) and edge e0 between
+// them, and replaces its third vertex (2, 3) by m - 2 vertices on a zigzag
+// inside the triangle from x = 5 back to x = 1, at heights x (6 - x) / 20
+// and x (6 - x) / 10 alternately (under both of the triangle's upper edges,
+// y = 3x/2 and y = 3(6 - x)/4, for 0 < x < 6; x decreasing, so the polygon
+// is simple and counter-clockwise like the triangle; on two parabolas, so
+// no three vertices are collinear but the ends of e0's neighbours; v0 and
+// v1 stay convex). The states whose CF uses only v0, v1 and e0 keep their
+// names, and their configurations stay free with the same contacts: they
+// touch the closed triangle only at v0, v1 and e0, and A' lies in it,
+// meeting its boundary only there. So their certificates, and the
+// transitions among them, hold for A' unchanged.
+json on_large_polygon(const json& graph, int m) {
+  json g = graph;
+  json vertices = json::array({json::array({"0", "0"}), json::array({"6", "0"})});
+  for (int i = 1; i <= m - 2; ++i) {
+    const Rational x = Rational(5) - Rational(4 * (i - 1), m - 3);
+    const Rational y = x * (Rational(6) - x) / Rational(i % 2 ? 20 : 10);
+    vertices.push_back(json::array({to_exact_string(x), to_exact_string(y)}));
+  }
+  g["scene"]["polygon"]["vertices"] = vertices;
+  g["scene"]["seeds"] = json::array();
+  auto kept = [](const json& cf) {
+    for (const auto& pc : cf) {
+      const std::string a = pc.get<std::string>().substr(0, pc.get<std::string>().find('-'));
+      if (a != "v0" && a != "v1" && a != "e0") return false;
+    }
+    return true;
+  };
+  std::map<int, int> renumber;
+  json states = json::array();
+  for (auto& st : g["states"]) {
+    if (!kept(st["cf"])) continue;
+    renumber[st["id"].get<int>()] = int(states.size());
+    st["id"] = states.size();
+    st["seed"] = false;
+    states.push_back(st);
+  }
+  json transitions = json::array();
+  for (auto& t : g["transitions"]) {
+    if (!renumber.count(t["from"].get<int>()) || !renumber.count(t["to"].get<int>()) || t.contains("reverse_of")) continue;
+    t["id"] = transitions.size();
+    t["from"] = renumber[t["from"].get<int>()];
+    t["to"] = renumber[t["to"].get<int>()];
+    transitions.push_back(t);
+  }
+  g["states"] = states;
+  g["transitions"] = transitions;
+  g["stats"] = {{"states", states.size()}, {"transitions", transitions.size()}};
+  return g;
+}
+
+TEST(Verify, ChecksAGraphOnAPolygonOf1500Vertices) {
+  // Issue 15, item 4: the checker's incidence tables were cubic in A's
+  // vertices (an int-sized table overflowed at 1289 vertices: "cannot create
+  // std::vector larger than max_size()", exit 1) and its closure rules
+  // cubic in time. Now the closure walks an index of the incidences, and
+  // the time grows about linearly (docs/reliability.md: 1000 vertices
+  // 2.7 s, 3000 vertices 9.4 s, in 25-42 MB).
+  std::ifstream in(generated("segment_triangle.json"));
+  const json moved = on_large_polygon(json::parse(in), 1500);
+  // The kept states: {v0-e0}, {v1-e0}, {e0-e0}, {v0-v0}, {v0-v1}, {v1-v0},
+  // {v1-v1}, {e0-v0}, {e0-v1}: every PC of v0, v1 or e0 with the link's
+  // ends or the link itself, 9 of the triangle graph's 18.
+  ASSERT_EQ(moved["states"].size(), 9u);
+  ASSERT_GE(moved["transitions"].size(), 20u);
+  const std::string path = temp_path("large");
+  write(path, moved.dump());
+  const proofs::VerifyReport r = verify(path);
+  std::remove(path.c_str());
+  EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+  EXPECT_EQ(r.states, 9u);
+  EXPECT_EQ(r.transitions, moved["transitions"].size());
+}
+
 TEST(Verify, HostileFilesAreInputErrors) {
   std::ifstream in(generated("segment_triangle.json"));
   const json original = json::parse(in);
