@@ -1,6 +1,6 @@
 // csgen generate [SCENE] [-o graph.json] [--float-only] [--threads N] [--auto-seeds]
 //                [--graphml FILE] [--dot FILE] [--keep-uncertified] [--seed N] [--quiet]
-//                [--representatives N] [--no-reversal]
+//                [--representatives N] [--no-reversal] [--max-states N]
 
 #include <nlohmann/json.hpp>
 
@@ -24,6 +24,7 @@ struct GenerateCliOptions {
   bool float_only = false, auto_seeds = false, keep_uncertified = false, quiet = false;
   int threads = 1;
   int representatives = 4;
+  std::size_t max_states = GenerateOptions{}.max_states;
   bool no_reversal = false;
   std::uint64_t seed = 1;
 };
@@ -44,6 +45,8 @@ int run_generate(const GenerateCliOptions& o) {
   go.seed = o.seed;
   if (o.representatives < 1 || o.representatives > 64) throw ArgumentError("--representatives", "must be between 1 and 64");
   go.max_representatives = o.representatives;
+  if (o.max_states < 1) throw ArgumentError("--max-states", "must be at least 1");
+  go.max_states = o.max_states;
   go.reverse_arrivals = !o.no_reversal;
   const bool tty = isatty(STDERR_FILENO) && !o.quiet;
   if (tty) {
@@ -99,6 +102,8 @@ Runner add_generate(CLI::App& app) {
   app.add_option("--seed", o->seed, "random seed of the searches (deterministic)");
   app.add_option("--representatives", o->representatives,
                  "certified configurations kept per state, each tried again where the others failed (default 4; 1: the paper's one per state)");
+  app.add_option("--max-states", o->max_states,
+                 "stop adding states at N (default 100000); the summary says INCOMPLETE and how many motions were left out");
   app.add_flag("--no-reversal", o->no_reversal, "do not try failed arrivals as the opposite departure run backwards");
   app.add_flag("-q,--quiet", o->quiet, "print nothing");
   return [o] { return run_generate(*o); };

@@ -489,7 +489,10 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
         ++st_.state_certificate_failed;
         continue;
       }
-      if (nodes_.size() >= options_.max_states) continue;
+      if (nodes_.size() >= options_.max_states) {
+        ++st_.states_over_cap;
+        continue;
+      }
       to = add_node(res.to, res.new_state ? std::move(*res.new_state) : Rep{std::nullopt, res.typical},
                     nodes_[std::size_t(id)].state.found_from_seed, false);
     } else if (role[k] == Role::Joins || !res.joined) {
@@ -662,7 +665,10 @@ bool GraphBuilder::reverse_arrivals() {
   bool added = false;
   for (Attempt& a : attempts) {
     if (!a.rep || a.outcome.status != TransitionOutcome::Status::Valid) continue;
-    if (nodes_.size() >= options_.max_states) break;
+    if (nodes_.size() >= options_.max_states) {
+      ++st_.states_over_cap;
+      continue;
+    }
     const int j = add_node(a.to, std::move(*a.rep), nodes_[std::size_t(a.from)].state.found_from_seed, false);
     added = true;
     // j -> i, a departure found from j's representative (counted as valid

@@ -208,6 +208,7 @@ json stats_to_json(const GraphStats& st) {
           {"mixed", st.mixed},
           {"uncertified", st.uncertified},
           {"state_certificate_failed", st.state_certificate_failed},
+          {"states_over_cap", st.states_over_cap},
           {"found_by_reverse_end", st.found_by_reverse_end},
           {"found_from_other_representative", st.found_from_other_representative},
           {"found_by_reversal", st.found_by_reversal},
@@ -573,6 +574,10 @@ std::string summary_table(const ContactStateGraph& g) {
   row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes)");
   row("uncertified (numeric motion only)", std::to_string(st.uncertified));
   if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));
+  if (st.states_over_cap) {
+    row("INCOMPLETE", std::to_string(st.states_over_cap) + " motions into new CFs left out: the graph reached " +
+                          std::to_string(g.states.size()) + " states, the cap (--max-states)");
+  }
   std::string seeds;
   for (const auto& s : st.seeds) {
     seeds += (seeds.empty() ? "" : "; ") + s.cf + " -> " + std::to_string(s.states_contributed) + (s.automatic ? " (auto)" : "");

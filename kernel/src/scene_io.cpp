@@ -182,8 +182,15 @@ std::string optional_string(const json& obj, const std::string& key, const std::
 
 // Coordinates and lengths beyond this magnitude are rejected as absurd.
 const Rational kMaxMagnitude(1000000000);
+// What runs (docs/reliability.md, "Resource limits"): a polygon of 100 000
+// vertices classifies in about 2 s in 50 MB, and the checker's time per
+// certified piece grows linearly with the polygon (10 000 vertices: about
+// 20 ms a piece). A chain of 30 links keeps every equation csgen writes
+// within the checker's caps (64 terms a polynomial: a linear slice in all
+// 2 (30 + 1) coordinates has 63; 64 slices: a state has at most 31 degrees
+// of freedom), so every graph csgen generates can be verified.
 constexpr std::size_t kMaxPolygonVertices = 100000;
-constexpr std::size_t kMaxLinks = 1000;
+constexpr std::size_t kMaxLinks = 30;
 
 Rational bounded_number(const json& v, const std::string& file, const std::string& place) {
   NumberLimits limits;
@@ -208,7 +215,8 @@ Polygon read_polygon(const json& j, const std::string& file, const std::string& 
   const json& vs = require(j, "vertices", file, place);
   require_array(vs, file, vplace);
   if (vs.size() > kMaxPolygonVertices) {
-    throw InputError(file, vplace, "more than " + std::to_string(kMaxPolygonVertices) + " vertices");
+    throw InputError(file, vplace, std::to_string(vs.size()) + " vertices, more than the " + std::to_string(kMaxPolygonVertices) +
+                                       " csgen accepts (beyond, generate and verify would take hours: docs/reliability.md)");
   }
   std::vector<ExactPoint> pts;
   for (std::size_t i = 0; i < vs.size(); ++i) pts.push_back(read_point(vs[i], file, index_place(vplace, i)));
@@ -221,7 +229,10 @@ Chain read_chain(const json& j, const std::string& file, const std::string& plac
   const std::string lplace = key_place(place, "links");
   const json& ls = require(j, "links", file, place);
   require_array(ls, file, lplace);
-  if (ls.size() > kMaxLinks) throw InputError(file, lplace, "more than " + std::to_string(kMaxLinks) + " links");
+  if (ls.size() > kMaxLinks) {
+    throw InputError(file, lplace, std::to_string(ls.size()) + " links, more than the " + std::to_string(kMaxLinks) +
+                                       " csgen accepts (a longer chain's certificates exceed the checker's caps: docs/reliability.md)");
+  }
   std::vector<Rational> lengths;
   for (std::size_t k = 0; k < ls.size(); ++k) lengths.push_back(bounded_number(ls[k], file, index_place(lplace, k)));
   std::vector<JointLimit> limits;

@@ -50,7 +50,7 @@ std::optional<std::string> state_view_problem(const FileState& s, const Rational
   for (std::size_t i = 0; i < q.size(); ++i) {
     const bool ok = s.exact ? near(q[i], s.vertices[i], slack) : near_interval(q[i], s.box.lo[i], s.box.hi[i], slack);
     if (!ok) {
-      return "its float view (\"vertices\") has " + coordinate(i) + " = " + to_decimal_string(q[i], 17) + ", not within 2^-48 S of the certified " +
+      return "its float view (\"vertices\") has " + coordinate(i) + " = " + to_exact_string(q[i]) + ", not within 2^-48 S of the certified " +
              (s.exact ? "point" : "box");
     }
   }

@@ -94,6 +94,25 @@ TEST(Cli, HypothesizeRefusesACfTooLongToWalk) {
   EXPECT_TRUE(r.out.empty());
 }
 
+TEST(Cli, AGraphCutAtTheStateCapSaysSoAndStillVerifies) {
+  // Resource limits (issue 15): generate stops adding states at
+  // --max-states and says the graph is incomplete, instead of a silently
+  // smaller graph. The segment-against-triangle graph has 18 states; cut at
+  // 5, the seed's four neighbours ({e1-e0}, {e2-e0}, {v2-v0}, {v2-v1}) are
+  // states and the motions out of them into new CFs are left out. What is
+  // there is certified: verify accepts it.
+  const std::string out = ::testing::TempDir() + "/csgen_cap_" + std::to_string(getpid()) + ".json";
+  CommandResult r = run("generate " + scene("segment_triangle.json") + " --max-states 5 -o " + out);
+  EXPECT_EQ(r.code, 0) << r.err;
+  EXPECT_NE(r.out.find("INCOMPLETE"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("the graph reached 5 states, the cap (--max-states)"), std::string::npos) << r.out;
+  CommandResult v = run("verify " + out);
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  EXPECT_NE(v.out.find("verified  5 states"), std::string::npos) << v.out;
+  std::remove(out.c_str());
+  EXPECT_EQ(run("generate " + scene("segment_triangle.json") + " --max-states 0").code, 2);
+}
+
 TEST(Cli, BadSceneFileIsOneLineWithFileAndPlace) {
   const std::string path = ::testing::TempDir() + "/bad_scene.json";
   FILE* f = std::fopen(path.c_str(), "w");

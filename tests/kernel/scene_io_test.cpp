@@ -261,5 +261,31 @@ TEST(LargePolygons, TheFirstFaultInTheUsersNumberingIsNamed) {
   }
 }
 
+// The caps say what they are and why (docs/reliability.md, "Resource
+// limits"): one more vertex or link than csgen accepts is bad input
+// naming the list, with the count and the limit.
+TEST(ResourceLimits, ScenesBeyondTheCapsAreRefusedWithTheReason) {
+  auto problem = [](const std::string& text) {
+    try {
+      parse_scene_text(text, "big.json");
+    } catch (const InputError& e) {
+      return e.place() + ": " + e.problem();
+    }
+    return std::string("accepted");
+  };
+  std::string links = "[\"1\"";
+  for (int k = 1; k < 31; ++k) links += ", \"1\"";
+  links += "]";
+  EXPECT_EQ(problem(R"({"polygon": {"vertices": [["0","0"],["4","0"],["2","3"]]}, "chain": {"links": )" + links + "}}"),
+            "chain.links: 31 links, more than the 30 csgen accepts (a longer chain's certificates exceed the checker's caps: "
+            "docs/reliability.md)");
+  std::string vertices = "[";
+  for (int k = 0; k < 100001; ++k) vertices += std::string(k ? "," : "") + "[\"" + std::to_string(k) + "\",\"" + std::to_string(k % 2) + "\"]";
+  vertices += "]";
+  EXPECT_EQ(problem(R"({"polygon": {"vertices": )" + vertices + R"(}, "chain": {"links": ["1"]}})"),
+            "polygon.vertices: 100001 vertices, more than the 100000 csgen accepts (beyond, generate and verify would take hours: "
+            "docs/reliability.md)");
+}
+
 }  // namespace
 }  // namespace csgen

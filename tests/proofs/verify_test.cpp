@@ -523,16 +523,15 @@ std::vector<Mutation> mutations(const json& original) {
   return m;
 }
 
-TEST(Verify, RejectsEveryMutantAndNamesTheItem) {
-  std::ifstream in(generated("segment_triangle.json"));
-  const json original = json::parse(in);
-  int killed = 0, total = 0;
-  for (const Mutation& mu : mutations(original)) {
+// Each mutant verified: rejected (not unreadable), naming the item it
+// expects with the reason it expects. Returns how many were rejected.
+int expect_every_mutant_rejected(const json& original, const std::vector<Mutation>& mutations) {
+  int killed = 0;
+  for (const Mutation& mu : mutations) {
     json g = original;
     mu.apply(g);
     const std::string path = temp_path("mutant");
     write(path, g.dump());
-    ++total;
     proofs::VerifyReport r;
     try {
       r = verify(path);
@@ -550,8 +549,16 @@ TEST(Verify, RejectsEveryMutantAndNamesTheItem) {
     EXPECT_EQ(f.item.rfind(mu.item, 0), 0u) << mu.name << ": named " << f.item << ": " << f.reason;
     EXPECT_NE(f.reason.find(mu.reason), std::string::npos) << mu.name << ": " << f.item << ": " << f.reason;
   }
-  std::printf("mutation kill rate: %d / %d\n", killed, total);
-  EXPECT_EQ(killed, total);
+  return killed;
+}
+
+TEST(Verify, RejectsEveryMutantAndNamesTheItem) {
+  std::ifstream in(generated("segment_triangle.json"));
+  const json original = json::parse(in);
+  const std::vector<Mutation> m = mutations(original);
+  const int killed = expect_every_mutant_rejected(original, m);
+  std::printf("mutation kill rate: %d / %zu\n", killed, m.size());
+  EXPECT_EQ(killed, int(m.size()));
 }
 
 // ---------------------------------------------------------- hostile files
@@ -582,30 +589,6 @@ json two_links_triangle_graph() {
   GenerateOptions o;
   o.threads = 2;
   return json::parse(graph_file_text(generate_graph(parse_scene_text(kTwoLinksTriangle, "two_links_triangle"), o)));
-}
-
-void expect_every_mutant_rejected(const json& original, const std::vector<Mutation>& mutations) {
-  for (const Mutation& mu : mutations) {
-    json g = original;
-    mu.apply(g);
-    const std::string path = temp_path("mutant");
-    write(path, g.dump());
-    proofs::VerifyReport r;
-    try {
-      r = verify(path);
-    } catch (const InputError& e) {
-      ADD_FAILURE() << mu.name << ": unreadable instead of rejected: " << e.what();
-      continue;
-    }
-    std::remove(path.c_str());
-    if (r.ok) {
-      ADD_FAILURE() << mu.name << ": accepted";
-      continue;
-    }
-    const proofs::VerifyFailure& f = r.failures.at(0);
-    EXPECT_EQ(f.item.rfind(mu.item, 0), 0u) << mu.name << ": named " << f.item << ": " << f.reason;
-    EXPECT_NE(f.reason.find(mu.reason), std::string::npos) << mu.name << ": " << f.item << ": " << f.reason;
-  }
 }
 
 // The index of the first state whose `key` list has `value` at a chain
@@ -695,7 +678,7 @@ TEST(Verify, WhatPicturesDrawMustAgreeWithTheCertificates) {
                  by["2"] = by.value("2", 0L) + 1;
                },
                "stats", "stats.states_by_cardinality does not count the file's states"});
-  expect_every_mutant_rejected(original, m);
+  EXPECT_EQ(expect_every_mutant_rejected(original, m), int(m.size()));
 
   // "Undecided" is an honest label: a box that cannot tell may say so.
   json honest = original;

@@ -85,6 +85,7 @@ struct GraphStats {
   std::uint64_t mixed = 0;              // of the rejected: up and down changes at once
   std::uint64_t uncertified = 0;        // numeric motion found, certification failed
   std::uint64_t state_certificate_failed = 0;  // valid motion, but the new state's certificate failed
+  std::uint64_t states_over_cap = 0;    // valid motions into new CFs left out: the graph had max_states states
   std::uint64_t found_by_reverse_end = 0;  // of the valid: found by the reverse pass (from where the opposite motion ended)
   std::uint64_t retried = 0;            // hypotheses checked again from another representative
   std::uint64_t found_from_other_representative = 0;  // of the valid: found only from a representative other than 0
