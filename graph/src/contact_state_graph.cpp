@@ -15,6 +15,7 @@
 #include "csgen/kernel/predicate_stats.h"
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
+#include "parallel_for.h"
 #include "csgen/topology/hypotheses.h"
 
 namespace csgen {
@@ -208,20 +209,17 @@ StateAnchor GraphBuilder::anchor(const Node& n, int rep, StateCertificate& float
 // its own thread-local statistics, merged at the end.
 template <class F>
 void GraphBuilder::parallel_for(std::size_t count, F&& f) {
-  std::atomic<std::size_t> next{0};
-  auto work = [&]() {
-    krawczyk_stats() = {};
-    transition_stats() = {};
-    for (std::size_t k = next++; k < count; k = next++) f(k);
-    std::lock_guard<std::mutex> lock(stats_mutex_);
-    st_.krawczyk.merge(krawczyk_stats());
-    st_.search.merge(transition_stats());
-  };
-  const int threads = std::max(1, std::min<int>(options_.threads, int(count)));
-  std::vector<std::thread> pool;
-  for (int t = 1; t < threads; ++t) pool.emplace_back(work);
-  work();
-  for (auto& th : pool) th.join();
+  csgen::parallel_for(
+      count, std::max(1, options_.threads), f,
+      [] {
+        krawczyk_stats() = {};
+        transition_stats() = {};
+      },
+      [this] {
+        std::lock_guard<std::mutex> lock(stats_mutex_);
+        st_.krawczyk.merge(krawczyk_stats());
+        st_.search.merge(transition_stats());
+      });
 }
 
 int GraphBuilder::add_node(const ContactFormation& cf, Rep rep, int seed_index, bool is_seed) {

@@ -13,6 +13,7 @@
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/certificate_json.h"
+#include "parallel_for.h"
 
 namespace csgen {
 namespace {
@@ -289,14 +290,7 @@ void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads)
       std::vector<std::string> lines(chunk);
       for (std::size_t begin = 0; begin < count; begin += chunk) {
         const std::size_t n = std::min(chunk, count - begin);
-        std::atomic<std::size_t> next{0};
-        auto work = [&] {
-          for (std::size_t k; (k = next++) < n;) lines[k] = transition_line(graph, (*it)[begin + k], begin + k);
-        };
-        std::vector<std::thread> helpers;
-        for (int t = 1; t < std::max(1, threads) && std::size_t(t) < n; ++t) helpers.emplace_back(work);
-        work();
-        for (auto& h : helpers) h.join();
+        parallel_for(n, std::max(1, threads), [&](std::size_t k) { lines[k] = transition_line(graph, (*it)[begin + k], begin + k); });
         for (std::size_t k = 0; k < n; ++k) {
           out << (begin + k ? ",\n  " : "\n  ") << lines[k];
           std::string().swap(lines[k]);

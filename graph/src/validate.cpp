@@ -3,6 +3,8 @@
 
 #include "csgen/graph/validate.h"
 
+#include "parallel_for.h"
+
 #include <atomic>
 #include <chrono>
 #include <cmath>
@@ -486,27 +488,6 @@ void validate_edge(const Model& m, const std::vector<StateValidation>& states, s
     if (try_direction(m, dir == 0 ? a : b, dir == 0 ? b : a, 0, dir == 1, k, out, tried)) return;
   }
   out.reason = "no certified witness path found (" + tried + ")";
-}
-
-template <class F>
-void parallel_for(std::size_t n, int threads, F&& work) {
-  std::atomic<std::size_t> next{0};
-  std::exception_ptr error;
-  std::mutex error_mutex;
-  auto run = [&] {
-    try {
-      for (std::size_t i; (i = next++) < n;) work(i);
-    } catch (...) {
-      std::lock_guard<std::mutex> lock(error_mutex);
-      if (!error) error = std::current_exception();
-      next = n;
-    }
-  };
-  std::vector<std::thread> helpers;
-  for (int t = 1; t < threads && std::size_t(t) < n; ++t) helpers.emplace_back(run);
-  run();
-  for (auto& h : helpers) h.join();
-  if (error) std::rethrow_exception(error);
 }
 
 // Progress from whichever worker finishes an item, at most twice a second.

@@ -4,7 +4,11 @@
 
 #include <gtest/gtest.h>
 
+#include <atomic>
 #include <map>
+#include <stdexcept>
+#include <thread>
+#include <vector>
 #include <set>
 #include <string>
 
@@ -13,6 +17,7 @@
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/hypotheses.h"
 #include "csgen/topology/neighbours.h"
+#include "../../graph/src/parallel_for.h"
 
 namespace csgen {
 namespace {
@@ -120,6 +125,27 @@ void expect_certified_graph_rechecks(const ContactStateGraph& g) {
 // 6 + 6 + 6 + 12 = 30 pairs; every motion exists in both directions (a
 // convex corner lets the link slide past and turn either way, and the link
 // is short enough to lie within every edge), so 60 directed transitions.
+TEST(ParallelFor, AWorkersExceptionIsTheCallersAfterAllJoin) {
+  // Issue 15: an exception on a worker thread (an exhausted resource, an
+  // internal error) ended the process through std::terminate (exit 134)
+  // instead of reaching main's one-line exit 3; so did one on the calling
+  // thread, whose unwinding destroyed the still-joinable workers. Item 7 of
+  // 100 throws, on whichever thread takes it: the call rethrows it after
+  // joining, and the process goes on.
+  std::atomic<int> ran{0};
+  EXPECT_THROW(parallel_for(100, 2,
+                            [&](std::size_t i) {
+                              if (i == 7) throw std::length_error("item 7");
+                              ++ran;
+                            }),
+               std::length_error);
+  EXPECT_GE(ran.load(), 7);  // items 0-6 were taken before item 7
+  // And with no exception every item runs once.
+  std::vector<std::atomic<int>> seen(50);
+  parallel_for(50, 2, [&](std::size_t i) { ++seen[i]; });
+  for (const auto& s : seen) EXPECT_EQ(s.load(), 1);
+}
+
 TEST(Graph, SegmentAgainstTriangleIsTheHandDerivedGraph) {
   const Scene s = scene("segment_triangle.json");
   std::set<std::string> expected_states;
