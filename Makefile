@@ -2,7 +2,7 @@
 BUILD_DIR ?= build
 JOBS ?= $(shell nproc 2>/dev/null || echo 2)
 
-.PHONY: all deps configure build test demo bench install clean fuzz sanitize
+.PHONY: all deps configure build test demo bench install clean fuzz sanitize sanitize-quick
 
 all: build
 
@@ -70,6 +70,21 @@ sanitize: deps
 	@nice -n 10 cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 nice -n 10 ctest --output-on-failure -j $(JOBS) -E '^Install\.'
+
+# A fast subset under the same sanitizers, which CI runs after `make test`
+# (.ci/run): the kernel's tests (exact numbers, scene reading and
+# validation, predicates) and the checker and the number reader replaying
+# every fuzz seed and regression; kernel/ and proofs/ only, a few minutes
+# where the whole of `make sanitize` takes most of an hour (docs/reliability.md).
+SANITIZE_QUICK_DIR ?= build-sanitize-quick
+SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
+sanitize-quick: deps
+	@cmake -S . -B $(SANITIZE_QUICK_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSGEN_SANITIZE=ON \
+	  -DCSGEN_BUILD_BENCH=OFF -DCSGEN_BUILD_PYTHON=OFF >/dev/null
+	@cmake --build $(SANITIZE_QUICK_DIR) -j $(JOBS) --target kernel_tests fuzz_replay_number fuzz_replay_verify
+	@$(SANITIZE_ENV) RC_PARAMS="max_success=300 seed=20261212" $(SANITIZE_QUICK_DIR)/tests/kernel_tests --gtest_brief=1
+	@$(SANITIZE_ENV) $(SANITIZE_QUICK_DIR)/fuzz/fuzz_replay_number fuzz/corpus/number fuzz/regressions/number
+	@$(SANITIZE_ENV) $(SANITIZE_QUICK_DIR)/fuzz/fuzz_replay_verify fuzz/corpus/verify fuzz/regressions/verify
 
 clean:
 	rm -rf $(BUILD_DIR)

@@ -4,13 +4,16 @@
 // and is rethrown here once all have joined: an exhausted resource or an
 // internal error on a worker is the caller's exception (exit 3), not
 // std::terminate. `begin_worker` / `end_worker` run once on each worker
-// thread around its items (thread-local statistics).
+// thread around its items (thread-local statistics); the helper threads
+// free MPFR's per-thread caches before they end.
 
 #include <atomic>
 #include <exception>
 #include <mutex>
 #include <thread>
 #include <vector>
+
+#include "csgen/kernel/mpfi_interval.h"
 
 namespace csgen {
 
@@ -31,7 +34,11 @@ void parallel_for(std::size_t n, int threads, F&& work, Begin&& begin_worker, En
     }
   };
   std::vector<std::thread> helpers;
-  for (int t = 1; t < threads && std::size_t(t) < n; ++t) helpers.emplace_back(run);
+  for (int t = 1; t < threads && std::size_t(t) < n; ++t)
+    helpers.emplace_back([&] {
+      run();
+      release_thread_caches();
+    });
   run();
   for (auto& h : helpers) h.join();
   if (error) std::rethrow_exception(error);

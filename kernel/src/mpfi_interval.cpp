@@ -169,6 +169,8 @@ MpfiInterval operator-(const MpfiInterval& a) {
   return r;
 }
 
+void release_thread_caches() { mpfr_free_cache2(MPFR_FREE_LOCAL_CACHE); }
+
 MpfiInterval atan2(const MpfiInterval& y, const MpfiInterval& x) {
   MpfiInterval r(std::max(y.precision(), x.precision()), 0);
   mpfi_atan2(r.value_, y.value_, x.value_);

@@ -11,6 +11,7 @@
 
 #include "classify.h"
 #include "csgen/kernel/input_error.h"
+#include "csgen/kernel/mpfi_interval.h"
 #include "csgen/kernel/scene_io.h"
 #include "graph_file.h"
 #include "validation_file.h"
@@ -701,7 +702,11 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
     }
   };
   std::vector<std::thread> pool;
-  for (int k = 1; k < std::max(1, options.threads); ++k) pool.emplace_back(work);
+  for (int k = 1; k < std::max(1, options.threads); ++k)
+    pool.emplace_back([&] {
+      work();
+      release_thread_caches();  // (MPFR's per-thread caches: kernel/mpfi_interval.h)
+    });
   work();
   for (auto& th : pool) th.join();
   if (input_error) throw *input_error;

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <thread>
 
 #include "csgen/kernel/interval.h"
 #include "csgen/kernel/mpfi_interval.h"
@@ -124,6 +125,23 @@ TEST(Mpfi, PiAndAtan2) {
   MpfiInterval diff = quarter * MpfiInterval(Rational(4), 128) - pi;
   EXPECT_LT(diff.upper() - diff.lower(), 1e-30);
   EXPECT_TRUE(diff.contains(Rational(0)));
+}
+
+TEST(MpfiInterval, AWorkerThreadLeavesNoCacheBehind) {
+  // `make sanitize` found MPFR's per-thread cache of pi (which atan2 needs)
+  // leaking from every worker thread of the generator: LeakSanitizer
+  // reports it when such a thread ends without release_thread_caches().
+  // Under the sanitizer builds (CI's `make sanitize-quick` runs this test)
+  // this thread's cache is checked at exit; everywhere its result is.
+  MpfiInterval quarter(Rational(0), 128);
+  std::thread worker([&] {
+    quarter = atan2(MpfiInterval(Rational(1), 200), MpfiInterval(Rational(1), 200));
+    release_thread_caches();
+  });
+  worker.join();
+  // atan2(1, 1) = pi / 4, at the worker's 200 bits.
+  EXPECT_NEAR(quarter.lower(), M_PI / 4, 1e-15);
+  EXPECT_LT(quarter.width(), 1e-55);
 }
 
 }  // namespace

@@ -70,6 +70,11 @@ class MpfiInterval {
 // Certified sign: Uncertain when the interval contains zero but is not [0, 0].
 Sign sign_of(const MpfiInterval& i);
 
+// MPFR keeps per-thread caches (pi, which atan2 needs, and the like) until
+// the thread frees them: a worker thread calls this before it ends, or
+// each thread that ever ran atan2 leaks them (found by `make sanitize`).
+void release_thread_caches();
+
 // Sets the thread's default MPFI precision for the lifetime of the scope.
 class MpfiPrecisionScope {
  public:
