@@ -183,11 +183,14 @@ json witness_to_json(const WitnessPath& path) {
   return json::parse(text);
 }
 
-json stats_to_json(const GraphStats& st) {
+json stats_to_json(const ContactStateGraph& graph) {
+  const GraphStats& st = graph.stats;
   json rules = json::object();
   for (std::size_t r = 0; r < 10; ++r) rules[std::to_string(r + 1)] = st.rule_pruned[r];
+  std::map<std::size_t, std::size_t> cardinalities;
+  for (const auto& s : graph.states) ++cardinalities[s.cf.cardinality()];
   json by_card = json::object();
-  for (const auto& [k, v] : st.states_by_cardinality) by_card[std::to_string(k)] = v;
+  for (const auto& [k, v] : cardinalities) by_card[std::to_string(k)] = v;
   json seeds = json::array();
   for (const auto& s : st.seeds) {
     json sj = {{"cf", s.cf}, {"certified", s.certified}, {"states_contributed", s.states_contributed}, {"automatic", s.automatic}};
@@ -217,8 +220,8 @@ json stats_to_json(const GraphStats& st) {
           {"retried", st.retried},
           {"join_attempts", st.join_attempts},
           {"joins", st.joins},
-          {"states", st.states},
-          {"transitions", st.transitions},
+          {"states", graph.states.size()},
+          {"transitions", graph.transitions.size()},
           {"states_by_cardinality", by_card},
           {"found_by_variant", variants},
           {"search_variants", families},
@@ -402,16 +405,7 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
     transitions.push_back(tj);
   }
   j["transitions"] = transitions;
-  j["stats"] = stats_to_json(g.stats);
-  // The counts of what the file holds, from the file's own lists (csgen
-  // verify recounts them).
-  json by_card = json::object();
-  std::map<std::size_t, std::size_t> cardinalities;
-  for (const auto& s : g.states) ++cardinalities[s.cf.cardinality()];
-  for (const auto& [k, v] : cardinalities) by_card[std::to_string(k)] = v;
-  j["stats"]["states"] = g.states.size();
-  j["stats"]["transitions"] = g.transitions.size();
-  j["stats"]["states_by_cardinality"] = by_card;
+  j["stats"] = stats_to_json(g);
   return j;
 }
 

@@ -18,7 +18,9 @@ nlohmann::json witness_to_json(const WitnessPath& path);
 void append_witness_text(std::string& out, const WitnessPath& path);
 // A transition's keep/change/remove list, as the graph file writes it.
 nlohmann::json assignment_to_json(const ChangeAssignment& a);
-nlohmann::json stats_to_json(const GraphStats& stats);
+// The graph file's `stats`: the search's counters, and the counts of what
+// the graph holds, from its own lists (csgen verify recounts them).
+nlohmann::json stats_to_json(const ContactStateGraph& graph);
 // The graph file's text: the JSON of graph_to_json laid out for people and
 // line tools: scene and stats indented, one state or transition per line
 // (certificates hold tens of thousands of numbers; indenting them would
