@@ -8,6 +8,7 @@
 #include <deque>
 #include <functional>
 #include <map>
+#include <memory>
 #include <mutex>
 #include <set>
 #include <thread>
@@ -119,7 +120,7 @@ class GraphBuilder {
   };
   struct Node {
     ContactState state;  // (its certificate and vertices are rep 0's; set at the end)
-    ConstraintSystem system;
+    std::shared_ptr<const ConstraintSystem> system;  // (shared with systems_)
     std::vector<Rep> reps;
     std::optional<HypothesisReport> hypotheses;   // from the first expansion on
     std::set<ContactFormation> reached;           // CFs a transition from here reaches
@@ -160,6 +161,8 @@ class GraphBuilder {
   StateAnchor anchor(const Node& n, int rep, StateCertificate& float_cert) const;
   template <class F>
   void parallel_for(std::size_t count, F&& f);
+  std::shared_ptr<const ConstraintSystem> system_for(const ContactFormation& cf);
+  void prepare_systems(std::vector<ContactFormation> cfs);
   int add_node(const ContactFormation& cf, Rep rep, int seed_index, bool is_seed);
   bool add_representative(int id, const std::vector<double>& q);
   bool joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const;
@@ -186,6 +189,10 @@ class GraphBuilder {
   const Clock::time_point t_total_ = Clock::now();
   std::deque<Node> nodes_;  // (stable references while it grows)
   std::map<ContactFormation, int> index_;
+  // Every CF's constraint system, built once (serially, or in parallel by
+  // prepare_systems before a parallel phase reads it) and shared by the
+  // states and every hypothesis into the CF: immutable once built.
+  std::map<ContactFormation, std::shared_ptr<const ConstraintSystem>> systems_;
   std::deque<WorkItem> frontier_;
   std::mutex stats_mutex_;
   std::size_t checked_ = 0;
@@ -195,14 +202,14 @@ class GraphBuilder {
 
 StateAnchor GraphBuilder::anchor(const Node& n, int rep, StateCertificate& float_cert) const {
   const Rep& r = n.reps[std::size_t(rep)];
-  if (r.certificate) return StateAnchor{&*r.certificate, &n.system};
+  if (r.certificate) return StateAnchor{&*r.certificate, n.system.get()};
   // Float-only: a stand-in holding the float configuration (never
   // certified; the search only tracks numerically from it).
   float_cert.kind = StateCertificate::Kind::Exact;
   float_cert.cf = n.state.cf;
   for (std::size_t i = 0; i + 1 < r.q.size(); i += 2)
     float_cert.exact_vertices.push_back({rational_from_double(r.q[i]), rational_from_double(r.q[i + 1])});
-  return StateAnchor{&float_cert, &n.system};
+  return StateAnchor{&float_cert, n.system.get()};
 }
 
 // f(0) .. f(count - 1) on the generator's threads; each worker counts in
@@ -222,13 +229,30 @@ void GraphBuilder::parallel_for(std::size_t count, F&& f) {
       });
 }
 
+std::shared_ptr<const ConstraintSystem> GraphBuilder::system_for(const ContactFormation& cf) {
+  auto it = systems_.find(cf);
+  if (it == systems_.end()) it = systems_.emplace(cf, std::make_shared<const ConstraintSystem>(scene_, cf)).first;
+  return it->second;
+}
+
+// The systems of `cfs` that are not built yet, built on the generator's threads.
+void GraphBuilder::prepare_systems(std::vector<ContactFormation> cfs) {
+  std::sort(cfs.begin(), cfs.end());
+  cfs.erase(std::unique(cfs.begin(), cfs.end()), cfs.end());
+  cfs.erase(std::remove_if(cfs.begin(), cfs.end(), [this](const ContactFormation& cf) { return systems_.count(cf) > 0; }),
+            cfs.end());
+  std::vector<std::shared_ptr<const ConstraintSystem>> built(cfs.size());
+  parallel_for(cfs.size(), [&](std::size_t k) { built[k] = std::make_shared<const ConstraintSystem>(scene_, cfs[k]); });
+  for (std::size_t k = 0; k < cfs.size(); ++k) systems_.emplace(cfs[k], std::move(built[k]));
+}
+
 int GraphBuilder::add_node(const ContactFormation& cf, Rep rep, int seed_index, bool is_seed) {
   const int id = int(nodes_.size());
-  nodes_.push_back(Node{ContactState{}, ConstraintSystem(scene_, cf), {}, std::nullopt, {}});
+  nodes_.push_back(Node{ContactState{}, system_for(cf), {}, std::nullopt, {}});
   Node& n = nodes_.back();
   n.state.id = id;
   n.state.cf = cf;
-  n.state.dimension = n.system.dimension();
+  n.state.dimension = n.system->dimension();
   n.state.seed = is_seed;
   n.state.found_from_seed = seed_index;
   n.reps.push_back(std::move(rep));
@@ -242,7 +266,7 @@ int GraphBuilder::add_node(const ContactFormation& cf, Rep rep, int seed_index, 
 // `from_rep` on by a CF-compliant route (numerically: a guide).
 bool GraphBuilder::joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const {
   for (std::size_t r = from_rep; r < n.reps.size(); ++r)
-    if (compliant_route(scene_, n.system, n.reps[r].q, q, size_)) return true;
+    if (compliant_route(scene_, *n.system, n.reps[r].q, q, size_)) return true;
   return false;
 }
 
@@ -267,7 +291,7 @@ std::optional<GraphBuilder::Rep> GraphBuilder::certified_rep(const ConstraintSys
 bool GraphBuilder::add_representative(int id, const std::vector<double>& q) {
   Node& n = nodes_[std::size_t(id)];
   if (int(n.reps.size()) >= options_.max_representatives) return false;
-  std::optional<Rep> rep = certified_rep(n.system, q, nullptr, nullptr);
+  std::optional<Rep> rep = certified_rep(*n.system, q, nullptr, nullptr);
   if (!rep) return false;
   n.reps.push_back(std::move(*rep));
   ++st_.representatives;
@@ -373,6 +397,12 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       if (item.rep == 0 || failed_.count({item.node, to})) tasks.push_back({b, to});
     }
   }
+  {
+    std::vector<ContactFormation> targets;
+    for (const Task& t : tasks)
+      if (!t.sampling) targets.push_back(t.to);
+    prepare_systems(std::move(targets));
+  }
   std::vector<HypothesisResult> results(tasks.size());
   std::vector<std::vector<std::vector<double>>> samples(batch.size());  // not joined to the first representative
   auto options_for = [&](const WorkItem& item) {
@@ -397,7 +427,8 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     HypothesisResult& res = results[k];
     res.to = task.to;
     StateCertificate float_cert;
-    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, options_for(item));
+    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, options_for(item),
+                                  systems_.at(res.to).get());
   });
   st_.seconds_transitions += since(t_t);
   // Where each valid motion leads, in batch order: a state there already,
@@ -420,7 +451,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     HypothesisResult& res = results[k];
     const WorkItem& item = batch[tasks[k].item];
     const int target = find_node(res.to);
-    const ConstraintSystem sys_j = target >= 0 ? nodes_[std::size_t(target)].system : ConstraintSystem(scene_, res.to);
+    const ConstraintSystem& sys_j = *systems_.at(res.to);
     res.typical = random_walk(scene_, sys_j, res.outcome.endpoint_float, size_, 6, 0.03,
                               unsigned(options_.seed) * 104729u + unsigned(k) + 7919u * unsigned(item.node) + 7u * unsigned(item.rep));
     if (role[k] == Role::Creates) {
@@ -480,7 +511,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       // The first motion of the batch into this CF (or a later one, when the
       // earlier one's certification failed: certified here, in order).
       if (role[k] != Role::Creates && options_.certify) {
-        const ConstraintSystem sys_j(scene_, res.to);
+        const ConstraintSystem& sys_j = *system_for(res.to);
         res.new_state = certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure);
       }
       if (options_.certify && !res.new_state) {
@@ -595,8 +626,9 @@ void GraphBuilder::reverse_pass() {
     to_opts.seed = unsigned(options_.seed);
     to_opts.hints = {r.hint};
     StateCertificate float_cert;
-    r.outcome = find_transition(scene_, anchor(nodes_[std::size_t(r.from)], 0, float_cert),
-                                nodes_[std::size_t(r.to)].state.cf, to_opts);
+    const Node& target = nodes_[std::size_t(r.to)];
+    r.outcome = find_transition(scene_, anchor(nodes_[std::size_t(r.from)], 0, float_cert), target.state.cf, to_opts,
+                                target.system.get());
   });
   st_.seconds_transitions += since(t_r);
   for (const auto& r : retries) {
@@ -634,10 +666,15 @@ bool GraphBuilder::reverse_arrivals() {
     if (!f.arrival || find_node(key.second) >= 0 || !seen.insert(key.second).second) continue;
     attempts.push_back({key.first, key.second, f, std::nullopt, {}});
   }
+  {
+    std::vector<ContactFormation> targets;
+    for (const Attempt& a : attempts) targets.push_back(a.to);
+    prepare_systems(std::move(targets));
+  }
   const auto t_r = Clock::now();
   parallel_for(attempts.size(), [&](std::size_t k) {
     Attempt& a = attempts[k];
-    const ConstraintSystem sys_j(scene_, a.to);
+    const ConstraintSystem& sys_j = *systems_.at(a.to);
     if (!sys_j.incidences().contradictions().empty() || sys_j.dimension() < 0) return;
     std::vector<double> guess = a.failure.endpoint;
     if (guess.empty()) {
@@ -652,12 +689,13 @@ bool GraphBuilder::reverse_arrivals() {
     a.rep = certified_rep(sys_j, typical, &guess, nullptr);
     if (!a.rep) return;
     StateCertificate float_cert;
-    Node tmp{ContactState{}, sys_j, {*a.rep}, std::nullopt, {}};
+    Node tmp{ContactState{}, systems_.at(a.to), {*a.rep}, std::nullopt, {}};
     tmp.state.cf = a.to;
     TransitionOptions to_opts;
     to_opts.certify = options_.certify;
     to_opts.seed = unsigned(options_.seed);
-    a.outcome = find_transition(scene_, anchor(tmp, 0, float_cert), nodes_[std::size_t(a.from)].state.cf, to_opts);
+    const Node& back_to = nodes_[std::size_t(a.from)];
+    a.outcome = find_transition(scene_, anchor(tmp, 0, float_cert), back_to.state.cf, to_opts, back_to.system.get());
   });
   st_.seconds_transitions += since(t_r);
   bool added = false;
@@ -730,12 +768,12 @@ void GraphBuilder::join_regions() {
         ++attempts[k];
         ContactState::Join j{a, b, std::nullopt};
         if (options_.certify) {
-          const JoinOutcome o = join_representatives(scene_, StateAnchor{&*n.reps[std::size_t(a)].certificate, &n.system},
-                                                     StateAnchor{&*n.reps[std::size_t(b)].certificate, &n.system},
+          const JoinOutcome o = join_representatives(scene_, StateAnchor{&*n.reps[std::size_t(a)].certificate, n.system.get()},
+                                                     StateAnchor{&*n.reps[std::size_t(b)].certificate, n.system.get()},
                                                      unsigned(options_.seed + std::uint64_t(b)));
           if (!o.joined) continue;
           j.witness = o.path;
-        } else if (!compliant_route(scene_, n.system, n.reps[std::size_t(a)].q, n.reps[std::size_t(b)].q, size_)) {
+        } else if (!compliant_route(scene_, *n.system, n.reps[std::size_t(a)].q, n.reps[std::size_t(b)].q, size_)) {
           continue;
         }
         probe.joins.push_back(j);

@@ -18,6 +18,7 @@
 #include <functional>
 #include <map>
 
+#include "csgen/motion/box_classification.h"
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
 
@@ -163,6 +164,42 @@ std::vector<QuadraticPolynomial> equation_rows(const ConstraintSystem& sys) {
   std::vector<QuadraticPolynomial> rows;
   for (const auto& e : sys.equations()) rows.push_back(e.poly);
   return rows;
+}
+
+// Measured on the paper's example (issue 16): a third of the search's time
+// went to arrival candidates whose numeric path reached its targets at a
+// configuration that is not CF_j, each built and tracked at 1, 4, 16 and 64
+// segments before failing at s = 1. Here the end is checked once, before
+// anything is built: corrected onto CF_j's equations, a box around it must
+// not be free anywhere (a penetration certified over the box in double
+// intervals). The tracked end of any candidate through these points is the
+// numeric end corrected onto CF_j's equations too (with the slices fixed
+// there instead of by least change), so it lies within about the
+// correction's length of this point; the box's radius is 8 times that
+// length, and at least 1e-9 of the scene (the search's own tolerance), so
+// the tracked end is inside it, penetrates, and the tracker would reject it
+// at s = 1. (Rejecting on anything the tracker's check at 1e-10 reports, an
+// extra contact, an undecided concavity, was measured to lose a motion an
+// earlier variant finds on the paper's example: those are decided
+// otherwise a correction's length away.) A float decides only that the
+// search gives up on this numeric path (DESIGN §5: the search finds
+// candidates, certification decides).
+bool arrival_end_is_free(const SearchContext& ctx, const std::string& variant, const std::vector<double>& end,
+                         std::string& reason) {
+  if (!ctx.options.reject_penetrating_ends) return true;
+  NewtonResult snapped = project_onto(equation_rows(ctx.sys_j), end);
+  if (!snapped.converged) return true;  // (left to the tracker)
+  double scale = 1, moved = 0;
+  for (std::size_t v = 0; v < end.size(); ++v) {
+    scale = std::max(scale, std::fabs(snapped.q[v]));
+    moved = std::max(moved, std::fabs(snapped.q[v] - end[v]));
+  }
+  const double radius = std::max(8 * moved, 1e-9 * scale);
+  const Classification c = classify_near_point(ctx.scene, ctx.sys_j.incidences(), snapped.q, radius);
+  if (!c.decided || c.free) return true;
+  reason = "where the targets are reached: not free: " + describe(c.violations[0], ctx.scene);
+  ++transition_stats().variants[variant_family(variant)].ended_not_free;
+  return false;
 }
 
 double conditioning_of(const ConstraintSystem& sys, const std::vector<QuadraticPolynomial>& slices,

@@ -33,6 +33,9 @@ std::optional<PathCandidate> first_that_tracks(const SearchContext& ctx, const s
       level = l;
       return c;
     }
+    // (Not stopped early when the end's check fails: a finer subdivision
+    // re-chooses the slices and so ends a little elsewhere, and measured on
+    // the paper's example and the notch, that rescued 2 and 3 motions.)
   }
   return std::nullopt;
 }
@@ -118,7 +121,7 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
                                              ctx.options.seed * 7919u + unsigned(walk_seed));
                           std::size_t last_from = 0;
                           std::optional<std::vector<std::vector<double>>> pts = run_stages(ctx, stages, q0, last_from, why);
-                          if (!pts) return std::nullopt;
+                          if (!pts || !arrival_end_is_free(ctx, name, pts->back(), why)) return std::nullopt;
                           const bool long_way = stages.back().style.long_way;
                           return first_that_tracks(ctx, {1, 4, 16, 64}, pts->size(), level, name, why, [&](std::size_t segs) {
                             return arrival_candidate(ctx, *pts, segs, progress, why, long_way, last_from);
@@ -148,6 +151,7 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
                           std::vector<std::vector<double>> pts{ctx.q_start};
                           for (const auto& p : *route) pts.push_back(p);
                           for (std::size_t k = 1; k < np.points.size(); ++k) pts.push_back(np.points[k]);
+                          if (!arrival_end_is_free(ctx, name, pts.back(), why)) return std::nullopt;
                           return first_that_tracks(ctx, {16, 64}, pts.size(), level, name, why, [&](std::size_t segs) {
                             return arrival_candidate(ctx, pts, segs, progress, why);
                           });

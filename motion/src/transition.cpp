@@ -7,6 +7,7 @@
 
 #include <algorithm>
 #include <chrono>
+#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
@@ -42,6 +43,7 @@ void TransitionStats::merge(const TransitionStats& o) {
     t.tried += v.tried;
     t.tracked += v.tracked;
     t.valid += v.valid;
+    t.ended_not_free += v.ended_not_free;
     t.seconds += v.seconds;
   }
   mixed += o.mixed;
@@ -108,7 +110,7 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
   const double searched = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
   stats.seconds_search += searched;
   tally.seconds += searched;
-  if (debug_variants) std::fprintf(stderr, "  variant %s (level %zu): %s\n", attempt.variant.c_str(), level, cand ? "tracked" : why.c_str());
+  if (debug_variants) std::fprintf(stderr, "  variant %s (level %zu) %.1f: %s\n", attempt.variant.c_str(), level, searched * 1e6, cand ? "tracked" : why.c_str());
   if (!cand) return std::nullopt;
   ++tally.tracked;
   TransitionOutcome o;
@@ -194,7 +196,10 @@ std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::s
 }
 
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
-                                  const TransitionOptions& options) {
+                                  const TransitionOptions& options, const ConstraintSystem* to_system) {
+  if (to_system && !(to_system->cf() == to_cf))
+    throw std::invalid_argument("find_transition: the given system is " + to_string(to_system->cf()) + "'s, not " +
+                                to_string(to_cf) + "'s");
   const auto t0 = std::chrono::steady_clock::now();
   TransitionOutcome out;
   auto finish = [&](TransitionOutcome o) {
@@ -219,7 +224,11 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   std::optional<TransitionOutcome> uncertified;
   std::optional<PathCandidate> uncertified_path;
   std::string rejection;
-  const ConstraintSystem sys_j(scene, to_cf);
+  std::optional<ConstraintSystem> own_sys_j;
+  if (!to_system) own_sys_j.emplace(scene, to_cf);
+  const ConstraintSystem& sys_j = to_system ? *to_system : *own_sys_j;
+  static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
+  if (debug_variants) std::fprintf(stderr, "hypothesis %s -> %s\n", to_string(cf_i).c_str(), to_string(to_cf).c_str());
   for (const auto& a : assignments) {
     if (a.direction == ChangeAssignment::Direction::Mixed) {
       ++transition_stats().mixed;

@@ -67,6 +67,12 @@ double max_abs(const std::vector<double>& v);
 std::vector<std::size_t> subsample(std::size_t count, std::size_t segments);
 // a CF_i-compliant route from the start to a hint (nullopt: it leaves CF_i);
 std::optional<std::vector<std::vector<double>>> compliant_route(const SearchContext& ctx, const std::vector<double>& hint);
+// whether a numeric arrival path's end, corrected onto CF_j's equations,
+// is free by the tracker's float check (false, with the reason, when a link
+// crosses into A there: the candidate would fail at s = 1 however built);
+// (counted in the variant's family, TransitionOptions::reject_penetrating_ends)
+bool arrival_end_is_free(const SearchContext& ctx, const std::string& variant, const std::vector<double>& end,
+                         std::string& reason);
 // the candidate's segments tracked one after another;
 bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reason);
 // an arrival path through the numeric points (approach up to the residual's

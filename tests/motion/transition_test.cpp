@@ -330,6 +330,89 @@ TEST(ObstacleTransitions, LyingDownOnTheBackWallIsBlockedByFloorAndCeiling) {
   EXPECT_EQ(category_of(ok), 3);
 }
 
+// The cheap rejection (TransitionOptions::reject_penetrating_ends, issue 16):
+// an arrival whose numeric path reaches its targets where a box around the
+// configuration is not free is given up before any candidate is built.
+long candidates_given_up() {
+  long n = 0;
+  for (const auto& [family, tally] : transition_stats().variants) n += tally.ended_not_free;
+  return n;
+}
+long candidates_tracked() {
+  long n = 0;
+  for (const auto& [family, tally] : transition_stats().variants) n += tally.tracked;
+  return n;
+}
+
+TEST(CheapRejection, AnArrivalWhoseEveryTargetFoldsBuildsNoCandidate) {
+  // The paper's example, {e0-v0, e0-v2} -> {e0-e0, e0-e2}: links e0 and e2
+  // both along A's edge e0 = v0 v1, from (1.996667, 2.99555) to (0, 0),
+  // 3.6 long (3.6^2 = 1.996667^2 + 2.99555^2 = 12.96). Then v1 and v2 are on
+  // that line, so link e1 is too: the chain lies on one line. Put v1 at a
+  // and v2 at a + 4.24 on it (the other orientation is the mirror image),
+  // the edge at [0, 3.6]. Without a fold at v1 link e0 covers [a - 4.8, a],
+  // so overlapping the edge needs a > 0; without a fold at v2 link e2
+  // covers [a + 4.24, a + 9.83], overlapping it needs a < -0.64. So every
+  // configuration of the target folds two links onto each other, a fact of
+  // its equations (decided from them over any box): the numeric end is not
+  // free, and no candidate can end free.
+  const Scene& s = builtin_paper_scene();
+  CertifyResult r = certify_state(s, cf(s, "{e0-v0, e0-v2}"), {});
+  ASSERT_TRUE(r.certified) << r.reason;
+  const State from{*r.certificate, ConstraintSystem(s, cf(s, "{e0-v0, e0-v2}"))};
+  transition_stats() = {};
+  TransitionOutcome with = find_transition(s, from.anchor(), cf(s, "{e0-e0, e0-e2}"));
+  EXPECT_EQ(with.status, TransitionOutcome::Status::Rejected) << with.reason;
+  EXPECT_GT(candidates_given_up(), 0) << with.reason;
+  EXPECT_EQ(candidates_tracked(), 0);
+  EXPECT_NE(with.reason.find("where the targets are reached: not free: links e0 and e1 fold"), std::string::npos)
+      << with.reason;
+  // Without it the candidates are built and tracked, and fail all the same.
+  TransitionOptions off;
+  off.reject_penetrating_ends = false;
+  transition_stats() = {};
+  TransitionOutcome without = find_transition(s, from.anchor(), cf(s, "{e0-e0, e0-e2}"), off);
+  EXPECT_EQ(without.status, TransitionOutcome::Status::Rejected) << without.reason;
+  EXPECT_EQ(candidates_given_up(), 0);
+}
+
+TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
+  // Soundness for the search: every hypothesis from these states ends the
+  // same (status, and the variant that found it) whether or not such ends
+  // are given up early, while the check fires on several of them (measured:
+  // 5 and 11 candidates), so the two searches differ.
+  const Scene& s = builtin_paper_scene();
+  TransitionOptions off;
+  off.reject_penetrating_ends = false;
+  for (const char* text : {"{e0-v0, e0-v2}", "{e0-v3, v0-e0}"}) {
+    const ContactFormation c = cf(s, text);
+    CertifyResult r = certify_state(s, c, {});
+    ASSERT_TRUE(r.certified) << text << ": " << r.reason;
+    const State from{*r.certificate, ConstraintSystem(s, c)};
+    long given_up = 0;
+    for (const auto& to : hypothesize(s, c).hypotheses) {
+      transition_stats() = {};
+      TransitionOutcome with = find_transition(s, from.anchor(), to);
+      given_up += candidates_given_up();
+      TransitionOutcome without = find_transition(s, from.anchor(), to, off);
+      EXPECT_EQ(with.status, without.status) << text << " -> " << to_string(to) << ": " << with.reason << " / "
+                                             << without.reason;
+      EXPECT_EQ(with.variant, without.variant) << text << " -> " << to_string(to);
+    }
+    EXPECT_GT(given_up, 0) << text;
+  }
+}
+
+TEST(CheapRejection, AGivenTargetSystemMustBeTheTargetsOwn) {
+  // find_transition checks what it is handed (a shared per-CF system).
+  const Scene s = channel_scene();
+  const State wall = certified_near(s, "{e6-v1}", {{7.046, 0.479}, {10, 1}});
+  const ConstraintSystem floor(s, cf(s, "{e7-e0}"));
+  EXPECT_THROW(find_transition(s, wall.anchor(), cf(s, "{e6-e0}"), {}, &floor), std::invalid_argument);
+  const ConstraintSystem own(s, cf(s, "{e6-e0}"));
+  EXPECT_EQ(find_transition(s, wall.anchor(), cf(s, "{e6-e0}"), {}, &own).status, TransitionOutcome::Status::Rejected);
+}
+
 TEST(ObstacleTransitions, KeepingAContactWhileTheOtherSlidesIsBlockedByTheBackWall) {
   // A keep-motion: {e7-v0, e5-v1} -> {e7-v0, v6-v1}. The link spans the slot
   // from the floor (p0) to the ceiling (p1), 2 up and sqrt(9 - 4) = 2.236

@@ -74,6 +74,12 @@ struct TransitionOptions {
   // the "reverse-end" variants run: a CF_i-compliant approach from the
   // state's configuration to each hint, then the direct motion.
   std::vector<std::vector<double>> hints;
+  // Give up on an arrival's numeric path before building and tracking it
+  // when, where it reaches its targets, a box around it penetrates A (the
+  // tracker would reject the end of every candidate built on it; counted
+  // per variant family as `ended_not_free`). Off: every candidate is built
+  // and tracked, as before issue 16 (tests compare the two).
+  bool reject_penetrating_ends = true;
 };
 
 struct TransitionOutcome {
@@ -97,8 +103,12 @@ struct StateAnchor {
   const ConstraintSystem* system;
 };
 
+// `to_system`, when given, is CF_j's constraint system built by the caller
+// (ConstraintSystem(scene, to_cf), built once per CF and shared by every
+// hypothesis into it: the paper's example builds 1165 instead of about
+// 10 000); it must be the system of to_cf (std::invalid_argument otherwise).
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
-                                  const TransitionOptions& options = {});
+                                  const TransitionOptions& options = {}, const ConstraintSystem* to_system = nullptr);
 
 // A certified CF-compliant path between two certified configurations a and b
 // of one CF (DESIGN §6 regions: representatives it joins are one region).
@@ -137,6 +147,7 @@ struct VariantTally {
   long tried = 0;    // candidate paths built (in hypotheses no earlier variant solved)
   long tracked = 0;  // of them, tracked numerically to the end
   long valid = 0;    // of them, certified (or, float-only, accepted)
+  long ended_not_free = 0;  // of `tried`, given up before building: the numeric end penetrates
   double seconds = 0;  // building, tracking and certifying them
 };
 std::string variant_family(const std::string& variant);  // "approach-walk signs 1" -> "approach-walk"
