@@ -412,8 +412,16 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     o.random_approaches = item.rep == 0;  // (a further representative is itself another start)
     return o;
   };
-  // The searches, in parallel over the whole batch.
+  // The searches, in parallel over the whole batch, each item's approach
+  // walks computed once for all its hypotheses.
   const auto t_t = Clock::now();
+  std::vector<std::vector<std::vector<double>>> walks(batch.size());
+  parallel_for(batch.size(), [&](std::size_t b) {
+    const WorkItem& item = batch[b];
+    if (!options_for(item).random_approaches) return;
+    StateCertificate float_cert;
+    walks[b] = approach_walks(scene_, anchor(nodes_[std::size_t(item.node)], item.rep, float_cert), options_for(item));
+  });
   parallel_for(tasks.size(), [&](std::size_t k) {
     const Task& task = tasks[k];
     const WorkItem& item = batch[task.item];
@@ -427,8 +435,9 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     HypothesisResult& res = results[k];
     res.to = task.to;
     StateCertificate float_cert;
-    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, options_for(item),
-                                  systems_.at(res.to).get());
+    TransitionOptions o = options_for(item);
+    if (!walks[task.item].empty()) o.approach_walks = &walks[task.item];
+    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, o, systems_.at(res.to).get());
   });
   st_.seconds_transitions += since(t_t);
   // Where each valid motion leads, in batch order: a state there already,

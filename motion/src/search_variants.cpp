@@ -17,6 +17,16 @@ namespace {
 // The first candidate that tracks among the subdivisions counts[level..];
 // `level` is set to the one used. A numeric path of `points` points is
 // sampled the same by every count from points - 1 on: no finer level then.
+// The walk_seed-th CF_i-compliant random walk from the start (1 ..
+// kApproachWalks): the caller's, computed once per representative, or
+// computed here; the same configuration either way.
+std::vector<double> approach_walk(const SearchContext& ctx, int walk_seed) {
+  const auto* given = ctx.options.approach_walks;
+  if (given && walk_seed >= 1 && std::size_t(walk_seed) <= given->size()) return (*given)[std::size_t(walk_seed - 1)];
+  return random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
+                     ctx.options.seed * 7919u + unsigned(walk_seed));
+}
+
 std::optional<PathCandidate> first_that_tracks(const SearchContext& ctx, const std::vector<std::size_t>& counts,
                                                std::size_t points, std::size_t& level, const std::string& name,
                                                std::string& why,
@@ -117,8 +127,7 @@ std::vector<Attempt> arrival_attempts(const SearchContext& ctx) {
                         [&ctx, progress, stages, walk_seed, name](std::string& why, std::size_t& level) -> std::optional<PathCandidate> {
                           std::vector<double> q0 = ctx.q_start;
                           if (walk_seed > 0)
-                            q0 = random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
-                                             ctx.options.seed * 7919u + unsigned(walk_seed));
+                            q0 = approach_walk(ctx, walk_seed);
                           std::size_t last_from = 0;
                           std::optional<std::vector<std::vector<double>>> pts = run_stages(ctx, stages, q0, last_from, why);
                           if (!pts || !arrival_end_is_free(ctx, name, pts->back(), why)) return std::nullopt;
@@ -349,8 +358,7 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
       np.ok = true;
       np.points.push_back(ctx.q_start);
       if (how.walk_seed > 0)
-        np.points.push_back(random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
-                                        ctx.options.seed * 7919u + unsigned(how.walk_seed)));
+        np.points.push_back(approach_walk(ctx, how.walk_seed));
       return np;
     }
     if (pivots.phi.empty()) {
@@ -449,3 +457,19 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
 }
 
 }  // namespace csgen::transition_detail
+
+namespace csgen {
+
+// The walks approach_walk() would compute, for every walk seed the variants
+// use (arrivals 1 to 3, departures 2 to 4).
+std::vector<std::vector<double>> approach_walks(const Scene& scene, const StateAnchor& from,
+                                                const TransitionOptions& options) {
+  constexpr int kApproachWalks = 4;
+  const std::vector<double> q0 = transition_detail::start_configuration(from);
+  std::vector<std::vector<double>> out;
+  for (int k = 1; k <= kApproachWalks; ++k)
+    out.push_back(random_walk(scene, *from.system, q0, scene_size(scene), 10, 0.04, options.seed * 7919u + unsigned(k)));
+  return out;
+}
+
+}  // namespace csgen

@@ -187,10 +187,26 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   // Long way: momentum phase state.
   bool momentum = style.long_way;
   Vector last_step;
+  // A descent that has stopped descending: the best residual so far and the
+  // step it was reached at. Measured on the paper's example (issue 16): the
+  // seeks that ran all 250 steps without converging were 2.2 s of 6.7 s of
+  // seeking, each wandering about a local minimum of the residual within
+  // CF_i for most of its steps.
+  double best = h0_norm;
+  int best_step = 0;
+  constexpr int kStallSteps = 40;
   for (int step = 0; step < 250; ++step) {
     std::vector<double> h = residual(q);
     const double hn = max_abs(h);
     if (hn <= 1e-9 * h0_norm || hn <= 1e-13 * size * size) break;
+    if (momentum || hn < 0.99 * best) {  // (the long way's first phase climbs on purpose)
+      best = momentum ? std::max(best, hn) : hn;
+      best_step = step;
+    } else if (step - best_step > kStallSteps) {
+      if (hn <= 1e-6 * h0_norm) break;  // (as near as the 250 steps would have had to come)
+      out.reason = "the progress stopped falling short of its target";
+      return out;
+    }
     std::vector<std::vector<double>> T = tangent_basis(eqs, q, n);
     const std::size_t d = T.empty() ? 0 : T[0].size();
     if (d < r) {

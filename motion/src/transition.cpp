@@ -245,6 +245,16 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
       }
       if (int(driving->size()) < a.ups()) ctx.driven_cf = with_changes(a, *driving);
       ctx.driving = std::move(*driving);
+      // A manifold of dimension d can meet at most d independent new
+      // constraints: with fewer dimensions than driving changes no variant
+      // can arrive (each would find it out at its first step; measured on
+      // the paper's example: 587 builds).
+      if (from.system->dimension() < int(ctx.driving.size())) {
+        if (rejection.empty())
+          rejection = "no motion found; CF_i's manifold has " + std::to_string(from.system->dimension()) +
+                      " dimensions, fewer than the " + std::to_string(ctx.driving.size()) + " independent changes";
+        continue;
+      }
     }
     // Candidate paths in the search order; each that tracks numerically is
     // certified, and the first certified one is the witness (one that fails

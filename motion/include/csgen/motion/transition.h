@@ -80,7 +80,13 @@ struct TransitionOptions {
   // per variant family as `ended_not_free`). Off: every candidate is built
   // and tracked, as before issue 16 (tests compare the two).
   bool reject_penetrating_ends = true;
+  // The CF_i-compliant random walks from the start that the approach
+  // variants begin with (approach_walks()), computed once per state's
+  // representative by a caller that checks many hypotheses from it;
+  // null: computed here.
+  const std::vector<std::vector<double>>* approach_walks = nullptr;
 };
+
 
 struct TransitionOutcome {
   enum class Status { Valid, Rejected, Uncertified };
@@ -109,6 +115,13 @@ struct StateAnchor {
 // 10 000); it must be the system of to_cf (std::invalid_argument otherwise).
 TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, const ContactFormation& to_cf,
                                   const TransitionOptions& options = {}, const ConstraintSystem* to_system = nullptr);
+
+// The random walks within CF_i from state i's start that the approach
+// variants use (walk k - 1 is the k-th; deterministic in options.seed): a
+// caller checking every hypothesis of a state computes them once and passes
+// them in TransitionOptions::approach_walks.
+std::vector<std::vector<double>> approach_walks(const Scene& scene, const StateAnchor& from,
+                                                const TransitionOptions& options);
 
 // A certified CF-compliant path between two certified configurations a and b
 // of one CF (DESIGN §6 regions: representatives it joins are one region).
