@@ -5,7 +5,8 @@
 # measured in this run. Usage: bench/generate.sh [csgen]
 # With BASELINE=path/to/an/older/csgen: first the certified paper run of
 # both binaries, alternately (so noise falls on both alike), with the ratio
-# of their medians and of their seconds per transition.
+# of their medians and of their seconds per transition; BASELINE_THREADS
+# (default 2) threads for those runs; BASELINE_ONLY=1: only that comparison.
 set -eu
 CSGEN=${1:-build/csgen}
 REPS=${REPS:-5}
@@ -33,7 +34,7 @@ if [ -n "${BASELINE:-}" ]; then
     for b in baseline current; do
       bin=$CSGEN; [ $b = baseline ] && bin=$BASELINE
       s=$(date +%s.%N)
-      "$bin" generate --threads 2 -q -o "$TMP/$b.json"
+      "$bin" generate --threads "${BASELINE_THREADS:-2}" -q -o "$TMP/$b.json"
       e=$(date +%s.%N)
       awk -v e="$e" -v s="$s" 'BEGIN {print e - s}' >> "$TMP/$b"
     done
@@ -43,11 +44,12 @@ if [ -n "${BASELINE:-}" ]; then
     t=$(median < "$TMP/$b")
     n=$(python3 -c "import json,sys; d=json.load(open(sys.argv[1])); print(len(d['states']), len(d['transitions']))" "$TMP/$b.json")
     echo "$t $n" > "$TMP/$b.summary"
-    printf '%-28s median %6.2f s over %s runs; states, transitions: %s\n' "$b-2-threads" "$t" "$REPS" "$n"
+    printf '%-28s median %6.2f s over %s runs; states, transitions: %s\n' "$b-${BASELINE_THREADS:-2}-thread(s)" "$t" "$REPS" "$n"
   done
   read bt bs bn < "$TMP/baseline.summary"; read ct cs cn < "$TMP/current.summary"
   awk -v bt="$bt" -v ct="$ct" -v bn="$bn" -v cn="$cn" 'BEGIN {
     printf "current / baseline: %.2f (wall), %.2f (seconds per transition)\n", ct / bt, (ct / cn) / (bt / bn) }'
+  [ -n "${BASELINE_ONLY:-}" ] && exit 0
 fi
 run certified-1-thread --threads 1
 run certified-2-threads --threads 2
