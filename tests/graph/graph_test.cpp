@@ -12,6 +12,8 @@
 #include <set>
 #include <string>
 
+#include <nlohmann/json.hpp>
+
 #include "csgen/graph/contact_state_graph.h"
 #include "csgen/graph/graph_io.h"
 #include "csgen/kernel/scene_io.h"
@@ -249,6 +251,31 @@ TEST(Graph, GenerationIsTheSameWithOneOrTwoThreads) {
     EXPECT_EQ(a.transitions[i].to, b.transitions[i].to);
   }
   EXPECT_EQ(a.stats.rejected, b.stats.rejected);
+}
+
+TEST(Graph, TheCertifiedGraphFileIsTheSameForOneTwoAndThreeThreads) {
+  // Issue 16: the file does not depend on the thread count apart from its
+  // timings. Every hypothesis' search is deterministic and the results are
+  // merged in batch order, so states, transitions, witnesses and every
+  // counter (the search's tried/tracked included) are equal; only the
+  // seconds differ. The channel scene: 45 certified states in about 0.3 s.
+  const Scene s = scene("channel.json");
+  auto without_timings = [&s](int threads) {
+    GenerateOptions o;
+    o.threads = threads;
+    nlohmann::json j = nlohmann::json::parse(graph_file_text(generate_graph(s, o), threads));
+    nlohmann::json& st = j.at("stats");
+    st.erase("seconds");
+    st.at("witness").erase("seconds_search");
+    st.at("witness").erase("seconds_certify");
+    for (auto& [family, tally] : st.at("search_variants").items()) tally.erase("seconds");
+    return j;
+  };
+  const nlohmann::json one = without_timings(1);
+  ASSERT_GT(one.at("transitions").size(), 0u);
+  EXPECT_TRUE(one.at("transitions").at(0).at("certificate").contains("segments"));  // witnesses are compared too
+  EXPECT_EQ(without_timings(2), one);
+  EXPECT_EQ(without_timings(3), one);
 }
 
 TEST(Graph, TheGraphFileIsTheSameTextWrittenOnSeveralThreads) {
