@@ -75,7 +75,8 @@ sanitize: deps
 # (.ci/run): the kernel's tests (exact numbers, scene reading and
 # validation, predicates) and the checker and the number reader replaying
 # every fuzz seed and regression; kernel/ and proofs/ only, a few minutes
-# where the whole of `make sanitize` takes most of an hour (docs/reliability.md).
+# where the whole of `make sanitize` takes several hours on 2 cores (heavy
+# generation runs about 18 times slower under ASan; docs/reliability.md).
 SANITIZE_QUICK_DIR ?= build-sanitize-quick
 SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 sanitize-quick: deps
