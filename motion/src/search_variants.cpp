@@ -14,19 +14,25 @@
 namespace csgen::transition_detail {
 namespace {
 
-// The first candidate that tracks among the subdivisions counts[level..];
-// `level` is set to the one used. A numeric path of `points` points is
-// sampled the same by every count from points - 1 on: no finer level then.
-// The walk_seed-th CF_i-compliant random walk from the start (1 ..
-// kApproachWalks): the caller's, computed once per representative, or
-// computed here; the same configuration either way.
+// The walk_seed-th CF_i-compliant random walk from state i's start q0 (the
+// one formula approach_walk and approach_walks share).
+constexpr int kApproachWalks = 4;  // walk seeds 1 to 3 (arrivals), 2 to 4 (departures)
+std::vector<double> walk_from_start(const Scene& scene, const ConstraintSystem& sys_i, const std::vector<double>& q0,
+                                    unsigned seed, int walk_seed) {
+  return random_walk(scene, sys_i, q0, scene_size(scene), 10, 0.04, seed * 7919u + unsigned(walk_seed));
+}
+
+// That walk: the caller's, computed once per representative
+// (TransitionOptions::approach_walks), or computed here; the same either way.
 std::vector<double> approach_walk(const SearchContext& ctx, int walk_seed) {
   const auto* given = ctx.options.approach_walks;
   if (given && walk_seed >= 1 && std::size_t(walk_seed) <= given->size()) return (*given)[std::size_t(walk_seed - 1)];
-  return random_walk(ctx.scene, *ctx.from.system, ctx.q_start, ctx.size, 10, 0.04,
-                     ctx.options.seed * 7919u + unsigned(walk_seed));
+  return walk_from_start(ctx.scene, *ctx.from.system, ctx.q_start, ctx.options.seed, walk_seed);
 }
 
+// The first candidate that tracks among the subdivisions counts[level..];
+// `level` is set to the one used. A numeric path of `points` points is
+// sampled the same by every count from points - 1 on: no finer level then.
 std::optional<PathCandidate> first_that_tracks(const SearchContext& ctx, const std::vector<std::size_t>& counts,
                                                std::size_t points, std::size_t& level, const std::string& name,
                                                std::string& why,
@@ -460,15 +466,13 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
 
 namespace csgen {
 
-// The walks approach_walk() would compute, for every walk seed the variants
-// use (arrivals 1 to 3, departures 2 to 4).
+// The walks approach_walk() would compute, for every walk seed the variants use.
 std::vector<std::vector<double>> approach_walks(const Scene& scene, const StateAnchor& from,
                                                 const TransitionOptions& options) {
-  constexpr int kApproachWalks = 4;
   const std::vector<double> q0 = transition_detail::start_configuration(from);
   std::vector<std::vector<double>> out;
-  for (int k = 1; k <= kApproachWalks; ++k)
-    out.push_back(random_walk(scene, *from.system, q0, scene_size(scene), 10, 0.04, options.seed * 7919u + unsigned(k)));
+  for (int k = 1; k <= transition_detail::kApproachWalks; ++k)
+    out.push_back(transition_detail::walk_from_start(scene, *from.system, q0, options.seed, k));
   return out;
 }
 

@@ -7,10 +7,10 @@
 
 #include <algorithm>
 #include <chrono>
-#include <stdexcept>
 #include <cstdio>
 #include <cstdlib>
 #include <cmath>
+#include <stdexcept>
 #include <array>
 #include <functional>
 #include <map>
@@ -74,9 +74,15 @@ std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attem
 // (certified mode), rebuilding it finer when that fails. nullopt when nothing
 // tracked (`why` says what stopped it); else a valid or uncertified outcome
 // (the first failure's, its path in `failed_path`). Tallied per variant family.
+// CSGEN_DEBUG_VARIANTS set: each hypothesis and each candidate build (its
+// microseconds and how it ended) on stderr.
+bool debug_variants() {
+  static const bool on = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
+  return on;
+}
+
 std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& attempt, std::string& why,
                                              std::optional<PathCandidate>& failed_path) {
-  static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
   VariantTally& tally = transition_stats().variants[variant_family(attempt.variant)];
   ++tally.tried;
   std::optional<TransitionOutcome> failed;  // the first candidate that tracked but did not certify
@@ -95,7 +101,7 @@ std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& 
     }
     if (!singular) break;
   }
-  if (debug_variants && failed) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), failed->reason.c_str());
+  if (debug_variants() && failed) std::fprintf(stderr, "  variant %s: %s\n", attempt.variant.c_str(), failed->reason.c_str());
   return failed;
 }
 
@@ -103,14 +109,13 @@ std::optional<TransitionOutcome> run_attempt(const SearchContext& ctx, Attempt& 
 std::optional<TransitionOutcome> certify_attempt(const SearchContext& ctx, Attempt& attempt, std::size_t& level,
                                                  VariantTally& tally, std::string& why,
                                                  std::optional<PathCandidate>& failed_path) {
-  static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
   TransitionStats& stats = transition_stats();
   const auto t_search = std::chrono::steady_clock::now();
   std::optional<PathCandidate> cand = attempt.build(why, level);
   const double searched = std::chrono::duration<double>(std::chrono::steady_clock::now() - t_search).count();
   stats.seconds_search += searched;
   tally.seconds += searched;
-  if (debug_variants) std::fprintf(stderr, "  variant %s (level %zu) %.1f: %s\n", attempt.variant.c_str(), level, searched * 1e6, cand ? "tracked" : why.c_str());
+  if (debug_variants()) std::fprintf(stderr, "  variant %s (level %zu) %.1f: %s\n", attempt.variant.c_str(), level, searched * 1e6, cand ? "tracked" : why.c_str());
   if (!cand) return std::nullopt;
   ++tally.tracked;
   TransitionOutcome o;
@@ -227,8 +232,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   std::optional<ConstraintSystem> own_sys_j;
   if (!to_system) own_sys_j.emplace(scene, to_cf);
   const ConstraintSystem& sys_j = to_system ? *to_system : *own_sys_j;
-  static const bool debug_variants = std::getenv("CSGEN_DEBUG_VARIANTS") != nullptr;
-  if (debug_variants) std::fprintf(stderr, "hypothesis %s -> %s\n", to_string(cf_i).c_str(), to_string(to_cf).c_str());
+  if (debug_variants()) std::fprintf(stderr, "hypothesis %s -> %s\n", to_string(cf_i).c_str(), to_string(to_cf).c_str());
   for (const auto& a : assignments) {
     if (a.direction == ChangeAssignment::Direction::Mixed) {
       ++transition_stats().mixed;

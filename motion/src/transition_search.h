@@ -68,9 +68,10 @@ std::vector<std::size_t> subsample(std::size_t count, std::size_t segments);
 // a CF_i-compliant route from the start to a hint (nullopt: it leaves CF_i);
 std::optional<std::vector<std::vector<double>>> compliant_route(const SearchContext& ctx, const std::vector<double>& hint);
 // whether a numeric arrival path's end, corrected onto CF_j's equations,
-// is free by the tracker's float check (false, with the reason, when a link
-// crosses into A there: the candidate would fail at s = 1 however built);
-// (counted in the variant's family, TransitionOptions::reject_penetrating_ends)
+// may be free: false, with the reason, when a box around it wider than the
+// distance to any tracked end is certified not free (every candidate would
+// fail at s = 1); counted in the variant's family as ended_not_free, off
+// with TransitionOptions::reject_penetrating_ends;
 bool arrival_end_is_free(const SearchContext& ctx, const std::string& variant, const std::vector<double>& end,
                          std::string& reason);
 // the candidate's segments tracked one after another;

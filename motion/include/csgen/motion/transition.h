@@ -87,7 +87,6 @@ struct TransitionOptions {
   const std::vector<std::vector<double>>* approach_walks = nullptr;
 };
 
-
 struct TransitionOutcome {
   enum class Status { Valid, Rejected, Uncertified };
   Status status = Status::Rejected;
