@@ -5,7 +5,12 @@ paths each variant family tried, tracked or gave up early), which a faster
 search changes without changing the graph. Prints the first differing
 top-level fields and stats entries; exit 0 when the same, 1 otherwise.
 
-Usage: bench/same_graph.py A.json B.json
+With --structure, the transitions' witness paths (their pieces) and the
+piece and Krawczyk-test counters may differ too: the same states, regions
+and transitions, certified by other pieces (a change to how paths are cut
+into certified pieces).
+
+Usage: bench/same_graph.py [--structure] A.json B.json
 """
 import json
 import sys
@@ -13,10 +18,15 @@ import sys
 EFFORT = ("seconds", "tried", "tracked", "ended_not_free")
 
 
-def comparable(path):
+def comparable(path, structure):
     with open(path) as f:
         d = json.load(f)
     st = d.get("stats", {})
+    if structure:
+        for t in d.get("transitions", []):
+            t.pop("certificate", None)
+        st.pop("krawczyk", None)
+        st.get("witness", {}).pop("pieces", None)
     st.pop("seconds", None)
     for k in ("seconds_certify", "seconds_search"):
         st.get("witness", {}).pop(k, None)
@@ -27,10 +37,13 @@ def comparable(path):
 
 
 def main():
-    if len(sys.argv) != 3:
+    args = sys.argv[1:]
+    structure = "--structure" in args
+    args = [a for a in args if a != "--structure"]
+    if len(args) != 2:
         print(__doc__.strip().splitlines()[-1], file=sys.stderr)
         return 2
-    a, b = comparable(sys.argv[1]), comparable(sys.argv[2])
+    a, b = comparable(args[0], structure), comparable(args[1], structure)
     if a == b:
         print("same graph")
         return 0

@@ -283,7 +283,6 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (it == points.end()) it = points.emplace(s, point_on(seg, guess_at(s), s)).first;
     return it->second;
   };
-  int successes_at_h = 0;  // double the step only after two successes in a row
   // s values are dyadic rationals with at most depth + 1 bits (depth <= 30):
   // every sum and half below is exact in double.
   double s_a = 0;
@@ -305,8 +304,8 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     const PointOnPath& mid = on_path(sm);
     if (!mid.ok || !pa.ok || !pb.ok) {
       out.reason = "Newton lost the path near s = " + std::to_string(sm);
+      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] newton lost\n", s_a, s_b);
       h /= 2;
-      successes_at_h = 0;
       continue;
     }
     // The centre line is the secant through the path's points at both ends,
@@ -345,8 +344,8 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       too_fat = too_fat || tube.radius.back() > 1e-3 * scale;
     }
     if (too_fat && h > h_min) {
+      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] too fat\n", s_a, s_b);
       h /= 2;
-      successes_at_h = 0;
       continue;
     }
     const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
@@ -383,7 +382,6 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     }
     if (!passed) {
       h /= 2;
-      successes_at_h = 0;
       continue;
     }
     CertifiedPiece piece{tube, pr.precision_bits, pr.image, std::nullopt, {}};
@@ -394,6 +392,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       // end: try one piece from here to s = 1 (again each time the
       // remaining span has shrunk fourfold).
       end_span = 1 - s_a;
+      if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] end retry: %s\n", s_a, s_b, problem.c_str());
       h = end_span;
       continue;
     }
@@ -401,17 +400,19 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", s_a, s_b, problem.c_str());
       out.reason = problem + " on s in [" + std::to_string(s_a) + ", " + std::to_string(s_b) + "]";
       h /= 2;
-      successes_at_h = 0;
       continue;
     }
+    if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] accepted\n", s_a, s_b);
     incoming = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, s_b)};
     out.certified.pieces.push_back(std::move(piece));
     points.erase(points.begin(), points.lower_bound(s_b));
     s_a = s_b;
-    if (++successes_at_h >= 2) {
-      h = std::min(2 * h, 0.5);
-      successes_at_h = 0;
-    }
+    // Double the step after every accepted piece: a path that needed tiny
+    // pieces at one spot (a fat enclosure to absorb, a near contact) gets
+    // back to its natural length in a few pieces. (Doubling only after two
+    // successes in a row cost two pieces per level: 28 pieces to climb from
+    // 2^-16 to 2^-2; measured, docs/performance.md.)
+    h = std::min(2 * h, 0.5);
   }
   if (seg.end_forced &&
       !forces_with_strict_facts(scene, *seg.end_forced, *seg.end_cf, tube_at_exact(out.certified.pieces.back().tube, Rational(1)))) {
