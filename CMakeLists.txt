@@ -79,13 +79,13 @@ endif()
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
 
-# GMP, MPFR and MPFI ship no CMake configuration on Debian: imported targets
-# csgen::gmp, csgen::gmpxx, csgen::mpfr, csgen::mpfi, made by one snippet
+# GMP, MPFR, MPFI and zstd ship no CMake configuration on Debian: imported
+# targets csgen::gmp, csgen::gmpxx, csgen::mpfr, csgen::mpfi, csgen::zstd, made by one snippet
 # that the build includes and the installed package config includes again.
 set(CSGEN_DEPENDENCIES_FILE ${CMAKE_BINARY_DIR}/csgenDependencies.cmake)
 file(WRITE ${CSGEN_DEPENDENCIES_FILE} [=[
 # csgen's dependencies without a CMake configuration of their own.
-foreach(_csgen_lib IN ITEMS gmp gmpxx mpfr mpfi)
+foreach(_csgen_lib IN ITEMS gmp gmpxx mpfr mpfi zstd)
   if(NOT TARGET csgen::${_csgen_lib})
     find_library(CSGEN_${_csgen_lib}_LIBRARY NAMES ${_csgen_lib} REQUIRED)
     add_library(csgen::${_csgen_lib} UNKNOWN IMPORTED)

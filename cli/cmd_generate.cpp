@@ -91,7 +91,7 @@ int run_generate(const GenerateCliOptions& o) {
 Runner add_generate(CLI::App& app) {
   auto o = std::make_shared<GenerateCliOptions>();
   app.add_option("scene", o->scene, "scene file (JSON); default: the built-in paper example");
-  app.add_option("-o,--output", o->output, "write the graph file (csgen-graph/1, every certificate included)");
+  app.add_option("-o,--output", o->output, "write the graph file (csgen-graph/1, every certificate included; zstd-compressed when the name ends in .zst)");
   app.add_option("--graphml", o->graphml, "also write GraphML (NetworkX, yEd, Gephi)");
   app.add_option("--dot", o->dot, "also write Graphviz DOT");
   app.add_flag("--float-only", o->float_only, "the same search with numeric checks only: no certificates");

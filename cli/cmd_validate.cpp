@@ -70,7 +70,7 @@ Runner add_validate(CLI::App& app) {
   app.add_option("foreign", o->foreign,
                  "the other tool's graph: {\"states\": [{\"cf\", \"vertices\"}], \"edges\": [[i, j]]}, a csgen graph file, or GraphML")
       ->required();
-  app.add_option("-o,--output", o->output, "write the report (csgen-validation/1, with csgen's certificates)");
+  app.add_option("-o,--output", o->output, "write the report (csgen-validation/1, with csgen's certificates; zstd-compressed when the name ends in .zst)");
   app.add_option("--html", o->html, "write a page drawing every refuted state beside a certified one");
   app.add_option("--threads", o->threads, "worker threads (default 1)");
   app.add_option("--tol", o->tolerance,

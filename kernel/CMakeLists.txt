@@ -7,9 +7,11 @@ add_library(csgen_kernel
   src/configuration.cpp
   src/exact_signs.cpp
   src/predicate_stats.cpp
+  src/file_text.cpp
 )
 csgen_install_module(csgen_kernel kernel)
-# CGAL is used privately (interval filter); public headers include only GMP/MPFI.
+# CGAL (interval filter) and zstd (compressed files) are used privately;
+# public headers include only GMP/MPFI.
 target_link_libraries(csgen_kernel
   PUBLIC csgen::mpfi csgen::mpfr csgen::gmpxx csgen::gmp nlohmann_json::nlohmann_json
-  PRIVATE CGAL::CGAL)
+  PRIVATE CGAL::CGAL csgen::zstd)

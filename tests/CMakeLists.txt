@@ -19,7 +19,7 @@ endfunction()
 
 csgen_test(kernel_tests
   SOURCES kernel/rational_test.cpp kernel/number_types_test.cpp kernel/scene_io_test.cpp
-          kernel/configuration_test.cpp kernel/predicates_test.cpp
+          kernel/configuration_test.cpp kernel/predicates_test.cpp kernel/file_text_test.cpp
   LIBS csgen_kernel CGAL::CGAL nlohmann_json::nlohmann_json)
 
 csgen_test(topology_tests

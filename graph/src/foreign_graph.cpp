@@ -12,6 +12,7 @@
 #include <set>
 #include <sstream>
 
+#include "csgen/kernel/file_text.h"
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/scene_io.h"
 
@@ -311,17 +312,7 @@ ForeignGraph parse_foreign_graph(std::string_view text, const std::string& name,
 }
 
 ForeignGraph read_foreign_graph(const std::string& path, const Scene& scene, const ForeignLimits& limits) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file");
-  in.seekg(0, std::ios::end);
-  const auto size = in.tellg();
-  if (size < 0) throw InputError(path, "", "cannot read file");
-  if (std::size_t(size) > kMaxBytes) throw InputError(path, "", "file is larger than " + std::to_string(kMaxBytes >> 20) + " MiB");
-  in.seekg(0);
-  std::string text(std::size_t(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw InputError(path, "", "cannot read file");
-  return parse_foreign_graph(text, path, scene, limits);
+  return parse_foreign_graph(read_file_text(path, kMaxBytes), path, scene, limits);  // zstd-compressed or not
 }
 
 std::string foreign_graph_text(const std::vector<ForeignState>& states, const std::vector<ForeignEdge>& edges) {

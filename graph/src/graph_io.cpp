@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "csgen/kernel/input_error.h"
+#include "csgen/kernel/file_text.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/certificate_json.h"
 #include "parallel_for.h"
@@ -415,7 +416,14 @@ void write_file_atomically(const std::string& path, const std::function<void(std
     std::ofstream out(tmp, std::ios::binary);
     if (!out) throw InputError(path, "", "cannot write file");
     try {
-      write(out);
+      if (wants_zstd(path)) {  // graph.json.zst: compressed as it is written
+        ZstdOStream z(out);
+        write(z);
+        z.finish();
+        if (!z) out.setstate(std::ios::badbit);
+      } else {
+        write(out);
+      }
     } catch (...) {
       out.close();
       std::remove(tmp.c_str());

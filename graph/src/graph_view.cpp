@@ -11,6 +11,7 @@
 #include <set>
 #include <sstream>
 
+#include "csgen/kernel/file_text.h"
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/scene_io.h"
 
@@ -248,11 +249,7 @@ TransitionView read_transition_view(const ViewReader& r, const json& tj, std::si
 }  // namespace
 
 bool looks_like_graph_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) return false;
-  std::string head(4096, '\0');
-  in.read(head.data(), std::streamsize(head.size()));
-  head.resize(std::size_t(in.gcount()));
+  const std::string head = read_file_head(path, 4096);  // zstd-compressed or not
   return head.find("\"csgen-graph/1\"") != std::string::npos;
 }
 

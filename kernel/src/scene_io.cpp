@@ -9,6 +9,7 @@
 #include <sstream>
 #include <vector>
 
+#include "csgen/kernel/file_text.h"
 #include "csgen/kernel/input_error.h"
 
 namespace csgen {
@@ -317,18 +318,7 @@ json parse_json_exact(std::string_view text, const std::string& file, const Json
 }
 
 json read_json_file_exact(const std::string& path, const JsonLimits& limits, const std::vector<std::string>& count_only) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path, "", "cannot open file");
-  in.seekg(0, std::ios::end);
-  auto size = in.tellg();
-  if (size < 0) throw InputError(path, "", "cannot read file");
-  if (static_cast<std::size_t>(size) > limits.max_bytes) {
-    throw InputError(path, "", "file is larger than " + std::to_string(limits.max_bytes >> 20) + " MiB");
-  }
-  in.seekg(0);
-  std::string text(static_cast<std::size_t>(size), '\0');
-  in.read(text.data(), size);
-  if (!in) throw InputError(path, "", "cannot read file");
+  const std::string text = read_file_text(path, limits.max_bytes);  // zstd-compressed or not
   return parse_json_exact(text, path, limits, count_only);
 }
 

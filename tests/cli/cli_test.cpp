@@ -369,3 +369,43 @@ TEST(Cli, EveryCommandValidatesTheWholeScene) {
   }
   std::remove(bad.c_str());
 }
+
+TEST(Cli, ACompressedGraphFileIsReadLikeAPlainOne) {
+  // Issue 16: `-o graph.json.zst` writes the graph zstd-compressed, and
+  // verify, render, report and validate read it without being told. The
+  // segment-against-triangle graph, written both ways: the compressed one
+  // holds the same JSON (but for the run's seconds) and is much smaller.
+  const std::string base = ::testing::TempDir() + "/csgen_zst_" + std::to_string(getpid());
+  const std::string plain = base + ".json", packed = base + ".json.zst";
+  ASSERT_EQ(run("generate " + scene("segment_triangle.json") + " -q -o " + plain).code, 0);
+  ASSERT_EQ(run("generate " + scene("segment_triangle.json") + " -q -o " + packed).code, 0);
+  const std::string raw = slurp(packed);
+  ASSERT_GE(raw.size(), 4u);
+  EXPECT_EQ(static_cast<unsigned char>(raw[0]), 0x28);  // the zstd frame magic, not JSON text
+  EXPECT_LT(raw.size() * 4, slurp(plain).size());
+  // The same graph: verify prints the same line for both (its counts of
+  // states, transitions, segments and pieces; not its seconds).
+  CommandResult vp = run("verify " + plain), vz = run("verify " + packed);
+  EXPECT_EQ(vz.code, 0) << vz.err;
+  auto counts = [](const std::string& s) { return s.substr(0, s.find(" checked in")); };
+  EXPECT_EQ(counts(vz.out), counts(vp.out));
+  EXPECT_NE(vz.out.find("verified  18 states, 60 transitions"), std::string::npos) << vz.out;
+  // Drawn and cross-checked from the compressed file.
+  const std::string svg = base + ".svg", html = base + ".html";
+  EXPECT_EQ(run("render " + packed + " --state 3 -o " + svg).code, 0);
+  EXPECT_NE(slurp(svg).find("<svg"), std::string::npos);
+  EXPECT_EQ(run("report " + packed + " -q --no-graph -o " + html).code, 0);
+  CommandResult v = run("validate " + scene("segment_triangle.json") + " " + packed + " -q");
+  EXPECT_EQ(v.code, 0) << v.out << v.err;
+  // A damaged compressed file: one line naming it, exit 2.
+  const std::string cut = base + ".cut.json.zst";
+  {
+    FILE* f = std::fopen(cut.c_str(), "w");
+    std::fwrite(raw.data(), 1, raw.size() / 2, f);
+    std::fclose(f);
+  }
+  CommandResult bad = run("verify " + cut);
+  EXPECT_EQ(bad.code, 2);
+  EXPECT_EQ(bad.err, "csgen: error: " + cut + ": truncated zstd data\n");
+  for (const std::string& f : {plain, packed, svg, html, cut}) std::remove(f.c_str());
+}

@@ -1,0 +1,54 @@
+#pragma once
+// Whole-file reading and streamed writing, zstd-compressed or not.
+//
+// A graph file of a large scene is hundreds of megabytes of JSON whose
+// witness numbers repeat their digits; zstd makes it about a tenth of that.
+// Readers never ask which it is: a file that begins with zstd's frame magic
+// is decompressed (every frame, concatenated), any other is read as it is.
+// Writers compress when the file name ends in ".zst" (`wants_zstd`).
+// libzstd is used privately: this header names none of it.
+
+#include <cstddef>
+#include <memory>
+#include <ostream>
+#include <string>
+#include <string_view>
+
+namespace csgen {
+
+// The file's text, decompressed if it is zstd data. InputError (naming
+// `path`) when it cannot be opened or read, when its text (decompressed) is
+// longer than `max_bytes`, or when the zstd data is corrupt or truncated.
+std::string read_file_text(const std::string& path, std::size_t max_bytes);
+
+// At most the first `n` bytes of the file's text (decompressed if zstd);
+// empty when it cannot be read. For sniffing a file's kind.
+std::string read_file_head(const std::string& path, std::size_t n);
+
+// Whether `path` names a compressed file: it ends in ".zst".
+bool wants_zstd(const std::string& path);
+
+// One zstd frame holding `text` (with a content checksum), and its text
+// back (std::runtime_error when `frame` is not such data: an internal error,
+// for data that never left the process).
+std::string zstd_compress(std::string_view text, int level = 1);
+std::string zstd_decompress(std::string_view frame);
+
+// An output stream that zstd-compresses what is written to it into `sink`,
+// frame by frame as its buffer fills; `finish()` ends the frame (the stream
+// is unusable after). Throws std::runtime_error when compression fails and
+// marks the stream bad when the sink does.
+class ZstdOStream : public std::ostream {
+ public:
+  explicit ZstdOStream(std::ostream& sink, int level = 3);
+  ~ZstdOStream() override;
+  ZstdOStream(const ZstdOStream&) = delete;
+  ZstdOStream& operator=(const ZstdOStream&) = delete;
+  void finish();
+
+ private:
+  class Buffer;
+  std::unique_ptr<Buffer> buffer_;
+};
+
+}  // namespace csgen

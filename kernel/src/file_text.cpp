@@ -1,0 +1,181 @@
+#include "csgen/kernel/file_text.h"
+
+#include <zstd.h>
+
+#include <fstream>
+#include <stdexcept>
+#include <streambuf>
+#include <vector>
+
+#include "csgen/kernel/input_error.h"
+
+namespace csgen {
+namespace {
+
+bool is_zstd(const std::string& raw) {
+  // The frame magic 0xFD2FB528, little-endian.
+  return raw.size() >= 4 && static_cast<unsigned char>(raw[0]) == 0x28 && static_cast<unsigned char>(raw[1]) == 0xB5 &&
+         static_cast<unsigned char>(raw[2]) == 0x2F && static_cast<unsigned char>(raw[3]) == 0xFD;
+}
+
+std::string too_large(std::size_t max_bytes) {
+  return "file is larger than " + std::to_string(max_bytes >> 20) + " MiB";
+}
+
+// Decompresses every frame of `raw`, at most `limit` bytes of text. With
+// `head_only`, returns the first `limit` bytes (or what precedes corrupt
+// data) instead of failing.
+std::string decompress(const std::string& raw, const std::string& path, std::size_t limit, bool head_only) {
+  std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> dctx(ZSTD_createDCtx(), ZSTD_freeDCtx);
+  if (!dctx) throw std::bad_alloc();
+  std::string out;
+  std::vector<char> chunk(ZSTD_DStreamOutSize());
+  ZSTD_inBuffer in{raw.data(), raw.size(), 0};
+  std::size_t last = 0;
+  while (in.pos < in.size) {
+    ZSTD_outBuffer o{chunk.data(), chunk.size(), 0};
+    last = ZSTD_decompressStream(dctx.get(), &o, &in);
+    if (ZSTD_isError(last)) {
+      if (head_only) return out;
+      throw InputError(path, "", std::string("corrupt zstd data (") + ZSTD_getErrorName(last) + ")");
+    }
+    if (out.size() + o.pos > limit) {
+      if (head_only) return out.append(chunk.data(), limit - out.size());
+      throw InputError(path, "", too_large(limit) + " once decompressed");
+    }
+    out.append(chunk.data(), o.pos);
+  }
+  // A frame left open: the data was cut off.
+  if (last != 0 && !head_only) throw InputError(path, "", "truncated zstd data");
+  return out;
+}
+
+std::string read_raw(const std::string& path, std::size_t max_bytes, bool head_only) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path, "", "cannot open file");
+  in.seekg(0, std::ios::end);
+  const auto size = in.tellg();
+  if (size < 0) throw InputError(path, "", "cannot read file");
+  std::size_t n = static_cast<std::size_t>(size);
+  if (n > max_bytes) {
+    if (!head_only) throw InputError(path, "", too_large(max_bytes));
+    n = max_bytes;
+  }
+  in.seekg(0);
+  std::string text(n, '\0');
+  in.read(text.data(), static_cast<std::streamsize>(n));
+  if (!in) throw InputError(path, "", "cannot read file");
+  return text;
+}
+
+}  // namespace
+
+std::string read_file_text(const std::string& path, std::size_t max_bytes) {
+  std::string raw = read_raw(path, max_bytes, false);
+  if (!is_zstd(raw)) return raw;
+  return decompress(raw, path, max_bytes, false);
+}
+
+std::string read_file_head(const std::string& path, std::size_t n) {
+  try {
+    // zstd decodes whole blocks (at most 128 KiB, compressed or stored as
+    // they are): the first n bytes of text lie in the first n + 256 KiB of a file.
+    std::string raw = read_raw(path, n + (std::size_t(1) << 18), true);
+    if (!is_zstd(raw)) return raw.substr(0, n);
+    return decompress(raw, path, n, true);
+  } catch (const InputError&) {
+    return {};
+  }
+}
+
+bool wants_zstd(const std::string& path) { return path.size() >= 4 && path.compare(path.size() - 4, 4, ".zst") == 0; }
+
+std::string zstd_compress(std::string_view text, int level) {
+  std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> cctx(ZSTD_createCCtx(), ZSTD_freeCCtx);
+  if (!cctx) throw std::bad_alloc();
+  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_compressionLevel, level);
+  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_checksumFlag, 1);
+  std::string out(ZSTD_compressBound(text.size()), '\0');
+  const std::size_t n = ZSTD_compress2(cctx.get(), out.data(), out.size(), text.data(), text.size());
+  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+  out.resize(n);
+  out.shrink_to_fit();  // kept for the whole run: no slack
+  return out;
+}
+
+std::string zstd_decompress(std::string_view frame) {
+  const unsigned long long size = ZSTD_getFrameContentSize(frame.data(), frame.size());
+  if (size == ZSTD_CONTENTSIZE_ERROR || size == ZSTD_CONTENTSIZE_UNKNOWN) {
+    throw std::runtime_error("zstd_decompress: not a zstd frame of known size");
+  }
+  std::string out(static_cast<std::size_t>(size), '\0');
+  const std::size_t n = ZSTD_decompress(out.data(), out.size(), frame.data(), frame.size());
+  if (ZSTD_isError(n) || n != out.size()) throw std::runtime_error("zstd_decompress: corrupt frame");
+  return out;
+}
+
+class ZstdOStream::Buffer : public std::streambuf {
+ public:
+  Buffer(std::ostream& sink, int level)
+      : sink_(sink), cctx_(ZSTD_createCCtx(), ZSTD_freeCCtx), in_(ZSTD_CStreamInSize()), out_(ZSTD_CStreamOutSize()) {
+    if (!cctx_) throw std::bad_alloc();
+    check(ZSTD_CCtx_setParameter(cctx_.get(), ZSTD_c_compressionLevel, level));
+    // A checksum of the content: a damaged file is refused, not read as other text.
+    check(ZSTD_CCtx_setParameter(cctx_.get(), ZSTD_c_checksumFlag, 1));
+    setp(in_.data(), in_.data() + in_.size());
+  }
+  void finish() {
+    if (finished_) return;
+    compress(ZSTD_e_end);
+    finished_ = true;
+  }
+
+ protected:
+  int_type overflow(int_type ch) override {
+    if (finished_) return traits_type::eof();
+    compress(ZSTD_e_continue);
+    if (!traits_type::eq_int_type(ch, traits_type::eof())) {
+      *pptr() = traits_type::to_char_type(ch);
+      pbump(1);
+    }
+    return sink_ ? traits_type::not_eof(ch) : traits_type::eof();
+  }
+  int sync() override { return sink_ ? 0 : -1; }
+
+ private:
+  static void check(std::size_t r) {
+    if (ZSTD_isError(r)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(r));
+  }
+  // Compresses what the put area holds; with ZSTD_e_end, until the frame is closed.
+  void compress(ZSTD_EndDirective mode) {
+    ZSTD_inBuffer in{pbase(), static_cast<std::size_t>(pptr() - pbase()), 0};
+    for (;;) {
+      ZSTD_outBuffer o{out_.data(), out_.size(), 0};
+      const std::size_t left = ZSTD_compressStream2(cctx_.get(), &o, &in, mode);
+      check(left);
+      sink_.write(out_.data(), static_cast<std::streamsize>(o.pos));
+      const bool done = mode == ZSTD_e_end ? left == 0 : in.pos == in.size;
+      if (done) break;
+    }
+    setp(in_.data(), in_.data() + in_.size());
+  }
+  std::ostream& sink_;
+  std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> cctx_;
+  std::vector<char> in_, out_;
+  bool finished_ = false;
+};
+
+ZstdOStream::ZstdOStream(std::ostream& sink, int level)
+    : std::ostream(nullptr), buffer_(std::make_unique<Buffer>(sink, level)) {
+  rdbuf(buffer_.get());
+}
+
+ZstdOStream::~ZstdOStream() = default;
+
+void ZstdOStream::finish() {
+  flush();
+  buffer_->finish();
+  if (buffer_->pubsync() != 0) setstate(std::ios::badbit);
+}
+
+}  // namespace csgen
