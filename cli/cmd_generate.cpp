@@ -48,6 +48,7 @@ int run_generate(const GenerateCliOptions& o) {
   if (o.max_states < 1) throw ArgumentError("--max-states", "must be at least 1");
   go.max_states = o.max_states;
   go.reverse_arrivals = !o.no_reversal;
+  go.compact_witnesses = true;  // the command only writes the witnesses: about half the peak memory
   const bool tty = isatty(STDERR_FILENO) && !o.quiet;
   if (tty) {
     go.progress = [](const GenerateProgress& p) {

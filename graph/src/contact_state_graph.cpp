@@ -13,6 +13,8 @@
 #include <set>
 #include <thread>
 
+#include "csgen/graph/graph_io.h"
+#include "csgen/kernel/file_text.h"
 #include "csgen/kernel/predicate_stats.h"
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
@@ -169,6 +171,7 @@ class GraphBuilder {
   std::optional<Rep> certified_rep(const ConstraintSystem& sys, const std::vector<double>& q,
                                    const std::vector<double>* fallback, std::string* failure) const;
   void add_transition(int from, int to, int from_rep, const TransitionOutcome& o);
+  void compact_witnesses();
 
   // --- phases
   void try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess, bool automatic,
@@ -196,6 +199,7 @@ class GraphBuilder {
   std::deque<WorkItem> frontier_;
   std::mutex stats_mutex_;
   std::size_t checked_ = 0;
+  std::size_t compacted_ = 0;  // transitions before this one have compact witnesses (options_.compact_witnesses)
   std::set<ContactFormation> hypothesized_cfs_;
   std::map<std::pair<int, ContactFormation>, Failure> failed_;
 };
@@ -319,6 +323,21 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
   for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
   graph_.transitions.push_back(std::move(t));
   nodes_[std::size_t(from)].reached.insert(nodes_[std::size_t(to)].state.cf);
+}
+
+void GraphBuilder::compact_witnesses() {
+  auto& ts = graph_.transitions;
+  if (!options_.compact_witnesses || compacted_ >= ts.size()) return;
+  parallel_for(ts.size() - compacted_, [&](std::size_t k) {
+    Transition& t = ts[compacted_ + k];
+    if (!t.witness) return;
+    std::string text;
+    append_witness_text(text, *t.witness);
+    t.witness_zstd = zstd_compress(text);
+    t.witness_samples = std::move(t.witness->samples);
+    t.witness.reset();
+  });
+  compacted_ = ts.size();
 }
 
 void GraphBuilder::try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess,
@@ -562,6 +581,7 @@ void GraphBuilder::run_bfs() {
     const std::vector<WorkItem> batch(frontier_.begin(), frontier_.end());
     frontier_.clear();
     expand_batch(batch);
+    compact_witnesses();
     if (options_.progress) options_.progress({nodes_.size(), frontier_.size(), checked_, since(t_total_)});
   }
 }
@@ -799,6 +819,7 @@ void GraphBuilder::join_regions() {
 }
 
 ContactStateGraph GraphBuilder::finish() {
+  compact_witnesses();
   for (auto& n : nodes_) {
     ContactState s = std::move(n.state);
     s.certificate = std::move(n.reps[0].certificate);

@@ -242,10 +242,15 @@ namespace {
 // Each transition's line: its JSON with the witness spliced in as text.
 std::string transition_line(const ContactStateGraph& graph, const json& item_json, std::size_t i) {
   std::string item = item_json.dump();
-  if (graph.transitions[i].witness) {
+  const Transition& t = graph.transitions[i];
+  if (t.witness || !t.witness_zstd.empty()) {
     item.pop_back();  // the closing brace
     item += ",\"certificate\":";
-    append_witness(item, *graph.transitions[i].witness);
+    if (t.witness) {
+      append_witness(item, *t.witness);
+    } else {
+      item += zstd_decompress(t.witness_zstd);
+    }
     item += '}';
   }
   return item;
@@ -334,9 +339,11 @@ namespace {
 // float-only one the numeric path's.
 std::vector<std::vector<double>> drawn_samples(const ContactStateGraph& g, const Transition& t) {
   if (t.witness) return t.witness->samples;
+  if (!t.witness_zstd.empty()) return t.witness_samples;
   if (t.reverse_of >= 0) {
     const Transition& r = g.transitions[std::size_t(t.reverse_of)];
     if (r.witness) return {r.witness->samples.rbegin(), r.witness->samples.rend()};
+    if (!r.witness_zstd.empty()) return {r.witness_samples.rbegin(), r.witness_samples.rend()};
   }
   return t.samples;
 }
@@ -403,6 +410,7 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
       tj["to_region"] = g.states[std::size_t(t.to)].region_of(r.from_representative);
     }
     if (t.witness && with_witnesses) tj["certificate"] = witness_to_json(*t.witness);
+    if (!t.witness_zstd.empty() && with_witnesses) tj["certificate"] = json::parse(zstd_decompress(t.witness_zstd));
     transitions.push_back(tj);
   }
   j["transitions"] = transitions;

@@ -288,6 +288,38 @@ TEST(Graph, TheGraphFileIsTheSameTextWrittenOnSeveralThreads) {
   EXPECT_NE(one.find("\"certificate\":{\"segments\""), std::string::npos);  // witnesses are in it
 }
 
+TEST(Graph, CompactWitnessesWriteTheSameFile) {
+  // Issue 16: with compact_witnesses (what `csgen generate` uses) each
+  // witness is kept only as its graph-file text, compressed, once its BFS
+  // round is merged. The file must not change: the same JSON, timings
+  // aside, witnesses and their drawing samples included (the channel
+  // scene, 140 transitions).
+  const Scene s = scene("channel.json");
+  auto text = [&s](bool compact) {
+    GenerateOptions o;
+    o.compact_witnesses = compact;
+    const ContactStateGraph g = generate_graph(s, o);
+    std::size_t kept = 0, packed = 0;
+    for (const auto& t : g.transitions) {
+      kept += t.witness.has_value();
+      packed += !t.witness_zstd.empty();
+    }
+    // Every certified transition's witness is in the one form asked for.
+    EXPECT_EQ(compact ? kept : packed, 0u);
+    EXPECT_GT(compact ? packed : kept, 0u);
+    nlohmann::json j = nlohmann::json::parse(graph_file_text(g, 2));
+    nlohmann::json& st = j.at("stats");
+    st.erase("seconds");
+    st.at("witness").erase("seconds_search");
+    st.at("witness").erase("seconds_certify");
+    for (auto& [family, tally] : st.at("search_variants").items()) tally.erase("seconds");
+    return j;
+  };
+  const nlohmann::json full = text(false);
+  EXPECT_EQ(full.at("transitions").size(), 140u);
+  EXPECT_EQ(text(true), full);
+}
+
 // The notch scene: non-convex A (a V-shaped notch with its reflex bottom v4)
 // and a two-link chain with joint limits.
 struct NotchRun {

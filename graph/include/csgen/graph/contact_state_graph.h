@@ -61,6 +61,11 @@ struct Transition {
   ChangeAssignment assignment;
   std::string variant;                    // search variant that found it
   std::optional<WitnessPath> witness;     // certified mode
+  // GenerateOptions::compact_witnesses: the witness kept only as the graph
+  // file's text of it, one zstd frame (a tenth of the memory), and its
+  // drawing samples; `witness` is then empty.
+  std::string witness_zstd;
+  std::vector<std::vector<double>> witness_samples;
   std::vector<std::vector<double>> samples;  // a few configurations along the path, for drawing
   bool certified = false;                 // false: float-only, or kept uncertified on request
   int from_representative = 0;            // the representative of `from` its witness starts at (-1: reverse_of)
@@ -139,6 +144,11 @@ struct GenerateOptions {
   int max_representatives = 4;  // per state, its own included
   int samples_per_state = 6;    // float configurations of each new state's CF looked at for other regions
   bool reverse_arrivals = true; // failed arrivals into CFs that are no state: certify the CF, search the opposite departure
+  // Keep each transition's witness only as its graph-file text, compressed
+  // (Transition::witness_zstd), once its BFS round is merged: memory grows by
+  // about 6 KB per transition instead of about 50 KB (the paper's example).
+  // For callers that write the graph rather than take its witnesses apart.
+  bool compact_witnesses = false;
   std::function<void(const GenerateProgress&)> progress;  // called now and then
   // Called for every hypothesis checked, in BFS order (for --log).
   std::function<void(const ContactState& from, const ContactFormation& to, const TransitionOutcome&)> on_outcome;
