@@ -678,15 +678,17 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
     reason = prep.approach_failure;
     return false;
   }
-  out = prep.approach;
-  out.segments.push_back(departure_segment(ctx, prep, signs));
-  const std::vector<double>& q0 = out.tracks.empty() ? ctx.q_start : out.tracks.back().q.back();
-  const PathSegment& seg = out.segments.back();
+  // Tracked before the approach is copied into the candidate: most
+  // departures fail at their first step (25 000 of the paper's builds).
+  PathSegment seg = departure_segment(ctx, prep, signs);
+  const std::vector<double>& q0 = prep.approach.tracks.empty() ? ctx.q_start : prep.approach.tracks.back().q.back();
   TrackResult tr = track_segment(ctx.scene, seg, q0, ctx.incidences(seg.holds), seg.end_cf ? &ctx.incidences(*seg.end_cf) : nullptr);
   if (!tr.reached) {
-    reason = "departure segment " + std::to_string(out.segments.size() - 1) + ": " + tr.stop_reason;
+    reason = "departure segment " + std::to_string(prep.approach.segments.size()) + ": " + tr.stop_reason;
     return false;
   }
+  out = prep.approach;
+  out.segments.push_back(std::move(seg));
   out.tracks.push_back(std::move(tr));
   return true;
 }
