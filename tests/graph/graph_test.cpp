@@ -253,6 +253,16 @@ TEST(Graph, GenerationIsTheSameWithOneOrTwoThreads) {
   EXPECT_EQ(a.stats.rejected, b.stats.rejected);
 }
 
+// A graph file's JSON without the run's timings (every other field kept).
+nlohmann::json without_seconds(nlohmann::json j) {
+  nlohmann::json& st = j.at("stats");
+  st.erase("seconds");
+  st.at("witness").erase("seconds_search");
+  st.at("witness").erase("seconds_certify");
+  for (auto& [family, tally] : st.at("search_variants").items()) tally.erase("seconds");
+  return j;
+}
+
 TEST(Graph, TheCertifiedGraphFileIsTheSameForOneTwoAndThreeThreads) {
   // Issue 16: the file does not depend on the thread count apart from its
   // timings. Every hypothesis' search is deterministic and the results are
@@ -260,22 +270,16 @@ TEST(Graph, TheCertifiedGraphFileIsTheSameForOneTwoAndThreeThreads) {
   // counter (the search's tried/tracked included) are equal; only the
   // seconds differ. The channel scene: 45 certified states in about 0.3 s.
   const Scene s = scene("channel.json");
-  auto without_timings = [&s](int threads) {
+  auto file_of = [&s](int threads) {
     GenerateOptions o;
     o.threads = threads;
-    nlohmann::json j = nlohmann::json::parse(graph_file_text(generate_graph(s, o), threads));
-    nlohmann::json& st = j.at("stats");
-    st.erase("seconds");
-    st.at("witness").erase("seconds_search");
-    st.at("witness").erase("seconds_certify");
-    for (auto& [family, tally] : st.at("search_variants").items()) tally.erase("seconds");
-    return j;
+    return without_seconds(nlohmann::json::parse(graph_file_text(generate_graph(s, o), threads)));
   };
-  const nlohmann::json one = without_timings(1);
+  const nlohmann::json one = file_of(1);
   ASSERT_GT(one.at("transitions").size(), 0u);
   EXPECT_TRUE(one.at("transitions").at(0).at("certificate").contains("segments"));  // witnesses are compared too
-  EXPECT_EQ(without_timings(2), one);
-  EXPECT_EQ(without_timings(3), one);
+  EXPECT_EQ(file_of(2), one);
+  EXPECT_EQ(file_of(3), one);
 }
 
 TEST(Graph, TheGraphFileIsTheSameTextWrittenOnSeveralThreads) {
@@ -307,13 +311,7 @@ TEST(Graph, CompactWitnessesWriteTheSameFile) {
     // Every certified transition's witness is in the one form asked for.
     EXPECT_EQ(compact ? kept : packed, 0u);
     EXPECT_GT(compact ? packed : kept, 0u);
-    nlohmann::json j = nlohmann::json::parse(graph_file_text(g, 2));
-    nlohmann::json& st = j.at("stats");
-    st.erase("seconds");
-    st.at("witness").erase("seconds_search");
-    st.at("witness").erase("seconds_certify");
-    for (auto& [family, tally] : st.at("search_variants").items()) tally.erase("seconds");
-    return j;
+    return without_seconds(nlohmann::json::parse(graph_file_text(g, 2)));
   };
   const nlohmann::json full = text(false);
   EXPECT_EQ(full.at("transitions").size(), 140u);
