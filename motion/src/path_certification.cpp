@@ -19,6 +19,7 @@
 #include <map>
 
 #include "csgen/motion/newton.h"
+#include "small_matrix.h"
 #include "csgen/motion/tracking.h"
 
 namespace csgen {
@@ -34,30 +35,35 @@ struct PointOnPath {
 
 PointOnPath point_on(const PathSegment& seg, std::vector<double> q, double s) {
   const std::size_t n = q.size();
+  PointOnPath p;
+  if (n != seg.size()) return p;
+  require_small(n, "point_on");
   double scale = 1;
   for (double v : q) scale = std::max(scale, std::fabs(v));
-  PointOnPath p;
+  // Caller-side buffers on the stack: this runs about a million times a run.
+  const auto N = static_cast<Eigen::Index>(n);
+  SmallRowMatrix J(N, N);
+  SmallVector F(N), dx(N);
   for (int it = 0; it < 12; ++it) {
-    std::vector<double> f = evaluate(seg, q, s), J = jacobian_q(seg, q, s);
-    Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
-                                                                                          static_cast<Eigen::Index>(n));
-    Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jm);
+    evaluate_into(seg, q.data(), s, F.data());
+    jacobian_q_into(seg, q.data(), s, J.data());
+    Eigen::PartialPivLU<SmallMatrix> lu(J);
     if (!(std::fabs(lu.determinant()) > 0)) return p;
-    Eigen::Map<Eigen::VectorXd> F(f.data(), static_cast<Eigen::Index>(n));
-    Eigen::VectorXd dx = lu.solve(F);
+    dx = lu.solve(F);
     for (std::size_t i = 0; i < n; ++i) q[i] -= dx(static_cast<Eigen::Index>(i));
     if (dx.cwiseAbs().maxCoeff() <= 1e-15 * scale) break;
   }
-  std::vector<double> J = jacobian_q(seg, q, s), gs = derivative_s(seg, q);
-  Eigen::Map<Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), static_cast<Eigen::Index>(n),
-                                                                                        static_cast<Eigen::Index>(n));
-  Eigen::PartialPivLU<Eigen::MatrixXd> lu(Jm);
+  jacobian_q_into(seg, q.data(), s, J.data());
+  derivative_s_into(seg, q.data(), F.data());
+  Eigen::PartialPivLU<SmallMatrix> lu(J);
   if (!(std::fabs(lu.determinant()) > 0)) return p;
-  Eigen::Map<Eigen::VectorXd> G(gs.data(), static_cast<Eigen::Index>(n));
-  Eigen::VectorXd t = -lu.solve(G);
-  p.q = q;
-  p.t.assign(t.data(), t.data() + n);
-  p.ok = std::isfinite(max_abs(p.t)) && max_abs(evaluate(seg, q, s)) <= 1e-10 * scale * scale;
+  dx = -lu.solve(F);
+  p.t.assign(dx.data(), dx.data() + n);
+  evaluate_into(seg, q.data(), s, F.data());
+  double residual = 0;
+  for (Eigen::Index i = 0; i < N; ++i) residual = std::max(residual, std::fabs(F(i)));
+  p.ok = std::isfinite(max_abs(p.t)) && residual <= 1e-10 * scale * scale;
+  p.q = std::move(q);
   return p;
 }
 

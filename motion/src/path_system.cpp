@@ -1,5 +1,7 @@
 #include "csgen/motion/path_system.h"
 
+#include <algorithm>
+
 namespace csgen {
 
 std::string to_string(PathSegment::Kind k) {
@@ -11,9 +13,34 @@ std::string to_string(PathSegment::Kind k) {
   return "?";
 }
 
+void evaluate_into(const PathSegment& seg, const double* q, double s, double* f) {
+  for (std::size_t i = 0; i < seg.rows.size(); ++i) f[i] = (1 - s) * seg.rows[i].p0.evaluate(q) + s * seg.rows[i].p1.evaluate(q);
+}
+
+void jacobian_q_into(const PathSegment& seg, const double* q, double s, double* J) {
+  const std::size_t n = seg.rows.size();
+  if (n > 64) {  // (never, with the scene caps: the scratch rows below hold 64)
+    const std::vector<double> v = jacobian_q(seg, std::vector<double>(q, q + n), s);
+    std::copy(v.begin(), v.end(), J);
+    return;
+  }
+  double a[64], b[64];
+  for (std::size_t i = 0; i < n; ++i) {
+    std::fill(a, a + n, 0.0);
+    std::fill(b, b + n, 0.0);
+    seg.rows[i].p0.add_gradient(q, a);
+    seg.rows[i].p1.add_gradient(q, b);
+    for (std::size_t j = 0; j < n; ++j) J[i * n + j] = (1 - s) * a[j] + s * b[j];
+  }
+}
+
+void derivative_s_into(const PathSegment& seg, const double* q, double* d) {
+  for (std::size_t i = 0; i < seg.rows.size(); ++i) d[i] = seg.rows[i].p1.evaluate(q) - seg.rows[i].p0.evaluate(q);
+}
+
 std::vector<double> evaluate(const PathSegment& seg, const std::vector<double>& q, double s) {
-  std::vector<double> f;
-  for (const auto& r : seg.rows) f.push_back((1 - s) * r.p0.evaluate(q.data()) + s * r.p1.evaluate(q.data()));
+  std::vector<double> f(seg.rows.size());
+  evaluate_into(seg, q.data(), s, f.data());
   return f;
 }
 
@@ -31,8 +58,8 @@ std::vector<double> jacobian_q(const PathSegment& seg, const std::vector<double>
 }
 
 std::vector<double> derivative_s(const PathSegment& seg, const std::vector<double>& q) {
-  std::vector<double> d;
-  for (const auto& r : seg.rows) d.push_back(r.p1.evaluate(q.data()) - r.p0.evaluate(q.data()));
+  std::vector<double> d(seg.rows.size());
+  derivative_s_into(seg, q.data(), d.data());
   return d;
 }
 

@@ -8,6 +8,7 @@
 
 #include "csgen/motion/box_classification.h"
 #include "csgen/motion/newton.h"
+#include "small_matrix.h"
 
 namespace csgen {
 namespace {
@@ -95,19 +96,23 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
   double s = 0, h = 1.0 / 16;
   r.s.push_back(0);
   r.q.push_back(q);
-  auto tangent = [&](const std::vector<double>& x, double at) -> std::optional<Vector> {
-    Matrix J = as_matrix(jacobian_q(seg, x, at), n, n);
-    std::vector<double> gs = derivative_s(seg, x);
-    if (!J.allFinite()) return std::nullopt;
-    Eigen::FullPivLU<Matrix> lu(J);
+  // Fixed-capacity buffers, reused by every step (no allocation per step).
+  require_small(n, "track_segment");
+  const auto N = static_cast<Eigen::Index>(n);
+  SmallRowMatrix Jrow(N, N);
+  SmallVector F(N), dx(N);
+  auto tangent = [&](const std::vector<double>& x, double at) -> std::optional<SmallVector> {
+    jacobian_q_into(seg, x.data(), at, Jrow.data());
+    derivative_s_into(seg, x.data(), F.data());
+    if (!Jrow.allFinite()) return std::nullopt;
+    Eigen::FullPivLU<SmallMatrix> lu(Jrow);
     if (!lu.isInvertible()) return std::nullopt;
-    Vector b(static_cast<Eigen::Index>(n));
-    for (std::size_t i = 0; i < n; ++i) b(static_cast<Eigen::Index>(i)) = -gs[i];
-    return Vector(lu.solve(b));
+    const SmallVector b = -F;
+    return SmallVector(lu.solve(b));
   };
   while (s < 1) {
     const double s1 = std::min(1.0, s + h);
-    std::optional<Vector> t = tangent(q, s);
+    std::optional<SmallVector> t = tangent(q, s);
     if (!t) {
       r.stop_reason = "singular segment system at s = " + std::to_string(s);
       r.stop_s = s;
@@ -118,13 +123,11 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
     // Corrector: Newton on G(., s1).
     bool converged = false;
     for (int it = 0; it < 8; ++it) {
-      std::vector<double> f = evaluate(seg, x, s1);
-      Matrix J = as_matrix(jacobian_q(seg, x, s1), n, n);
-      Vector F(static_cast<Eigen::Index>(n));
-      for (std::size_t i = 0; i < n; ++i) F(static_cast<Eigen::Index>(i)) = f[i];
-      Eigen::PartialPivLU<Matrix> lu(J);
+      evaluate_into(seg, x.data(), s1, F.data());
+      jacobian_q_into(seg, x.data(), s1, Jrow.data());
+      Eigen::PartialPivLU<SmallMatrix> lu(Jrow);
       if (!(std::fabs(lu.determinant()) > 0)) break;
-      Vector dx = lu.solve(F);
+      dx = lu.solve(F);
       for (std::size_t i = 0; i < n; ++i) x[i] -= dx(static_cast<Eigen::Index>(i));
       if (dx.cwiseAbs().maxCoeff() <= 1e-14 * scale) {
         converged = max_abs(evaluate(seg, x, s1)) <= 1e-11 * scale * scale;

@@ -48,6 +48,11 @@ std::string to_string(PathSegment::Kind k);  // "approach", "change", "departure
 std::vector<double> evaluate(const PathSegment& seg, const std::vector<double>& q, double s);
 std::vector<double> jacobian_q(const PathSegment& seg, const std::vector<double>& q, double s);  // row major
 std::vector<double> derivative_s(const PathSegment& seg, const std::vector<double>& q);          // p1 - p0
+// The same into caller-owned buffers of size() and size() * size() doubles
+// (no allocation: the hot loops of tracking and certification).
+void evaluate_into(const PathSegment& seg, const double* q, double s, double* f);
+void jacobian_q_into(const PathSegment& seg, const double* q, double s, double* J);  // row major
+void derivative_s_into(const PathSegment& seg, const double* q, double* d);
 // The square system G(., s) as polynomials (for Newton and point Krawczyk tests).
 SquareSystem at(const PathSegment& seg, const Rational& s);
 
