@@ -7,19 +7,33 @@
 
 namespace csgen {
 
+const std::vector<Term>& QuadraticPolynomial::no_terms() {
+  static const std::vector<Term> none;
+  return none;
+}
+
 void QuadraticPolynomial::add(int i, int j, const Rational& c) {
   if (sgn(c) == 0) return;
+  // Copy on write: this polynomial's own terms before changing them. (A
+  // use count of 1 means no other polynomial holds them, and none can start
+  // to while this one is being changed.)
+  if (!terms_) {
+    terms_ = std::make_shared<std::vector<Term>>();
+  } else if (terms_.use_count() > 1) {
+    terms_ = std::make_shared<std::vector<Term>>(*terms_);
+  }
+  std::vector<Term>& terms = *terms_;
   auto key = [](const Term& t) { return std::make_pair(t.i, t.j); };
-  auto it = std::lower_bound(terms_.begin(), terms_.end(), std::make_pair(i, j),
+  auto it = std::lower_bound(terms.begin(), terms.end(), std::make_pair(i, j),
                              [&](const Term& t, const std::pair<int, int>& k) { return key(t) < k; });
-  if (it != terms_.end() && it->i == i && it->j == j) {
+  if (it != terms.end() && it->i == i && it->j == j) {
     it->c += c;
     if (sgn(it->c) == 0) {
-      terms_.erase(it);
+      terms.erase(it);
       return;
     }
   } else {
-    it = terms_.insert(it, Term{i, j, c});
+    it = terms.insert(it, Term{i, j, c});
   }
   Interval e = to_interval(it->c);
   it->c_d = to_double(it->c);
@@ -28,12 +42,12 @@ void QuadraticPolynomial::add(int i, int j, const Rational& c) {
 }
 
 bool QuadraticPolynomial::is_linear() const {
-  return std::none_of(terms_.begin(), terms_.end(), [](const Term& t) { return t.j >= 0; });
+  return std::none_of(terms().begin(), terms().end(), [](const Term& t) { return t.j >= 0; });
 }
 
 int QuadraticPolynomial::degree() const {
   int d = 0;
-  for (const Term& t : terms_) d = std::max(d, t.i < 0 ? 0 : (t.j < 0 ? 1 : 2));
+  for (const Term& t : terms()) d = std::max(d, t.i < 0 ? 0 : (t.j < 0 ? 1 : 2));
   return d;
 }
 
@@ -50,9 +64,10 @@ Rational QuadraticPolynomial::evaluate_exact(const std::vector<Rational>& q) con
 }
 
 bool operator==(const QuadraticPolynomial& a, const QuadraticPolynomial& b) {
-  if (a.terms_.size() != b.terms_.size()) return false;
-  for (std::size_t k = 0; k < a.terms_.size(); ++k) {
-    const Term &s = a.terms_[k], &t = b.terms_[k];
+  const std::vector<Term>&at = a.terms(), &bt = b.terms();
+  if (at.size() != bt.size()) return false;
+  for (std::size_t k = 0; k < at.size(); ++k) {
+    const Term &s = at[k], &t = bt[k];
     if (s.i != t.i || s.j != t.j || s.c != t.c) return false;
   }
   return true;
@@ -64,7 +79,7 @@ std::string var_name(int v) { return std::string(v % 2 == 0 ? "x" : "y") + std::
 
 std::string QuadraticPolynomial::to_string() const {
   std::string s;
-  for (const Term& t : terms_) {
+  for (const Term& t : terms()) {
     std::string mono = t.i < 0 ? "" : (t.j < 0 ? var_name(t.i) : var_name(t.i) + "*" + var_name(t.j));
     Rational c = t.c;
     bool negative = sgn(c) < 0;

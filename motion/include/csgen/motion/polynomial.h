@@ -7,6 +7,7 @@
 
 #include <cstddef>
 #include <map>
+#include <memory>
 #include <string>
 #include <utility>
 #include <vector>
@@ -34,7 +35,7 @@ class QuadraticPolynomial {
   void add_linear(int i, const Rational& c) { add(i, -1, c); }
   void add_quadratic(int i, int j, const Rational& c) { add(std::min(i, j), std::max(i, j), c); }
 
-  const std::vector<Term>& terms() const { return terms_; }
+  const std::vector<Term>& terms() const { return terms_ ? *terms_ : no_terms(); }
   bool is_linear() const;
   int degree() const;
 
@@ -42,7 +43,7 @@ class QuadraticPolynomial {
   template <class NT, class Coef>
   NT evaluate(const NT* q, Coef&& coef) const {
     NT sum(0);
-    for (const Term& t : terms_) {
+    for (const Term& t : terms()) {
       if (t.i < 0) sum += coef(t);
       else if (t.j < 0) sum += coef(t) * q[t.i];
       else sum += coef(t) * q[t.i] * q[t.j];
@@ -51,7 +52,7 @@ class QuadraticPolynomial {
   }
   template <class NT, class Coef>
   void add_gradient(const NT* q, Coef&& coef, NT* row) const {
-    for (const Term& t : terms_) {
+    for (const Term& t : terms()) {
       if (t.i < 0) continue;
       if (t.j < 0) {
         row[t.i] += coef(t);
@@ -73,7 +74,12 @@ class QuadraticPolynomial {
 
  private:
   void add(int i, int j, const Rational& c);
-  std::vector<Term> terms_;  // sorted by (i, j), no zero coefficients
+  static const std::vector<Term>& no_terms();
+  // Sorted by (i, j), no zero coefficients; shared by copies until one of
+  // them is changed (copy on write): systems, segments and candidates copy
+  // their rows freely, and a term's rational coefficient costs two
+  // allocations to copy.
+  std::shared_ptr<std::vector<Term>> terms_;
 };
 
 // An affine form c + sum a_v q_v: building block for polynomials.
