@@ -4,23 +4,35 @@
 
 #include <cmath>
 
+#include "small_matrix.h"
+
 namespace csgen {
 namespace {
 
 using Matrix = Eigen::MatrixXd;
 using Vector = Eigen::VectorXd;
 
-void evaluate(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q, Vector& F, Matrix& J) {
+// F and J of the equations at q, into F and J (resized; their storage
+// reused across iterations). M, V: Matrix/Vector, or the fixed-capacity
+// SmallMatrix/SmallVector where every size fits (no heap allocation).
+template <class M, class V>
+void evaluate(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q, V& F, M& J) {
   const Eigen::Index m = Eigen::Index(eqs.size()), n = Eigen::Index(q.size());
   F.resize(m);
   J.setZero(m, n);
-  std::vector<double> row(q.size());
+  double stack_row[kMaxUnknowns];
+  std::vector<double> heap_row(q.size() > std::size_t(kMaxUnknowns) ? q.size() : 0);
+  double* row = heap_row.empty() ? stack_row : heap_row.data();
   for (Eigen::Index i = 0; i < m; ++i) {
     F(i) = eqs[std::size_t(i)].evaluate(q.data());
-    std::fill(row.begin(), row.end(), 0.0);
-    eqs[std::size_t(i)].add_gradient(q.data(), row.data());
+    std::fill(row, row + n, 0.0);
+    eqs[std::size_t(i)].add_gradient(q.data(), row);
     for (Eigen::Index j = 0; j < n; ++j) J(i, j) = row[std::size_t(j)];
   }
+}
+
+bool fits_small(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q) {
+  return eqs.size() <= std::size_t(kMaxUnknowns) && q.size() <= std::size_t(kMaxUnknowns);
 }
 
 double scale_of(const std::vector<double>& q) {
@@ -31,7 +43,10 @@ double scale_of(const std::vector<double>& q) {
 
 }  // namespace
 
-NewtonResult project_onto(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
+namespace {
+
+template <class Matrix, class Vector>
+NewtonResult project_impl(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
                           double tolerance) {
   NewtonResult r;
   Vector F;
@@ -47,7 +62,7 @@ NewtonResult project_onto(const std::vector<QuadraticPolynomial>& eqs, std::vect
     }
     // Minimum-norm step J^T (J J^T)^-1 F (Cholesky of the small m x m
     // Gram matrix; the CF's rows are independent where it matters).
-    Eigen::LLT<Matrix> llt(J * J.transpose());
+    Eigen::LLT<Matrix> llt(J * J.transpose());  // (m x m: m <= the capacity too)
     Vector step = llt.info() == Eigen::Success ? Vector(J.transpose() * llt.solve(F))
                                                : Vector(J.completeOrthogonalDecomposition().solve(F));
     // Damp huge steps: they leave the region where the linearisation helps.
@@ -60,8 +75,9 @@ NewtonResult project_onto(const std::vector<QuadraticPolynomial>& eqs, std::vect
   return r;
 }
 
-NewtonResult solve_square(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
-                          double tolerance) {
+template <class Matrix, class Vector>
+NewtonResult solve_square_impl(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
+                               double tolerance) {
   NewtonResult r;
   if (eqs.size() != q.size()) {
     r.q = std::move(q);
@@ -91,6 +107,20 @@ NewtonResult solve_square(const std::vector<QuadraticPolynomial>& eqs, std::vect
   }
   r.q = std::move(q);
   return r;
+}
+
+}  // namespace
+
+NewtonResult project_onto(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
+                          double tolerance) {
+  if (fits_small(eqs, q)) return project_impl<SmallMatrix, SmallVector>(eqs, std::move(q), max_iterations, tolerance);
+  return project_impl<Eigen::MatrixXd, Eigen::VectorXd>(eqs, std::move(q), max_iterations, tolerance);
+}
+
+NewtonResult solve_square(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
+                          double tolerance) {
+  if (fits_small(eqs, q)) return solve_square_impl<SmallMatrix, SmallVector>(eqs, std::move(q), max_iterations, tolerance);
+  return solve_square_impl<Eigen::MatrixXd, Eigen::VectorXd>(eqs, std::move(q), max_iterations, tolerance);
 }
 
 std::vector<std::vector<double>> tangent_basis(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q,
