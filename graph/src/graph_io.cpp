@@ -239,19 +239,25 @@ json stats_to_json(const ContactStateGraph& graph) {
 
 namespace {
 
+// A transition's witness as the file's text, from whichever form it is
+// kept in (the structure, or compact: the text compressed); false if none.
+bool append_transition_witness(std::string& out, const Transition& t) {
+  if (t.witness) {
+    append_witness(out, *t.witness);
+    return true;
+  }
+  if (t.witness_zstd.empty()) return false;
+  out += zstd_decompress(t.witness_zstd);
+  return true;
+}
+
 // Each transition's line: its JSON with the witness spliced in as text.
 std::string transition_line(const ContactStateGraph& graph, const json& item_json, std::size_t i) {
   std::string item = item_json.dump();
-  const Transition& t = graph.transitions[i];
-  if (t.witness || !t.witness_zstd.empty()) {
+  std::string witness;
+  if (append_transition_witness(witness, graph.transitions[i])) {
     item.pop_back();  // the closing brace
-    item += ",\"certificate\":";
-    if (t.witness) {
-      append_witness(item, *t.witness);
-    } else {
-      item += zstd_decompress(t.witness_zstd);
-    }
-    item += '}';
+    item += ",\"certificate\":" + witness + '}';
   }
   return item;
 }
@@ -409,8 +415,7 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
       const Transition& r = g.transitions[std::size_t(t.reverse_of)];
       tj["to_region"] = g.states[std::size_t(t.to)].region_of(r.from_representative);
     }
-    if (t.witness && with_witnesses) tj["certificate"] = witness_to_json(*t.witness);
-    if (!t.witness_zstd.empty() && with_witnesses) tj["certificate"] = json::parse(zstd_decompress(t.witness_zstd));
+    if (std::string text; with_witnesses && append_transition_witness(text, t)) tj["certificate"] = json::parse(text);
     transitions.push_back(tj);
   }
   j["transitions"] = transitions;

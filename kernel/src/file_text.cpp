@@ -68,6 +68,22 @@ std::string read_raw(const std::string& path, std::size_t max_bytes, bool head_o
   return text;
 }
 
+using Compressor = std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)>;
+
+void check_zstd(std::size_t r) {
+  if (ZSTD_isError(r)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(r));
+}
+
+// A compression context at `level`, with a content checksum: a damaged
+// file is refused, not read as other text.
+Compressor new_compressor(int level) {
+  Compressor cctx(ZSTD_createCCtx(), ZSTD_freeCCtx);
+  if (!cctx) throw std::bad_alloc();
+  check_zstd(ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_compressionLevel, level));
+  check_zstd(ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_checksumFlag, 1));
+  return cctx;
+}
+
 }  // namespace
 
 std::string read_file_text(const std::string& path, std::size_t max_bytes) {
@@ -91,13 +107,10 @@ std::string read_file_head(const std::string& path, std::size_t n) {
 bool wants_zstd(const std::string& path) { return path.size() >= 4 && path.compare(path.size() - 4, 4, ".zst") == 0; }
 
 std::string zstd_compress(std::string_view text, int level) {
-  std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> cctx(ZSTD_createCCtx(), ZSTD_freeCCtx);
-  if (!cctx) throw std::bad_alloc();
-  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_compressionLevel, level);
-  ZSTD_CCtx_setParameter(cctx.get(), ZSTD_c_checksumFlag, 1);
+  const Compressor cctx = new_compressor(level);
   std::string out(ZSTD_compressBound(text.size()), '\0');
   const std::size_t n = ZSTD_compress2(cctx.get(), out.data(), out.size(), text.data(), text.size());
-  if (ZSTD_isError(n)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(n));
+  check_zstd(n);
   out.resize(n);
   out.shrink_to_fit();  // kept for the whole run: no slack
   return out;
@@ -117,11 +130,7 @@ std::string zstd_decompress(std::string_view frame) {
 class ZstdOStream::Buffer : public std::streambuf {
  public:
   Buffer(std::ostream& sink, int level)
-      : sink_(sink), cctx_(ZSTD_createCCtx(), ZSTD_freeCCtx), in_(ZSTD_CStreamInSize()), out_(ZSTD_CStreamOutSize()) {
-    if (!cctx_) throw std::bad_alloc();
-    check(ZSTD_CCtx_setParameter(cctx_.get(), ZSTD_c_compressionLevel, level));
-    // A checksum of the content: a damaged file is refused, not read as other text.
-    check(ZSTD_CCtx_setParameter(cctx_.get(), ZSTD_c_checksumFlag, 1));
+      : sink_(sink), cctx_(new_compressor(level)), in_(ZSTD_CStreamInSize()), out_(ZSTD_CStreamOutSize()) {
     setp(in_.data(), in_.data() + in_.size());
   }
   void finish() {
@@ -143,16 +152,13 @@ class ZstdOStream::Buffer : public std::streambuf {
   int sync() override { return sink_ ? 0 : -1; }
 
  private:
-  static void check(std::size_t r) {
-    if (ZSTD_isError(r)) throw std::runtime_error(std::string("zstd compression failed: ") + ZSTD_getErrorName(r));
-  }
   // Compresses what the put area holds; with ZSTD_e_end, until the frame is closed.
   void compress(ZSTD_EndDirective mode) {
     ZSTD_inBuffer in{pbase(), static_cast<std::size_t>(pptr() - pbase()), 0};
     for (;;) {
       ZSTD_outBuffer o{out_.data(), out_.size(), 0};
       const std::size_t left = ZSTD_compressStream2(cctx_.get(), &o, &in, mode);
-      check(left);
+      check_zstd(left);
       sink_.write(out_.data(), static_cast<std::streamsize>(o.pos));
       const bool done = mode == ZSTD_e_end ? left == 0 : in.pos == in.size;
       if (done) break;
@@ -160,7 +166,7 @@ class ZstdOStream::Buffer : public std::streambuf {
     setp(in_.data(), in_.data() + in_.size());
   }
   std::ostream& sink_;
-  std::unique_ptr<ZSTD_CCtx, decltype(&ZSTD_freeCCtx)> cctx_;
+  Compressor cctx_;
   std::vector<char> in_, out_;
   bool finished_ = false;
 };

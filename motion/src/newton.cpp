@@ -45,12 +45,12 @@ double scale_of(const std::vector<double>& q) {
 
 namespace {
 
-template <class Matrix, class Vector>
+template <class MatrixT, class VectorT>
 NewtonResult project_impl(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
                           double tolerance) {
   NewtonResult r;
-  Vector F;
-  Matrix J;
+  VectorT F;
+  MatrixT J;
   const double tol = tolerance * scale_of(q) * scale_of(q);
   for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
     evaluate(eqs, q, F, J);
@@ -62,9 +62,9 @@ NewtonResult project_impl(const std::vector<QuadraticPolynomial>& eqs, std::vect
     }
     // Minimum-norm step J^T (J J^T)^-1 F (Cholesky of the small m x m
     // Gram matrix; the CF's rows are independent where it matters).
-    Eigen::LLT<Matrix> llt(J * J.transpose());  // (m x m: m <= the capacity too)
-    Vector step = llt.info() == Eigen::Success ? Vector(J.transpose() * llt.solve(F))
-                                               : Vector(J.completeOrthogonalDecomposition().solve(F));
+    Eigen::LLT<MatrixT> llt(J * J.transpose());  // (m x m: m <= the capacity too)
+    VectorT step = llt.info() == Eigen::Success ? VectorT(J.transpose() * llt.solve(F))
+                                               : VectorT(J.completeOrthogonalDecomposition().solve(F));
     // Damp huge steps: they leave the region where the linearisation helps.
     double norm = step.norm(), cap = 0.5 * scale_of(q);
     if (!std::isfinite(norm)) break;
@@ -75,7 +75,7 @@ NewtonResult project_impl(const std::vector<QuadraticPolynomial>& eqs, std::vect
   return r;
 }
 
-template <class Matrix, class Vector>
+template <class MatrixT, class VectorT>
 NewtonResult solve_square_impl(const std::vector<QuadraticPolynomial>& eqs, std::vector<double> q, int max_iterations,
                                double tolerance) {
   NewtonResult r;
@@ -83,16 +83,16 @@ NewtonResult solve_square_impl(const std::vector<QuadraticPolynomial>& eqs, std:
     r.q = std::move(q);
     return r;
   }
-  Vector F;
-  Matrix J;
+  VectorT F;
+  MatrixT J;
   const double tol = tolerance * scale_of(q) * scale_of(q);
   for (r.iterations = 0; r.iterations < max_iterations; ++r.iterations) {
     evaluate(eqs, q, F, J);
     r.residual = F.cwiseAbs().maxCoeff();
     if (!std::isfinite(r.residual)) break;
-    Eigen::PartialPivLU<Matrix> lu(J);
+    Eigen::PartialPivLU<MatrixT> lu(J);
     if (!std::isfinite(lu.determinant()) || lu.determinant() == 0) break;
-    Vector step = lu.solve(F);
+    VectorT step = lu.solve(F);
     if (!step.allFinite()) break;
     for (std::size_t i = 0; i < q.size(); ++i) q[i] -= step(Eigen::Index(i));
     if (r.residual <= tol && step.cwiseAbs().maxCoeff() <= 1e-15 * scale_of(q)) {
