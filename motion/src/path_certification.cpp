@@ -79,7 +79,14 @@ struct StartKnowledge {
   std::optional<Box> box;                      // the zero lies in this box ...
   bool box_has_unique_zero = false;            // ... which is a certified unique-zero box of G(., s_start)
   std::optional<DoubleBox> enclosure;          // the previous piece's enclosure at the shared s
+  std::optional<Tube> previous_tube;           // the previous piece's tube: a unique zero in its slice at the shared s
 };
+
+// After a piece: where its zero is at s_hi (its enclosure there), and the
+// tube whose slice there holds exactly one zero of G(., s_hi).
+StartKnowledge after_piece(const Tube& tube, const DoubleBox& image) {
+  return StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, image, tube.s_hi), tube};
+}
 
 // Rough bounds of the incoming zero, for sizing the next tube (a guess only).
 std::optional<DoubleBox> incoming_bounds(const StartKnowledge& k) {
@@ -95,8 +102,15 @@ std::optional<DoubleBox> incoming_bounds(const StartKnowledge& k) {
 
 // The tube's unique zero at its s_lo is the incoming zero.
 bool chains_into(const StartKnowledge& k, const Tube& tube, const DoubleBox& image) {
-  // The previous enclosure lies in the tube (the common, all-double case).
-  if (k.enclosure) return inside_tube_at(*k.enclosure, tube, tube.s_lo);
+  // The previous enclosure lies in the tube (the common, all-double case);
+  // or this tube's enclosure lies in the previous tube's slice, where the
+  // zero is unique: the same conclusion, and a thin tube after a fat
+  // enclosure need not swallow it (which forced fat tubes down to tiny
+  // pieces, then a climb back: a third of all pieces; docs/performance.md).
+  if (k.enclosure) {
+    if (inside_tube_at(*k.enclosure, tube, tube.s_lo)) return true;
+    return k.previous_tube && inside_tube_at(enclosure_at(tube, image, tube.s_lo), *k.previous_tube, tube.s_lo);
+  }
   const Box tube0 = tube_at_exact(tube, rational_from_double(tube.s_lo));
   if (k.point) return tube0.contains(*k.point);
   if (!k.box) return false;
@@ -255,6 +269,45 @@ struct PathStructures {
   }
 };
 
+// The tube of a piece [s_a, s_b]: its centre line the secant through the
+// path's points at both ends (so consecutive pieces meet on the path), its
+// radius covering the path's deviation from the secant (measured at the
+// middle) and, when given, the incoming enclosure at s_a. Returns whether
+// the tube is too fat: thin tubes keep enclosures (and the predicates over
+// them) tight, so a path that strays from its secant by more than 1e-3 of
+// the scale gets shorter pieces instead of a fatter tube.
+bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, const std::vector<double>& qm, double s_a,
+               double s_b, const DoubleBox* before, double scale, Tube& tube) {
+  tube = Tube{};
+  tube.s_lo = s_a;
+  tube.s_hi = s_b;
+  const double sm = 0.5 * (s_a + s_b);
+  auto radius_needed = [&](std::size_t i, double c, double t) {
+    double need = 3 * std::fabs(qm[i] - c) + 1e-9 * scale;
+    if (before) {
+      const double line_a = c + (s_a - sm) * t;
+      need = std::max(need, 1.5 * std::max(line_a - before->lo[i], before->hi[i] - line_a));
+    }
+    return need;
+  };
+  bool too_fat = false;
+  for (std::size_t i = 0; i < qa.size(); ++i) {
+    double c = 0.5 * (qa[i] + qb[i]);
+    double t = (qb[i] - qa[i]) / (s_b - s_a);
+    // Round the centre line to a grid 2^-12 of the tube's radius: it moves
+    // by a negligible fraction of the tube, and the certificate's numbers
+    // get short.
+    const double rough = radius_needed(i, c, t);
+    c = round_to_grid(c, std::ilogb(rough) - 12);
+    t = round_to_grid(t, std::ilogb(rough / (s_b - s_a)) - 12);
+    tube.centre.push_back(c);
+    tube.tangent.push_back(t);
+    tube.radius.push_back(short_radius(radius_needed(i, c, t)));
+    too_fat = too_fat || tube.radius.back() > 1e-3 * scale;
+  }
+  return too_fat;
+}
+
 SegmentCertification certify_segment(const Scene& scene, const PathStructures& structures, const PathSegment& seg,
                                      const TrackResult& track, const StartKnowledge& start, int depth) {
   SegmentCertification out;
@@ -314,41 +367,13 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       h /= 2;
       continue;
     }
-    // The centre line is the secant through the path's points at both ends,
-    // so consecutive pieces meet on the path; the tube covers the path's
-    // deviation from the secant (measured at the middle) and the incoming
-    // enclosure at s_a.
-    Tube tube;
-    tube.s_lo = s_a;
-    tube.s_hi = s_b;
+    // After a piece, the tube first tries to swallow the previous piece's
+    // enclosure; where that makes it too fat, it is sized by the path alone
+    // and chains the other way (chains_into).
     const std::optional<DoubleBox> before = incoming_bounds(incoming);
-    bool too_fat = false;
-    auto radius_needed = [&](std::size_t i, double c, double t) {
-      double need = 3 * std::fabs(mid.q[i] - c) + 1e-9 * scale;
-      if (before) {
-        const double line_a = c + (s_a - sm) * t;
-        need = std::max(need, 1.5 * std::max(line_a - before->lo[i], before->hi[i] - line_a));
-      }
-      return need;
-    };
-    for (std::size_t i = 0; i < n; ++i) {
-      double c = 0.5 * (pa.q[i] + pb.q[i]);
-      double t = (pb.q[i] - pa.q[i]) / (s_b - s_a);
-      // Round the centre line to a grid 2^-12 of the tube's radius: it moves
-      // by a negligible fraction of the tube, and the certificate's numbers
-      // get short.
-      const double rough = radius_needed(i, c, t);
-      c = round_to_grid(c, std::ilogb(rough) - 12);
-      t = round_to_grid(t, std::ilogb(rough / (s_b - s_a)) - 12);
-      const double need = radius_needed(i, c, t);
-      tube.centre.push_back(c);
-      tube.tangent.push_back(t);
-      tube.radius.push_back(short_radius(need));
-      // Thin tubes keep enclosures (and the predicates over them) tight: a
-      // path that strays from its secant by more than 1e-3 of the scale gets
-      // shorter pieces instead of a fatter tube.
-      too_fat = too_fat || tube.radius.back() > 1e-3 * scale;
-    }
+    Tube tube;
+    bool too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, before ? &*before : nullptr, scale, tube);
+    if (too_fat && before && incoming.previous_tube) too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, nullptr, scale, tube);
     if (too_fat && h > h_min) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] too fat\n", s_a, s_b);
       h /= 2;
@@ -409,7 +434,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       continue;
     }
     if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] accepted\n", s_a, s_b);
-    incoming = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, pr.image, s_b)};
+    incoming = after_piece(tube, pr.image);
     out.certified.pieces.push_back(std::move(piece));
     points.erase(points.begin(), points.lower_bound(s_b));
     s_a = s_b;
@@ -463,10 +488,13 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
     start.box = from.certificate->box;
     start.box_has_unique_zero = true;
   }
+  static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
+  if (debug) std::fprintf(stderr, "path %s -> %s\n", to_string(from.system->cf()).c_str(), to_string(sys_j.cf()).c_str());
   for (std::size_t k = 0; k < cand.segments.size(); ++k) {
     SegmentCertification sc = certify_segment(scene, structures, cand.segments[k], cand.tracks[k], start, depth);
     if (!sc.ok) {
       out.reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + sc.reason;
+      if (debug) std::fprintf(stderr, "path failed: %s\n", out.reason.c_str());
       return out;
     }
     for (const auto& p : sc.certified.pieces) {
@@ -477,7 +505,7 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
     sc.certified.end_tightened = sc.end_tightened;
     sc.certified.end_centre = sc.end_centre;
     out.path.segments.push_back(std::move(sc.certified));
-    start = StartKnowledge{std::nullopt, sc.end_enclosure, sc.end_tightened, std::nullopt};
+    start = StartKnowledge{std::nullopt, sc.end_enclosure, sc.end_tightened, std::nullopt, std::nullopt};
   }
   // The endpoint: a certified configuration of CF_j.
   const PathSegment& last = cand.segments.back();
@@ -592,7 +620,7 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
       std::string problem = classify_piece(scene, cs.segment, holds, end ? &*end : nullptr, *Y, piece, /*check_stored_velocity=*/true,
                                            exact_start ? &*exact_start : nullptr);
       if (!problem.empty()) return fail(pw + ": " + problem);
-      start = StartKnowledge{std::nullopt, std::nullopt, false, enclosure_at(tube, piece.image, tube.s_hi)};
+      start = after_piece(tube, piece.image);
       s_expected = tube.s_hi;
     }
     if (s_expected != 1) return fail(where + ": pieces end before s = 1");
@@ -601,9 +629,9 @@ WitnessCheck recheck_witness(const Scene& scene, const StateAnchor& from, const 
       if (!point_krawczyk_at_one(cs.segment, last_tube, cs.end_box, cs.end_centre)) {
         return fail(where + ": the tightened end box fails");
       }
-      start = StartKnowledge{std::nullopt, cs.end_box, true, std::nullopt};
+      start = StartKnowledge{std::nullopt, cs.end_box, true, std::nullopt, std::nullopt};
     } else {
-      start = StartKnowledge{std::nullopt, start.enclosure->exact(), false, std::nullopt};
+      start = StartKnowledge{std::nullopt, start.enclosure->exact(), false, std::nullopt, std::nullopt};
     }
   }
   const PathSegment& last = path.segments.back().segment;

@@ -412,6 +412,7 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
     const std::vector<CompiledRow> compiled = compile(seg.rows);
     Rational s_expected(0);
     RBox previous_enclosure;
+    Tube previous_tube;
     for (std::size_t p = 0; p < seg.pieces.size(); ++p) {
       const FilePiece& piece = seg.pieces[p];
       const std::string pw = where + " piece " + std::to_string(p);
@@ -426,10 +427,16 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
       if (!encloses(piece.image, K)) fail(pw + ": the stored enclosure does not hold K");
       if (p == 0) {
         if (!chains(start, piece.tube, piece.image)) fail(pw + ": does not chain with where the path is at s = 0");
-      } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo))) {
+      } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo)) &&
+                 !inside(enclosure_at(piece.tube, piece.image, piece.tube.s_lo), tube_at(previous_tube, piece.tube.s_lo))) {
+        // Either the previous piece's zero at the shared s lies in this
+        // tube, or this piece's lies in the previous tube's slice there,
+        // which holds exactly one zero of G(., s) (its Krawczyk test passed):
+        // either way the two are one zero.
         fail(pw + ": does not chain with the previous piece");
       }
       previous_enclosure = enclosure_at(piece.tube, piece.image, piece.tube.s_hi);
+      previous_tube = piece.tube;
       const RBox hull = tube_hull(piece.tube);
       const bool at_change = seg.end_cf && ((seg.end_side > 0 && piece.tube.s_hi == 1) || (seg.end_side < 0 && piece.tube.s_lo == 0));
       ClassificationResult c;

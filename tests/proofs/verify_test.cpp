@@ -342,6 +342,27 @@ json& transition_with_pieces(json& g, std::size_t& segment) {
 Rational num(const json& v) { return parse_exact_number(v.get<std::string>()).value.value(); }
 std::string str(const Rational& q) { return to_exact_string(q); }
 
+// A piece whose tube does not hold the previous piece's enclosure at the
+// shared s: it chains the other way (its own enclosure lies in the
+// previous tube, whose slice there holds one zero). The generator makes
+// such pieces where swallowing a fat enclosure would make the tube too fat.
+std::pair<json*, json*> piece_chained_into_previous_tube(json& g) {
+  for (auto& t : g["transitions"])
+    for (auto& seg : t["certificate"]["segments"])
+      for (std::size_t p = 1; p < seg["pieces"].size(); ++p) {
+        json &a = seg["pieces"][p - 1], &b = seg["pieces"][p];
+        const Rational s = num(b["s"][0]);
+        const Rational mid_a = (num(a["s"][0]) + num(a["s"][1])) / 2, mid_b = (s + num(b["s"][1])) / 2;
+        for (std::size_t i = 0; i < b["centre"].size(); ++i) {
+          const Rational line_a = num(a["centre"][i]) + (s - mid_a) * num(a["tangent"][i]);
+          const Rational line_b = num(b["centre"][i]) + (s - mid_b) * num(b["tangent"][i]);
+          const Rational r = num(b["radius"][i]);
+          if (line_a + num(a["image"][i][0]) < line_b - r || line_a + num(a["image"][i][1]) > line_b + r) return {&a, &b};
+        }
+      }
+  throw std::runtime_error("no piece chained into the previous tube");
+}
+
 std::vector<Mutation> mutations(const json& original) {
   std::vector<Mutation> m;
   const int box_id = first_box_state_id(original);
@@ -411,6 +432,15 @@ std::vector<Mutation> mutations(const json& original) {
                  for (std::size_t i = 0; i < p["centre"].size(); ++i) p["centre"][i] = str(num(p["centre"][i]) + 10 * num(p["radius"][i]));
                },
                "transition ", ""});
+  m.push_back({"widen the enclosure of a piece that chains into the previous tube beyond that tube",
+               [](json& g) {
+                 auto [previous, piece] = piece_chained_into_previous_tube(g);
+                 for (std::size_t i = 0; i < piece->at("image").size(); ++i) {
+                   const Rational w = 2 * (num(previous->at("radius")[i]) + num(piece->at("radius")[i]));
+                   (*piece)["image"][i] = json::array({str(-w), str(w)});
+                 }
+               },
+               "transition ", "does not chain with the previous piece"});
   m.push_back({"swap an edge's from and to",
                [](json& g) {
                  json& t = g["transitions"][0];
