@@ -50,6 +50,30 @@ void expand_along(const QuadraticPolynomial& p, const std::vector<NT>& c, const 
   }
 }
 
+// Adds the gradient of p's quadratic part at v to g: d/dv of p along v
+// (the Hessian, constant for a quadratic, times v).
+template <class NT>
+void add_hessian_times(const QuadraticPolynomial& p, const std::vector<NT>& v, int bits, NT* g) {
+  for (const Term& term : p.terms()) {
+    if (term.j < 0) continue;
+    const NT k = Ops<NT>::coef(term, bits);
+    g[term.i] += k * v[std::size_t(term.j)];
+    g[term.j] += k * v[std::size_t(term.i)];
+  }
+}
+
+// With x = c + sigma t + r and s = s_mid + sigma (the moving frame), the
+// residual on the centre line and G_q are exactly
+//   H(0, s) = k0 + sigma k1 + sigma^2 k2 + sigma^3 k3   (per row),
+//   G_q = A0 + sigma A1 + sigma^2 A2 + B(r, s),
+// A0 = G_q(c, s_mid), A1 = (1 - s_mid) H0 t + s_mid H1 t + grad p1(c) - grad p0(c),
+// A2 = (H1 - H0) t, B = (1 - s) H0 r + s H1 r (Hk the rows' Hessians). The
+// coefficients come from the point (c, t), so the interval sigma enters only
+// through its powers, and Y H(0, s) is summed power by power before sigma
+// comes in: the tangent's cancellation in k1 and the rows' cancellations in
+// Y k survive. (Evaluating G_q over the whole box c + sigma t + R, and H(0, s)
+// row by row before multiplying by Y, gave K about twice as wide: pieces
+// were cut by the contraction, 40 % more of them; docs/performance.md.)
 template <class NT>
 ParametricResult parametric_core(const PathSegment& seg, const Tube& tube, const std::vector<double>& Yd, int bits) {
   const std::size_t n = seg.size();
@@ -64,41 +88,51 @@ ParametricResult parametric_core(const PathSegment& seg, const Tube& tube, const
   const NT sm = Ops<NT>::make(tube.s_mid(), bits);
   const NT S = Ops<NT>::hull(tube.s_lo, tube.s_hi, bits);
   const NT sigma = S - sm;
-  // H(0, S): cubic in sigma per row.
-  std::vector<NT> H0(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    NT a0, b0, g0, a1, b1, g1;
-    expand_along(seg.rows[i].p0, c, t, bits, a0, b0, g0);
-    expand_along(seg.rows[i].p1, c, t, bits, a1, b1, g1);
-    NT k0 = (one - sm) * a0 + sm * a1;
-    NT k1 = (one - sm) * b0 - a0 + sm * b1 + a1;
-    NT k2 = (one - sm) * g0 - b0 + sm * g1 + b1;
-    NT k3 = g1 - g0;
-    H0[i] = k0 + sigma * (k1 + sigma * (k2 + sigma * k3));
-  }
-  // H_r(R, S) = (1 - S) grad p0(X) + S grad p1(X), X = c + sigma t + R.
-  std::vector<NT> X(n), J(n * n, NT(0));
-  for (std::size_t i = 0; i < n; ++i) X[i] = c[i] + sigma * t[i] + R[i];
-  std::vector<NT> g0(n), g1(n);
   auto coef = [bits](const Term& term) { return Ops<NT>::coef(term, bits); };
+  // The k's per row, and G_q over the tube as A0 + sigma (A1 + sigma A2) + B.
+  std::vector<NT> k(4 * n), J(n * n);
+  std::vector<NT> g0(n), g1(n), h0(n), h1(n), r0(n), r1(n);
   for (std::size_t i = 0; i < n; ++i) {
-    std::fill(g0.begin(), g0.end(), NT(0));
-    std::fill(g1.begin(), g1.end(), NT(0));
-    seg.rows[i].p0.add_gradient(X.data(), coef, g0.data());
-    seg.rows[i].p1.add_gradient(X.data(), coef, g1.data());
-    for (std::size_t j = 0; j < n; ++j) J[i * n + j] = (one - S) * g0[j] + S * g1[j];
+    NT a0, b0, c0, a1, b1, c1;
+    const QuadraticPolynomial &p0 = seg.rows[i].p0, &p1 = seg.rows[i].p1;
+    expand_along(p0, c, t, bits, a0, b0, c0);
+    expand_along(p1, c, t, bits, a1, b1, c1);
+    k[4 * i] = (one - sm) * a0 + sm * a1;
+    k[4 * i + 1] = (one - sm) * b0 - a0 + sm * b1 + a1;
+    k[4 * i + 2] = (one - sm) * c0 - b0 + sm * c1 + b1;
+    k[4 * i + 3] = c1 - c0;
+    for (std::vector<NT>* v : {&g0, &g1, &h0, &h1, &r0, &r1}) std::fill(v->begin(), v->end(), NT(0));
+    p0.add_gradient(c.data(), coef, g0.data());
+    p1.add_gradient(c.data(), coef, g1.data());
+    add_hessian_times(p0, t, bits, h0.data());
+    add_hessian_times(p1, t, bits, h1.data());
+    add_hessian_times(p0, R, bits, r0.data());
+    add_hessian_times(p1, R, bits, r1.data());
+    for (std::size_t j = 0; j < n; ++j) {
+      const NT A0 = (one - sm) * g0[j] + sm * g1[j];
+      const NT A1 = (one - sm) * h0[j] + sm * h1[j] + g1[j] - g0[j];
+      const NT A2 = h1[j] - h0[j];
+      J[i * n + j] = A0 + sigma * (A1 + sigma * A2) + ((one - S) * r0[j] + S * r1[j]);
+    }
   }
   ParametricResult r;
   r.precision_bits = bits;
   for (std::size_t i = 0; i < n; ++i) {
-    NT k(0);
-    for (std::size_t j = 0; j < n; ++j) k -= Y[i * n + j] * H0[j];
+    NT e0(0), e1(0), e2(0), e3(0);
+    for (std::size_t l = 0; l < n; ++l) {
+      const NT& y = Y[i * n + l];
+      e0 += y * k[4 * l];
+      e1 += y * k[4 * l + 1];
+      e2 += y * k[4 * l + 2];
+      e3 += y * k[4 * l + 3];
+    }
+    NT ki = -(e0 + sigma * (e1 + sigma * (e2 + sigma * e3)));
     for (std::size_t j = 0; j < n; ++j) {
       NT m(i == j ? 1 : 0);
       for (std::size_t l = 0; l < n; ++l) m -= Y[i * n + l] * J[l * n + j];
-      k += m * R[j];
+      ki += m * R[j];
     }
-    const double rad = tube.radius[i], klo = Ops<NT>::lo(k), khi = Ops<NT>::hi(k);
+    const double rad = tube.radius[i], klo = Ops<NT>::lo(ki), khi = Ops<NT>::hi(ki);
     r.contraction = std::max(r.contraction, rad > 0 ? std::max(-klo, khi) / rad : INFINITY);
     if (!(klo > -rad && khi < rad) && r.failing_component < 0) r.failing_component = int(i);
     r.image.lo.push_back(klo);
@@ -148,10 +182,12 @@ DoubleBox affine(const Tube& tb, double slo, double shi, const std::vector<doubl
 }
 }  // namespace
 
-DoubleBox tube_hull(const Tube& tb) {
+DoubleBox tube_hull(const Tube& tb) { return tube_hull(tb, tb.s_lo, tb.s_hi); }
+
+DoubleBox tube_hull(const Tube& tb, double s_a, double s_b) {
   std::vector<double> lo;
   for (double r : tb.radius) lo.push_back(-r);
-  return affine(tb, tb.s_lo, tb.s_hi, lo, tb.radius);
+  return affine(tb, s_a, s_b, lo, tb.radius);
 }
 
 DoubleBox enclosure_at(const Tube& tb, const DoubleBox& image, double s) { return affine(tb, s, s, image.lo, image.hi); }

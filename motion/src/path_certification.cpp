@@ -273,11 +273,11 @@ struct PathStructures {
 // path's points at both ends (so consecutive pieces meet on the path), its
 // radius covering the path's deviation from the secant (measured at the
 // middle) and, when given, the incoming enclosure at s_a. Returns whether
-// the tube is too fat: thin tubes keep enclosures (and the predicates over
-// them) tight, so a path that strays from its secant by more than 1e-3 of
-// the scale gets shorter pieces instead of a fatter tube.
+// the tube is too fat: a radius above `fat` times the scale (thin tubes
+// keep enclosures, and the predicates over them, tight: a path that strays
+// further from its secant gets shorter pieces instead).
 bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, const std::vector<double>& qm, double s_a,
-               double s_b, const DoubleBox* before, double scale, Tube& tube) {
+               double s_b, const DoubleBox* before, double scale, double fat, Tube& tube) {
   tube = Tube{};
   tube.s_lo = s_a;
   tube.s_hi = s_b;
@@ -303,13 +303,13 @@ bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, con
     tube.centre.push_back(c);
     tube.tangent.push_back(t);
     tube.radius.push_back(short_radius(radius_needed(i, c, t)));
-    too_fat = too_fat || tube.radius.back() > 1e-3 * scale;
+    too_fat = too_fat || tube.radius.back() > fat * scale;
   }
   return too_fat;
 }
 
 SegmentCertification certify_segment(const Scene& scene, const PathStructures& structures, const PathSegment& seg,
-                                     const TrackResult& track, const StartKnowledge& start, int depth) {
+                                     const TrackResult& track, const StartKnowledge& start, int depth, double fat) {
   SegmentCertification out;
   out.certified.segment = seg;
   out.certified.pieces.reserve(64);
@@ -345,7 +345,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
   // s values are dyadic rationals with at most depth + 1 bits (depth <= 30):
   // every sum and half below is exact in double.
   double s_a = 0;
-  double h = 0.25;
+  double h = 0.5;
   const double h_min = std::ldexp(1.0, -depth);
   double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
@@ -372,8 +372,8 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     // and chains the other way (chains_into).
     const std::optional<DoubleBox> before = incoming_bounds(incoming);
     Tube tube;
-    bool too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, before ? &*before : nullptr, scale, tube);
-    if (too_fat && before && incoming.previous_tube) too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, nullptr, scale, tube);
+    bool too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, before ? &*before : nullptr, scale, fat, tube);
+    if (too_fat && before && incoming.previous_tube) too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, nullptr, scale, fat, tube);
     if (too_fat && h > h_min) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] too fat\n", s_a, s_b);
       h /= 2;
@@ -443,7 +443,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     // back to its natural length in a few pieces. (Doubling only after two
     // successes in a row cost two pieces per level: 28 pieces to climb from
     // 2^-16 to 2^-2; measured, docs/performance.md.)
-    h = std::min(2 * h, 0.5);
+    h = std::min(2 * h, 1.0);
   }
   if (seg.end_forced &&
       !forces_with_strict_facts(scene, *seg.end_forced, *seg.end_cf, tube_at_exact(out.certified.pieces.back().tube, Rational(1)))) {
@@ -491,7 +491,11 @@ CertifyPathResult certify_path(const Scene& scene, const StateAnchor& from, cons
   static const bool debug = std::getenv("CSGEN_DEBUG_PIECES") != nullptr;
   if (debug) std::fprintf(stderr, "path %s -> %s\n", to_string(from.system->cf()).c_str(), to_string(sys_j.cf()).c_str());
   for (std::size_t k = 0; k < cand.segments.size(); ++k) {
-    SegmentCertification sc = certify_segment(scene, structures, cand.segments[k], cand.tracks[k], start, depth);
+    // Tubes up to 1e-2 of the scale first (a fifth fewer pieces); where a
+    // segment fails so (0.15 % of the paper example's paths, never the
+    // other way round: docs/performance.md), again with tubes up to 1e-3.
+    SegmentCertification sc = certify_segment(scene, structures, cand.segments[k], cand.tracks[k], start, depth, 1e-2);
+    if (!sc.ok) sc = certify_segment(scene, structures, cand.segments[k], cand.tracks[k], start, depth, 1e-3);
     if (!sc.ok) {
       out.reason = to_string(cand.segments[k].kind) + " segment " + std::to_string(k) + ": " + sc.reason;
       if (debug) std::fprintf(stderr, "path failed: %s\n", out.reason.c_str());

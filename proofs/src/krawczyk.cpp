@@ -243,8 +243,12 @@ void expand_along(const CompiledPoly& p, const std::vector<Ival>& c, const std::
 }
 }  // namespace
 
-bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& rows, const Tube& tube,
-                         std::vector<Ival>& image) {
+namespace {
+// G_q evaluated over the tube's whole box c + sigma t + R (and H(0, s) row
+// by row before Y): the form graph files of 2026-12-19 and before were
+// made with; kept so that they still verify.
+bool parametric_krawczyk_whole_box(const std::vector<Row>& G, const std::vector<CompiledRow>& rows, const Tube& tube,
+                                   std::vector<Ival>& image) {
   const std::size_t n = tube.c.size();
   if (G.size() != n || rows.size() != n || tube.t.size() != n || tube.r.size() != n || !(tube.s_lo < tube.s_hi)) return false;
   const Rational sm_q = tube.s_mid();
@@ -342,6 +346,155 @@ bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRo
   return true;
 }
 
+// Adds the Hessian of p times v to g (the gradient of p's quadratic part at v).
+void add_hessian_times(const CompiledPoly& p, const std::vector<Ival>& v, std::vector<Ival>& g, Ival& m) {
+  for (const auto& t : p.terms) {
+    if (t.j < 0) continue;
+    Ival::mul(m, t.c, v[std::size_t(t.j)]);
+    g[std::size_t(t.i)] += m;
+    Ival::mul(m, t.c, v[std::size_t(t.i)]);
+    g[std::size_t(t.j)] += m;
+  }
+}
+
+// With x = c + sigma t + r, s = s_mid + sigma: H(0, s) = k0 + sigma k1 +
+// sigma^2 k2 + sigma^3 k3 per row, and G_q = A0 + sigma (A1 + sigma A2) + B
+// exactly, A0 = G_q(c, s_mid), A1 = (1 - s_mid) H0 t + s_mid H1 t + grad p1(c)
+// - grad p0(c), A2 = (H1 - H0) t, B = (1 - s) H0 r + s H1 r (Hk the rows'
+// Hessians): coefficients at the point (c, t), sigma only through its
+// powers, and Y k summed power by power before sigma enters.
+bool parametric_krawczyk_expanded(const std::vector<CompiledRow>& rows, const Tube& tube, std::vector<Ival>& image) {
+  const std::size_t n = tube.c.size();
+  const Rational sm_q = tube.s_mid();
+  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian_blend(rows, to_doubles(tube.c), to_double(sm_q)), n);
+  if (!Yd) return false;
+  std::vector<Ival> Y, c, t, R;
+  for (double y : *Yd) Y.push_back(Ival(y, y));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(tube.r[i] > 0)) return false;
+    c.push_back(num(tube.c[i]));
+    t.push_back(num(tube.t[i]));
+    R.push_back(hull(-tube.r[i], tube.r[i]));
+  }
+  const Ival sm = num(sm_q), one(1);
+  const Ival one_minus_sm = one - sm;
+  const Ival sigma = hull(tube.s_lo - sm_q, tube.s_hi - sm_q), S = hull(tube.s_lo, tube.s_hi);
+  const Ival one_minus_S = one - S;
+  Ival m, u, a0, b0, g0, a1, b1, g1;
+  std::vector<Ival> k(4 * n), J(n * n);
+  std::vector<Ival> gr0(n), gr1(n), h0(n), h1(n), r0(n), r1(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const CompiledRow& row = rows[i];
+    for (std::vector<Ival>* v : {&gr0, &gr1, &h0, &h1, &r0, &r1})
+      for (auto& x : *v) x = Ival(0);
+    expand_along(row.p0, c, t, a0, b0, g0, m, u);
+    add_gradient_into(row.p0, c, gr0, m);
+    add_hessian_times(row.p0, t, h0, m);
+    add_hessian_times(row.p0, R, r0, m);
+    if (row.constant) {  // k = (a0, b0, g0, 0); A1 = H0 t, A2 = 0, B = H0 r
+      k[4 * i] = a0;
+      k[4 * i + 1] = b0;
+      k[4 * i + 2] = g0;
+      k[4 * i + 3] = Ival(0);
+      for (std::size_t j = 0; j < n; ++j) {
+        Ival& e = J[i * n + j];
+        Ival::mul(e, sigma, h0[j]);
+        e += gr0[j];
+        e += r0[j];
+      }
+      continue;
+    }
+    expand_along(row.p1, c, t, a1, b1, g1, m, u);
+    add_gradient_into(row.p1, c, gr1, m);
+    add_hessian_times(row.p1, t, h1, m);
+    add_hessian_times(row.p1, R, r1, m);
+    blend_into(one_minus_sm, sm, a0, a1, k[4 * i], m);
+    Ival& k1 = k[4 * i + 1];
+    blend_into(one_minus_sm, sm, b0, b1, k1, m);
+    k1 -= a0;
+    k1 += a1;
+    Ival& k2 = k[4 * i + 2];
+    blend_into(one_minus_sm, sm, g0, g1, k2, m);
+    k2 -= b0;
+    k2 += b1;
+    k[4 * i + 3] = g1;
+    k[4 * i + 3] -= g0;
+    for (std::size_t j = 0; j < n; ++j) {
+      // A0 + sigma (A1 + sigma A2) + B
+      Ival& e = J[i * n + j];
+      e = h1[j];
+      e -= h0[j];
+      e *= sigma;  // sigma A2
+      blend_into(one_minus_sm, sm, h0[j], h1[j], u, m);
+      e += u;
+      e += gr1[j];
+      e -= gr0[j];
+      e *= sigma;  // sigma (A1 + sigma A2)
+      blend_into(one_minus_sm, sm, gr0[j], gr1[j], u, m);
+      e += u;
+      blend_into(one_minus_S, S, r0[j], r1[j], u, m);
+      e += u;
+    }
+  }
+  const std::vector<std::vector<std::size_t>> rows_of = rows_mentioning(rows, n);
+  image.clear();
+  Ival e[4], ki, mij;
+  for (std::size_t i = 0; i < n; ++i) {
+    for (auto& x : e) x = Ival(0);
+    for (std::size_t l = 0; l < n; ++l)
+      for (std::size_t d = 0; d < 4; ++d) {
+        Ival::mul(m, Y[i * n + l], k[4 * l + d]);
+        e[d] += m;
+      }
+    // -(e0 + sigma (e1 + sigma (e2 + sigma e3)))
+    ki = e[3];
+    for (int d = 2; d >= 0; --d) {
+      ki *= sigma;
+      ki += e[d];
+    }
+    ki = -ki;
+    for (std::size_t j = 0; j < n; ++j) {
+      mij = Ival(i == j ? 1 : 0);
+      for (std::size_t l : rows_of[j]) {
+        Ival::mul(m, Y[i * n + l], J[l * n + j]);
+        mij -= m;
+      }
+      Ival::mul(m, mij, R[j]);
+      ki += m;
+    }
+    if (!ki.strictly_within_radius(tube.r[i])) return false;
+    image.push_back(ki);
+  }
+  return true;
+}
+}  // namespace
+
+bool encloses(const RBox& b, const std::vector<Ival>& v) {
+  if (b.size() != v.size()) return false;
+  for (std::size_t i = 0; i < v.size(); ++i)
+    if (!v[i].within(b.lo[i], b.hi[i])) return false;
+  return true;
+}
+
+ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& rows, const Tube& tube,
+                                      const RBox& stored_image, std::vector<Ival>& image) {
+  const std::size_t n = tube.c.size();
+  if (G.size() != n || rows.size() != n || tube.t.size() != n || tube.r.size() != n || !(tube.s_lo < tube.s_hi))
+    return ParametricOutcome::Fails;
+  // Either form proves the piece; the stored image must hold the K of one
+  // that passes (a form's K may be wider than the one the file was made with).
+  bool contracted = false;
+  if (parametric_krawczyk_expanded(rows, tube, image)) {
+    contracted = true;
+    if (encloses(stored_image, image)) return ParametricOutcome::Passes;
+  }
+  if (parametric_krawczyk_whole_box(G, rows, tube, image)) {
+    contracted = true;
+    if (encloses(stored_image, image)) return ParametricOutcome::Passes;
+  }
+  return contracted ? ParametricOutcome::NotInStoredImage : ParametricOutcome::Fails;
+}
+
 std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, const std::vector<CompiledRow>& rows,
                                                     const Tube& tube) {
   const RBox box = tube_hull(tube);
@@ -412,9 +565,11 @@ RBox tube_at(const Tube& tb, const Rational& s) {
   return b;
 }
 
-RBox tube_hull(const Tube& tb) {
+RBox tube_hull(const Tube& tb) { return tube_hull(tb, tb.s_lo, tb.s_hi); }
+
+RBox tube_hull(const Tube& tb, const Rational& s_a, const Rational& s_b) {
   RBox b;
-  const Rational a = tb.s_lo - tb.s_mid(), z = tb.s_hi - tb.s_mid();
+  const Rational a = s_a - tb.s_mid(), z = s_b - tb.s_mid();
   for (std::size_t i = 0; i < tb.c.size(); ++i) {
     const Rational u = a * tb.t[i], v = z * tb.t[i];
     b.lo.push_back(tb.c[i] + std::min(u, v) - tb.r[i]);

@@ -61,11 +61,18 @@ std::vector<double> float_jacobian(const std::vector<Poly>& f, const std::vector
 // (which must lie in X): F has exactly one zero in X.
 bool point_krawczyk(const std::vector<Poly>& F, const RBox& X, const std::vector<Rational>& centre);
 
-// For every s in the tube's interval, G(., s) has exactly one zero q(s)
-// with q(s) - x~(s) in [-r, r]; on success `image` holds K, an enclosure of
-// q(s) - x~(s).
-bool parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& compiled, const Tube& tube,
-                         std::vector<Ival>& image);
+// Every interval of v lies in the box b (exact comparisons).
+bool encloses(const RBox& b, const std::vector<Ival>& v);
+
+// Passes: for every s in the tube's interval, G(., s) has exactly one zero
+// q(s) with q(s) - x~(s) in [-r, r], and q(s) - x~(s) lies in K (`image`),
+// which lies in the stored image. Two forms of the test are tried, each
+// sound: G_q expanded in powers of sigma about the point (c, t) (what
+// csgen writes since 2026-12-20), then G_q over the tube's whole box (the
+// earlier form; its K is wider, and files made with it must still verify).
+enum class ParametricOutcome { Passes, Fails, NotInStoredImage };
+ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& compiled,
+                                      const Tube& tube, const RBox& stored_image, std::vector<Ival>& image);
 
 // An enclosure of q'(s) = -G_q^-1 G_s over the tube's hull and s-interval
 // (preconditioned, like the parametric test, by the float inverse of G_q at
@@ -76,6 +83,8 @@ std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, c
 // The tube's box at s, and its hull over the whole piece (exact).
 RBox tube_at(const Tube& tube, const Rational& s);
 RBox tube_hull(const Tube& tube);
+// The hull of the tube's part over s in [a, b] (within [s_lo, s_hi]).
+RBox tube_hull(const Tube& tube, const Rational& a, const Rational& b);
 // c + (s - s_mid) t + K (exact, K's bounds given exactly).
 RBox enclosure_at(const Tube& tube, const RBox& k, const Rational& s);
 bool inside(const RBox& inner, const RBox& outer);

@@ -169,14 +169,6 @@ std::vector<Ival> hull_of(const RBox& b) {
   return out;
 }
 
-// Every interval of v lies in the stored box b (exact comparisons).
-bool encloses(const RBox& b, const std::vector<Ival>& v) {
-  if (b.size() != v.size()) return false;
-  for (std::size_t i = 0; i < v.size(); ++i)
-    if (!v[i].within(b.lo[i], b.hi[i])) return false;
-  return true;
-}
-
 void require_classified(const ClassificationResult& c, const std::set<Pc>& expected, const std::string& what) {
   if (!c.decided) fail(what + ": undecided (" + c.undecided_at + ")");
   if (!c.free) fail(what + ": not free (" + c.violation + ")");
@@ -336,6 +328,26 @@ bool same_rows(const std::vector<Poly>& a, const std::vector<Poly>& b) {
   return true;
 }
 
+// The classification over the tube's part for s in [a, b]: over its hull,
+// and where that is undecided (a long piece's hull is a coarse box of a
+// link that turns, so a predicate near zero somewhere on it cannot be
+// decided), over the hulls of the two halves in s, `splits` times at most.
+// The parts cover the piece, so each being the CF held and free is the
+// piece being so. The mean value form next to the changing end holds on
+// any part that reaches that end (the velocity enclosure is the whole
+// piece's); the other parts are classified plainly.
+ClassificationResult classify_tube(const Scene& scene, const Incidences& holds, const std::set<Pc>& expected,
+                                   const Tube& tube, const Rational& a, const Rational& b, const MeanValueEnd<Ival>* mv,
+                                   int splits) {
+  const bool reaches_end = mv && (mv->side > 0 ? b == 1 : a == 0);
+  ClassificationResult c = classify_configuration<Ival>(scene, holds, hull_of(tube_hull(tube, a, b)), reaches_end ? mv : nullptr);
+  if (c.decided || splits == 0) return c;
+  const Rational m = (a + b) / 2;
+  ClassificationResult left = classify_tube(scene, holds, expected, tube, a, m, mv, splits - 1);
+  if (!(left.decided && left.free && left.cf == expected)) return left;
+  return classify_tube(scene, holds, expected, tube, m, b, mv, splits - 1);
+}
+
 // Where the path is known to be at the start of a segment.
 struct Start {
   std::optional<std::vector<Rational>> point;  // an exact zero of G(., 0)
@@ -423,8 +435,11 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
       // (The checker works at 127 bits; a piece the generator proved at more
       // bits may fail here: a false alarm, never a false acceptance.)
       std::vector<Ival> K;
-      if (!parametric_krawczyk(seg.rows, compiled, piece.tube, K)) fail(pw + ": the parametric Krawczyk test fails");
-      if (!encloses(piece.image, K)) fail(pw + ": the stored enclosure does not hold K");
+      switch (parametric_krawczyk(seg.rows, compiled, piece.tube, piece.image, K)) {
+        case ParametricOutcome::Passes: break;
+        case ParametricOutcome::Fails: fail(pw + ": the parametric Krawczyk test fails");
+        case ParametricOutcome::NotInStoredImage: fail(pw + ": the stored enclosure does not hold K");
+      }
       if (p == 0) {
         if (!chains(start, piece.tube, piece.image)) fail(pw + ": does not chain with where the path is at s = 0");
       } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo)) &&
@@ -437,28 +452,25 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
       }
       previous_enclosure = enclosure_at(piece.tube, piece.image, piece.tube.s_hi);
       previous_tube = piece.tube;
-      const RBox hull = tube_hull(piece.tube);
       const bool at_change = seg.end_cf && ((seg.end_side > 0 && piece.tube.s_hi == 1) || (seg.end_side < 0 && piece.tube.s_lo == 0));
-      ClassificationResult c;
+      std::optional<MeanValueEnd<Ival>> mv;
       if (at_change) {
         if (!piece.velocity) fail(pw + ": no derivative enclosure next to the changing end");
         std::optional<std::vector<Ival>> v = velocity_enclosure(seg.rows, compiled, piece.tube);
         if (!v) fail(pw + ": no enclosure of q'(s) proven");
         if (!encloses(*piece.velocity, *v)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
-        MeanValueEnd<Ival> mv;
-        mv.end = &*end;
-        mv.side = seg.end_side;
+        mv.emplace();
+        mv->end = &*end;
+        mv->side = seg.end_side;
         // A departure that is the path's first segment from an exact state
         // starts exactly there (segment 0's G(., 0) vanishes at it, checked
         // above, and its tube at s = 0 holds it, checked below).
-        if (k == 0 && from.exact && seg.end_side < 0) mv.exact = &from.vertices;
+        if (k == 0 && from.exact && seg.end_side < 0) mv->exact = &from.vertices;
         const std::vector<Ival> vel = hull_of(*piece.velocity);
-        for (std::size_t j = 0; 2 * j + 1 < vel.size(); ++j) mv.chain_velocity.push_back({vel[2 * j], vel[2 * j + 1]});
-        c = classify_configuration<Ival>(scene, holds, hull_of(hull), &mv);
-      } else {
-        c = classify_configuration<Ival>(scene, holds, hull_of(hull));
+        for (std::size_t j = 0; 2 * j + 1 < vel.size(); ++j) mv->chain_velocity.push_back({vel[2 * j], vel[2 * j + 1]});
       }
-      require_classified(c, seg.holds, pw);
+      require_classified(classify_tube(scene, holds, seg.holds, piece.tube, piece.tube.s_lo, piece.tube.s_hi, mv ? &*mv : nullptr, 3),
+                         seg.holds, pw);
       s_expected = piece.tube.s_hi;
     }
     if (s_expected != 1) fail(where + ": the pieces end before s = 1");

@@ -697,7 +697,9 @@ TEST(Verify, WhatPicturesDrawMustAgreeWithTheCertificates) {
                  json& s = g["transitions"][0]["samples"];
                  std::reverse(s.begin(), s.end());
                },
-               "transition 0 ", "sample 1 (drawn) lies in no certified piece of the path after the one sample 0 lies in"});
+               // (Which sample is the first out of order depends on how many reversed
+               // samples share a piece: the monotone walk names it.)
+               "transition 0 ", "(drawn) lies in no certified piece of the path after the one sample"});
   m.push_back({"count a state more", [](json& g) { g["stats"]["states"] = g["states"].size() + 1; }, "stats", "stats.states is"});
   m.push_back({"count a transition less", [](json& g) { g["stats"]["transitions"] = g["transitions"].size() - 1; }, "stats",
                "stats.transitions is"});
@@ -827,6 +829,11 @@ TEST(Verify, ChecksAGraphOnAPolygonOf1500Vertices) {
   // cubic in time. Now the closure walks an index of the incidences, and
   // the time grows about linearly (docs/reliability.md: 1000 vertices
   // 2.7 s, 3000 vertices 9.4 s, in 25-42 MB).
+  // The new polygon lies inside the triangle (its cap below the triangle's
+  // edges: at x = 5 the cap is at 0.25 and the edge at 0.75), so every kept
+  // motion stays free; but a long piece turning the link near v1 has a hull
+  // that reaches the cap's vertices v3.. (0.2 from the triangle's edge e1):
+  // the checker must classify the halves of such a piece (classify_tube).
   std::ifstream in(generated("segment_triangle.json"));
   const json moved = on_large_polygon(json::parse(in), 1500);
   // The kept states: {v0-e0}, {v1-e0}, {e0-e0}, {v0-v0}, {v0-v1}, {v1-v0},

@@ -8,8 +8,10 @@
 // H(r, s) = G(x~(s) + r, s); it proves that for every s in S the segment
 // system has exactly one zero q(s) with q(s) - x~(s) in [-R, R], and that
 // zero lies in x~(s) + K. H(0, s) is a cubic polynomial in sigma = s - s_mid
-// whose coefficients are evaluated at the point (c, t) first, so the linear
-// term that the tangent cancels is not blown up by interval dependency.
+// and H_r a quadratic in sigma plus a term linear in R, their coefficients
+// evaluated at the point (c, t) first (and Y H(0, s) summed power by power),
+// so the linear term that the tangent cancels is not blown up by interval
+// dependency.
 //
 // Every number of a tube is a double and stands for exactly the rational it
 // is: the certificate's values are these doubles, written exactly. Bounds
@@ -50,6 +52,8 @@ ParametricResult parametric_krawczyk(const PathSegment& segment, const Tube& tub
 
 // The box holding the whole tube, outward.
 DoubleBox tube_hull(const Tube& tube);
+// The box holding the tube's part over s in [a, b] (within [s_lo, s_hi]), outward.
+DoubleBox tube_hull(const Tube& tube, double a, double b);
 // Where the zero lies at s, c + (s - s_mid) t + K, outward.
 DoubleBox enclosure_at(const Tube& tube, const DoubleBox& image, double s);
 // The tube's box at s, exactly.
