@@ -166,6 +166,34 @@ bool box_inside(const DoubleBox& inner, const DoubleBox& outer) {
 // A radius rounded up to three significant bits.
 double short_radius(double r) { return short_outward(r, +1, 3); }
 
+// The classification of a piece's part, s in [a, b]: over its hull, and
+// where that is undecided, over its halves' hulls, `splits` times at most
+// (the checker does the same: proofs/src/verify.cpp classify_tube). The mean
+// value form on the parts that reach the changing end.
+constexpr int kClassificationSplits = 3;
+std::string classify_part(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
+                          const IncidenceStructure* end, CertifiedPiece& piece, double a, double b,
+                          const std::vector<ExactPoint>* exact_end, int splits) {
+  const DoubleBox hull = tube_hull(piece.tube, a, b);
+  const bool reaches_end = end && (seg.end_side > 0 ? b == 1 : a == 0);
+  BoxClassification bc = reaches_end
+                             ? classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side, exact_end)
+                             : classify_piece_box(scene, holds, hull);
+  const Classification& c = bc.classification;
+  if (!c.decided) {
+    if (splits == 0) return "undecided: " + c.undecided_at;
+    const double m = 0.5 * (a + b);  // dyadic: exact
+    std::string left = classify_part(scene, seg, holds, end, piece, a, m, exact_end, splits - 1);
+    return left.empty() ? classify_part(scene, seg, holds, end, piece, m, b, exact_end, splits - 1) : left;
+  }
+  if (!c.free) return "not free: " + describe(c.violations[0], scene);
+  if (c.cf != seg.holds) return "CF " + to_string(c.cf) + " instead of " + to_string(seg.holds);
+  piece.predicates.from_equations += bc.tally.from_equations;
+  piece.predicates.interval += bc.tally.interval;
+  piece.predicates.mean_value += bc.tally.mean_value;
+  return {};
+}
+
 // Classification of a piece: the segment's CF over the whole piece (mean
 // value form next to a changing end), and freeness. The velocity enclosure
 // is computed and stored (generation) or recomputed and checked against
@@ -174,9 +202,8 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
                            const IncidenceStructure* end, const std::vector<double>& Y,
                            CertifiedPiece& piece, bool check_stored_velocity = false,
                            const std::vector<ExactPoint>* exact_end = nullptr) {
-  const DoubleBox hull = tube_hull(piece.tube);
-  BoxClassification bc;
   if (end && piece_touches_end(seg, piece.tube)) {
+    const DoubleBox hull = tube_hull(piece.tube);
     std::optional<DoubleBox> v = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, Y);
     if (!v) return "no derivative enclosure next to the changing end";
     if (!check_stored_velocity) {
@@ -186,16 +213,10 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
     } else if (!box_inside(*v, *piece.velocity)) {
       return "the stored derivative enclosure does not hold q'(s)";
     }
-    bc = classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side, exact_end);
-  } else {
-    bc = classify_piece_box(scene, holds, hull);
   }
-  const Classification& c = bc.classification;
-  if (!c.decided) return "undecided: " + c.undecided_at;
-  if (!c.free) return "not free: " + describe(c.violations[0], scene);
-  if (c.cf != seg.holds) return "CF " + to_string(c.cf) + " instead of " + to_string(seg.holds);
-  piece.predicates = std::move(bc.tally);
-  return {};
+  const bool near_end = end && piece_touches_end(seg, piece.tube);
+  return classify_part(scene, seg, holds, near_end ? end : nullptr, piece, piece.tube.s_lo, piece.tube.s_hi, exact_end,
+                       kClassificationSplits);
 }
 
 // x rounded to the nearest multiple of 2^k.
