@@ -244,6 +244,23 @@ void expand_along(const CompiledPoly& p, const std::vector<Ival>& c, const std::
 }  // namespace
 
 namespace {
+// k += row i of (I - Y J) times R; J's column j is zero outside the rows
+// that mention variable j (rows_of). `row` and `m` are scratch.
+void add_contraction_row(std::size_t i, const std::vector<Ival>& Y, const std::vector<Ival>& J,
+                         const std::vector<Ival>& R, const std::vector<std::vector<std::size_t>>& rows_of, Ival& k,
+                         Ival& row, Ival& m) {
+  const std::size_t n = R.size();
+  for (std::size_t j = 0; j < n; ++j) {
+    row = Ival(i == j ? 1 : 0);
+    for (std::size_t l : rows_of[j]) {
+      Ival::mul(m, Y[i * n + l], J[l * n + j]);
+      row -= m;
+    }
+    Ival::mul(m, row, R[j]);
+    k += m;
+  }
+}
+
 // G_q evaluated over the tube's whole box c + sigma t + R (and H(0, s) row
 // by row before Y): the form graph files of 2026-12-19 and before were
 // made with; kept so that they still verify.
@@ -331,15 +348,7 @@ bool parametric_krawczyk_whole_box(const std::vector<Row>& G, const std::vector<
       Ival::mul(m, Y[i * n + j], H0[j]);
       k -= m;
     }
-    for (std::size_t j = 0; j < n; ++j) {
-      row = Ival(i == j ? 1 : 0);
-      for (std::size_t l : rows_of[j]) {
-        Ival::mul(m, Y[i * n + l], J[l * n + j]);
-        row -= m;
-      }
-      Ival::mul(m, row, R[j]);
-      k += m;
-    }
+    add_contraction_row(i, Y, J, R, rows_of, k, row, m);
     if (!k.strictly_within_radius(tube.r[i])) return false;
     image.push_back(k);
   }
@@ -453,15 +462,7 @@ bool parametric_krawczyk_expanded(const std::vector<CompiledRow>& rows, const Tu
       ki += e[d];
     }
     ki = -ki;
-    for (std::size_t j = 0; j < n; ++j) {
-      mij = Ival(i == j ? 1 : 0);
-      for (std::size_t l : rows_of[j]) {
-        Ival::mul(m, Y[i * n + l], J[l * n + j]);
-        mij -= m;
-      }
-      Ival::mul(m, mij, R[j]);
-      ki += m;
-    }
+    add_contraction_row(i, Y, J, R, rows_of, ki, mij, m);
     if (!ki.strictly_within_radius(tube.r[i])) return false;
     image.push_back(ki);
   }
