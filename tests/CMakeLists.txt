@@ -63,11 +63,17 @@ if(CSGEN_BUILD_PYTHON)
   # Under CSGEN_SANITIZE the module is instrumented but python3 is not: the
   # ASan runtime has to be loaded first (LD_PRELOAD); the interpreter's own
   # allocations still held at its exit are not the module's leaks, so leak
-  # detection is off for these two tests (the C++ tests keep it).
+  # detection is off for these two tests (the C++ tests keep it). libstdc++
+  # is preloaded too: python3 does not link it, and ASan's __cxa_throw
+  # interceptor, resolved when the runtime starts, otherwise finds no real
+  # __cxa_throw ("CHECK failed: asan_interceptors.cpp:320") at the module's
+  # first exception (make sanitize, 2026-12-20).
   if(CSGEN_SANITIZE)
     execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libasan.so OUTPUT_VARIABLE _csgen_libasan
                     OUTPUT_STRIP_TRAILING_WHITESPACE)
-    list(APPEND _csgen_python_env "LD_PRELOAD=${_csgen_libasan}"
+    execute_process(COMMAND ${CMAKE_CXX_COMPILER} -print-file-name=libstdc++.so.6 OUTPUT_VARIABLE _csgen_libstdcxx
+                    OUTPUT_STRIP_TRAILING_WHITESPACE)
+    list(APPEND _csgen_python_env "LD_PRELOAD=${_csgen_libasan}:${_csgen_libstdcxx}"
                                   "ASAN_OPTIONS=detect_leaks=0:abort_on_error=1"
                                   "UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1")
   endif()

@@ -210,6 +210,10 @@ TEST(Cli, AnExhaustedResourceIsExitThree) {
   // below what the paper example needs (about 400 MB), so an allocation
   // fails within seconds; the command must say so in one line and exit 3,
   // writing nothing.
+#ifdef __SANITIZE_ADDRESS__
+  GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space for its shadow: ulimit -v cannot run an "
+                  "instrumented csgen at all (it crashes at start; make sanitize, 2026-12-20)";
+#endif
   const std::string out = ::testing::TempDir() + "/csgen_oom_" + std::to_string(getpid()) + ".json";
   const std::string cmd = "ulimit -v 60000; " + std::string(CSGEN_BINARY) + " generate -q -o " + out;
   CommandResult limited = run_shell(cmd);
