@@ -29,7 +29,7 @@ csgen_test(topology_tests
 
 csgen_test(motion_tests
   SOURCES motion/constraint_system_test.cpp motion/state_certificate_test.cpp motion/properties_test.cpp motion/transition_test.cpp
-          motion/box_classification_test.cpp motion/transition_properties_test.cpp
+          motion/box_classification_test.cpp motion/transition_properties_test.cpp motion/parametric_krawczyk_test.cpp
   LIBS csgen_motion csgen_testing)
 
 csgen_test(graph_tests

@@ -1,0 +1,136 @@
+// The parametric Krawczyk test on a path known in closed form.
+//
+// Unknowns q = (x, y); G(q, s) = (x^2 + y^2 - 1, y - s x): row 0 constant in
+// s (p0 = p1), row 1 blended from p0 = y to p1 = y - x. Its zero is
+//   q(s) = (1, s) / sqrt(1 + s^2),
+// the unit circle from (1, 0) at s = 0 to (1, 1)/sqrt 2 at s = 1.
+
+#include <gtest/gtest.h>
+
+#include <array>
+#include <cmath>
+
+#include "csgen/motion/parametric_krawczyk.h"
+
+namespace csgen {
+namespace {
+
+// With `curved`, row 1's p1 is y - x + (x^2 + y^2 - 1): the same zero (the
+// added term vanishes on the circle), but p1's Hessian differs from p0's, so
+// G_q's expansion in s - s_mid has a quadratic term.
+PathSegment circle_segment(bool curved = false) {
+  QuadraticPolynomial circle, y, y_minus_x;
+  circle.add_quadratic(0, 0, Rational(1));
+  circle.add_quadratic(1, 1, Rational(1));
+  circle.add_constant(Rational(-1));
+  y.add_linear(1, Rational(1));
+  y_minus_x.add_linear(1, Rational(1));
+  y_minus_x.add_linear(0, Rational(-1));
+  if (curved) {
+    y_minus_x.add_quadratic(0, 0, Rational(1));
+    y_minus_x.add_quadratic(1, 1, Rational(1));
+    y_minus_x.add_constant(Rational(-1));
+  }
+  PathSegment seg;
+  seg.rows.push_back({circle, circle, "circle"});
+  seg.rows.push_back({y, y_minus_x, "y = s x"});
+  return seg;
+}
+
+std::array<double, 2> zero_at(double s) { return {1 / std::sqrt(1 + s * s), s / std::sqrt(1 + s * s)}; }
+
+// The secant tube over [a, b] with half-widths r.
+Tube secant_tube(double a, double b, std::array<double, 2> r) {
+  Tube t;
+  t.s_lo = a;
+  t.s_hi = b;
+  const auto qa = zero_at(a), qb = zero_at(b);
+  for (int i = 0; i < 2; ++i) {
+    t.centre.push_back(0.5 * (qa[i] + qb[i]));
+    t.tangent.push_back((qb[i] - qa[i]) / (b - a));
+    t.radius.push_back(r[i]);
+  }
+  return t;
+}
+
+TEST(ParametricKrawczyk, ProvesAQuarterOfTheArcInOnePieceAndEnclosesTheKnownZero) {
+  // Over s in [0, 1/4] the secant from (1, 0) to (0.970, 0.243) strays from
+  // the arc by at most the sagitta at s = 1/8: q(1/8) = (0.99228, 0.12403),
+  // the secant's middle (0.98507, 0.12127), a deviation of (0.0072, 0.0028).
+  // A tube of half-widths (0.02, 0.01), about three times that, holds the arc.
+  const PathSegment seg = circle_segment();
+  const Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
+  const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+  ASSERT_TRUE(Y.has_value());
+  const ParametricResult r = parametric_krawczyk(seg, tube, *Y);
+  ASSERT_TRUE(r.passed) << "contraction " << r.contraction;
+  EXPECT_LT(r.contraction, 1.0);
+  // K encloses q(s) - x~(s) for every s of the piece: at nine of them the
+  // known zero lies in x~(s) + K (the deviations are ~1e-3, far from the
+  // bounds' rounding).
+  for (int k = 0; k <= 8; ++k) {
+    const double s = 0.25 * k / 8;
+    const auto q = zero_at(s);
+    for (int i = 0; i < 2; ++i) {
+      const double off = q[i] - (tube.centre[i] + (s - tube.s_mid()) * tube.tangent[i]);
+      EXPECT_GE(off, r.image.lo[i]) << "s = " << s << ", coordinate " << i;
+      EXPECT_LE(off, r.image.hi[i]) << "s = " << s << ", coordinate " << i;
+    }
+  }
+}
+
+TEST(ParametricKrawczyk, ItsImageHoldsTheNewtonMapOfEveryPointOfTheTube) {
+  // By the mean value theorem x - x~ - Y G(x, s) = -Y G(x~, s) + (I - Y J)(x - x~)
+  // with J a Jacobian at some point between x~ and x: whatever the test
+  // decides, its K must hold that value for every s of the piece and every x
+  // in the tube at s (the property that makes K an enclosure). Checked at the
+  // tube's corners and centres on a grid of s, on the whole arc with a fat
+  // tube (where G_q changes most along the piece, so a wrong expansion of
+  // it in s - s_mid shows) and on the quarter; for both forms of row 1.
+  for (bool curved : {false, true})
+  for (const Tube& tube : {secant_tube(0, 1, {0.15, 0.3}), secant_tube(0, 0.25, {0.02, 0.01})}) {
+    const PathSegment seg = circle_segment(curved);
+    const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+    ASSERT_TRUE(Y.has_value());
+    const ParametricResult r = parametric_krawczyk(seg, tube, *Y);
+    ASSERT_EQ(r.image.size(), 2u);
+    for (int k = 0; k <= 16; ++k) {
+      const double s = tube.s_lo + (tube.s_hi - tube.s_lo) * k / 16;
+      for (int cx = -1; cx <= 1; ++cx)
+        for (int cy = -1; cy <= 1; ++cy) {
+          const double d[2] = {cx * tube.radius[0], cy * tube.radius[1]};
+          std::vector<double> x(2);
+          for (int i = 0; i < 2; ++i) x[std::size_t(i)] = tube.centre[i] + (s - tube.s_mid()) * tube.tangent[i] + d[i];
+          const std::vector<double> g = evaluate(seg, x, s);
+          for (int i = 0; i < 2; ++i) {
+            const double v = d[i] - ((*Y)[std::size_t(2 * i)] * g[0] + (*Y)[std::size_t(2 * i + 1)] * g[1]);
+            // (Evaluated in double: a margin of 1e-12 for its rounding.)
+            EXPECT_GE(v, r.image.lo[std::size_t(i)] - 1e-12) << "s = " << s << ", corner " << cx << "," << cy;
+            EXPECT_LE(v, r.image.hi[std::size_t(i)] + 1e-12) << "s = " << s << ", corner " << cx << "," << cy;
+          }
+        }
+    }
+  }
+}
+
+TEST(ParametricKrawczyk, FailsOnATubeBesideThePath) {
+  // The same quarter tube moved by three half-widths in y: the arc runs
+  // outside it (|y - y~| >= 0.03 - 0.01), so there is no zero in it for any
+  // s, and the test must not pass.
+  const PathSegment seg = circle_segment();
+  Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
+  tube.centre[1] += 0.03;
+  const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+  ASSERT_TRUE(Y.has_value());
+  EXPECT_FALSE(parametric_krawczyk(seg, tube, *Y).passed);
+}
+
+TEST(ParametricKrawczyk, RefusesSizesThatDoNotMatch) {
+  const PathSegment seg = circle_segment();
+  Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
+  tube.radius.pop_back();
+  EXPECT_FALSE(parametric_krawczyk(seg, tube, std::vector<double>(4, 1.0)).passed);
+}
+
+}  // namespace
+}  // namespace csgen
