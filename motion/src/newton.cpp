@@ -123,28 +123,41 @@ NewtonResult solve_square(const std::vector<QuadraticPolynomial>& eqs, std::vect
   return solve_square_impl<Eigen::MatrixXd, Eigen::VectorXd>(eqs, std::move(q), max_iterations, tolerance);
 }
 
-std::vector<std::vector<double>> tangent_basis(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q,
-                                               std::size_t variables) {
-  Vector F;
-  Matrix J;
+namespace {
+// The null space of J: the trailing columns of Q in a column-pivoted QR of
+// J^T (orthonormal, and much cheaper than an SVD). MatrixT: Matrix, or
+// SmallMatrix where the sizes fit (no heap allocation; the same algorithm).
+template <class MatrixT, class VectorT>
+std::vector<std::vector<double>> tangent_basis_impl(const std::vector<QuadraticPolynomial>& eqs,
+                                                    const std::vector<double>& q, std::size_t variables) {
+  VectorT F;
+  MatrixT J;
   evaluate(eqs, q, F, J);
   std::vector<std::vector<double>> basis(variables);
+  const MatrixT Jt = J.transpose();
+  Eigen::ColPivHouseholderQR<MatrixT> qr(Jt);
+  const Eigen::Index rank = qr.rank();
+  const MatrixT Q = qr.householderQ();
+  for (std::size_t i = 0; i < variables; ++i) {
+    basis[i].reserve(variables - std::size_t(rank));
+    for (Eigen::Index c = rank; c < Eigen::Index(variables); ++c) basis[i].push_back(Q(Eigen::Index(i), c));
+  }
+  return basis;
+}
+}  // namespace
+
+std::vector<std::vector<double>> tangent_basis(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q,
+                                               std::size_t variables) {
   if (eqs.empty()) {
+    std::vector<std::vector<double>> basis(variables);
     for (std::size_t i = 0; i < variables; ++i) {
       basis[i].assign(variables, 0.0);
       basis[i][i] = 1.0;
     }
     return basis;
   }
-  // The null space of J: the trailing columns of Q in a column-pivoted QR of
-  // J^T (orthonormal, and much cheaper than an SVD).
-  Eigen::ColPivHouseholderQR<Matrix> qr(J.transpose());
-  const Eigen::Index rank = qr.rank();
-  const Matrix Q = qr.householderQ();
-  for (std::size_t i = 0; i < variables; ++i) {
-    for (Eigen::Index c = rank; c < Eigen::Index(variables); ++c) basis[i].push_back(Q(Eigen::Index(i), c));
-  }
-  return basis;
+  if (fits_small(eqs, q)) return tangent_basis_impl<SmallMatrix, SmallVector>(eqs, q, variables);
+  return tangent_basis_impl<Matrix, Vector>(eqs, q, variables);
 }
 
 std::vector<int> best_coordinate_slices(const std::vector<std::vector<double>>& basis) {
