@@ -244,6 +244,36 @@ void expand_along(const CompiledPoly& p, const std::vector<Ival>& c, const std::
 }  // namespace
 
 namespace {
+// A piece's frame for the parametric test: the preconditioner Y (the
+// checker's float inverse of G_q(c, s_mid)), c, t and R as intervals, s_mid,
+// sigma = S - s_mid and S; nullopt when G_q is singular there or a radius is
+// not positive.
+struct TubeFrame {
+  std::vector<Ival> Y, c, t, R;
+  Ival sm, one_minus_sm, sigma, S, one_minus_S;
+};
+std::optional<TubeFrame> tube_frame(const std::vector<CompiledRow>& rows, const Tube& tube) {
+  const std::size_t n = tube.c.size();
+  const Rational sm_q = tube.s_mid();
+  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian_blend(rows, to_doubles(tube.c), to_double(sm_q)), n);
+  if (!Yd) return std::nullopt;
+  TubeFrame f;
+  for (double y : *Yd) f.Y.push_back(Ival(y, y));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(tube.r[i] > 0)) return std::nullopt;
+    f.c.push_back(num(tube.c[i]));
+    f.t.push_back(num(tube.t[i]));
+    f.R.push_back(hull(-tube.r[i], tube.r[i]));
+  }
+  const Ival one(1);
+  f.sm = num(sm_q);
+  f.one_minus_sm = one - f.sm;
+  f.sigma = hull(tube.s_lo - sm_q, tube.s_hi - sm_q);
+  f.S = hull(tube.s_lo, tube.s_hi);
+  f.one_minus_S = one - f.S;
+  return f;
+}
+
 // k += row i of (I - Y J) times R; J's column j is zero outside the rows
 // that mention variable j (rows_of). `row` and `m` are scratch.
 void add_contraction_row(std::size_t i, const std::vector<Ival>& Y, const std::vector<Ival>& J,
@@ -268,23 +298,9 @@ bool parametric_krawczyk_whole_box(const std::vector<Row>& G, const std::vector<
                                    std::vector<Ival>& image) {
   const std::size_t n = tube.c.size();
   if (G.size() != n || rows.size() != n || tube.t.size() != n || tube.r.size() != n || !(tube.s_lo < tube.s_hi)) return false;
-  const Rational sm_q = tube.s_mid();
-  // The preconditioner: float inverse of G_q(c, s_mid).
-  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian_blend(rows, to_doubles(tube.c), to_double(sm_q)), n);
-  if (!Yd) return false;
-  std::vector<Ival> Y;
-  for (double y : *Yd) Y.push_back(Ival(y, y));
-  std::vector<Ival> c, t, R;
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(tube.r[i] > 0)) return false;
-    c.push_back(num(tube.c[i]));
-    t.push_back(num(tube.t[i]));
-    R.push_back(hull(-tube.r[i], tube.r[i]));
-  }
-  const Ival sm = num(sm_q), one(1);
-  const Ival one_minus_sm = one - sm;
-  const Ival sigma = hull(tube.s_lo - sm_q, tube.s_hi - sm_q), S = hull(tube.s_lo, tube.s_hi);
-  const Ival one_minus_S = one - S;
+  std::optional<TubeFrame> frame = tube_frame(rows, tube);
+  if (!frame) return false;
+  const auto& [Y, c, t, R, sm, one_minus_sm, sigma, S, one_minus_S] = *frame;
   Ival m, u, a0, b0, g0, a1, b1, g1, k0, k1, k2, k3;
   // H(0, s) = (1 - s) p0(x~) + s p1(x~), s = s_mid + sigma: a cubic in sigma.
   std::vector<Ival> H0(n);
@@ -374,21 +390,9 @@ void add_hessian_times(const CompiledPoly& p, const std::vector<Ival>& v, std::v
 // powers, and Y k summed power by power before sigma enters.
 bool parametric_krawczyk_expanded(const std::vector<CompiledRow>& rows, const Tube& tube, std::vector<Ival>& image) {
   const std::size_t n = tube.c.size();
-  const Rational sm_q = tube.s_mid();
-  std::optional<std::vector<double>> Yd = float_inverse(float_jacobian_blend(rows, to_doubles(tube.c), to_double(sm_q)), n);
-  if (!Yd) return false;
-  std::vector<Ival> Y, c, t, R;
-  for (double y : *Yd) Y.push_back(Ival(y, y));
-  for (std::size_t i = 0; i < n; ++i) {
-    if (!(tube.r[i] > 0)) return false;
-    c.push_back(num(tube.c[i]));
-    t.push_back(num(tube.t[i]));
-    R.push_back(hull(-tube.r[i], tube.r[i]));
-  }
-  const Ival sm = num(sm_q), one(1);
-  const Ival one_minus_sm = one - sm;
-  const Ival sigma = hull(tube.s_lo - sm_q, tube.s_hi - sm_q), S = hull(tube.s_lo, tube.s_hi);
-  const Ival one_minus_S = one - S;
+  std::optional<TubeFrame> frame = tube_frame(rows, tube);
+  if (!frame) return false;
+  const auto& [Y, c, t, R, sm, one_minus_sm, sigma, S, one_minus_S] = *frame;
   Ival m, u, a0, b0, g0, a1, b1, g1;
   std::vector<Ival> k(4 * n), J(n * n);
   std::vector<Ival> gr0(n), gr1(n), h0(n), h1(n), r0(n), r1(n);
