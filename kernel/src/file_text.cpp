@@ -2,6 +2,7 @@
 
 #include <zstd.h>
 
+#include <algorithm>
 #include <fstream>
 #include <stdexcept>
 #include <streambuf>
@@ -170,6 +171,92 @@ class ZstdOStream::Buffer : public std::streambuf {
   std::vector<char> in_, out_;
   bool finished_ = false;
 };
+
+// Reads the file chunk by chunk; zstd data (every frame) is decompressed
+// as it is read. Errors are InputErrors thrown from underflow().
+class TextIStream::Buffer : public std::streambuf {
+ public:
+  Buffer(const std::string& path, std::size_t max_bytes)
+      : path_(path),
+        max_bytes_(max_bytes),
+        file_(path, std::ios::binary),
+        raw_(ZSTD_DStreamInSize()),
+        text_(std::max(ZSTD_DStreamOutSize(), raw_.size())) {  // (text_ takes a first plain chunk whole)
+    if (!file_) throw InputError(path, "", "cannot open file");
+    raw_size_ = read_raw_chunk();
+    zstd_ = is_zstd(std::string(raw_.data(), std::min<std::size_t>(raw_size_, 4)));
+    if (zstd_) {
+      dctx_.reset(ZSTD_createDCtx());
+      if (!dctx_) throw std::bad_alloc();
+    }
+  }
+
+ protected:
+  int_type underflow() override {
+    if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    const std::size_t n = zstd_ ? next_decompressed() : next_plain();
+    if (n == 0) return traits_type::eof();
+    total_ += n;
+    if (total_ > max_bytes_) throw InputError(path_, "", too_large(max_bytes_) + (zstd_ ? " once decompressed" : ""));
+    setg(text_.data(), text_.data(), text_.data() + n);
+    return traits_type::to_int_type(*gptr());
+  }
+
+ private:
+  std::size_t read_raw_chunk() {
+    file_.read(raw_.data(), static_cast<std::streamsize>(raw_.size()));
+    if (file_.bad()) throw InputError(path_, "", "cannot read file");
+    return static_cast<std::size_t>(file_.gcount());
+  }
+
+  std::size_t next_plain() {
+    if (raw_pos_ < raw_size_) {  // the chunk read to sniff the kind
+      std::copy(raw_.begin(), raw_.begin() + std::ptrdiff_t(raw_size_), text_.begin());
+      raw_pos_ = raw_size_;
+      return raw_size_;
+    }
+    file_.read(text_.data(), static_cast<std::streamsize>(text_.size()));
+    if (file_.bad()) throw InputError(path_, "", "cannot read file");
+    return static_cast<std::size_t>(file_.gcount());
+  }
+
+  std::size_t next_decompressed() {
+    for (;;) {
+      if (raw_pos_ == raw_size_) {
+        raw_size_ = read_raw_chunk();
+        raw_pos_ = 0;
+        // A frame left open: the data was cut off.
+        if (raw_size_ == 0) {
+          if (last_ != 0) throw InputError(path_, "", "truncated zstd data");
+          return 0;
+        }
+      }
+      ZSTD_inBuffer in{raw_.data(), raw_size_, raw_pos_};
+      ZSTD_outBuffer out{text_.data(), text_.size(), 0};
+      last_ = ZSTD_decompressStream(dctx_.get(), &out, &in);
+      if (ZSTD_isError(last_)) throw InputError(path_, "", std::string("corrupt zstd data (") + ZSTD_getErrorName(last_) + ")");
+      raw_pos_ = in.pos;
+      if (out.pos > 0) return out.pos;
+    }
+  }
+
+  std::string path_;
+  std::size_t max_bytes_;
+  std::ifstream file_;
+  bool zstd_ = false;
+  std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> dctx_{nullptr, ZSTD_freeDCtx};
+  std::vector<char> raw_, text_;
+  std::size_t raw_size_ = 0, raw_pos_ = 0;
+  std::size_t last_ = 0;   // ZSTD_decompressStream's last answer: 0 at a frame's end
+  std::size_t total_ = 0;  // text handed out
+};
+
+TextIStream::TextIStream(const std::string& path, std::size_t max_bytes)
+    : std::istream(nullptr), buffer_(std::make_unique<Buffer>(path, max_bytes)) {
+  rdbuf(buffer_.get());
+}
+
+TextIStream::~TextIStream() = default;
 
 ZstdOStream::ZstdOStream(std::ostream& sink, int level)
     : std::ostream(nullptr), buffer_(std::make_unique<Buffer>(sink, level)) {

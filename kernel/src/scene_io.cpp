@@ -5,8 +5,11 @@
 #include <algorithm>
 #include <cstdint>
 #include <fstream>
+#include <functional>
+#include <iterator>
 #include <set>
 #include <sstream>
+#include <utility>
 #include <vector>
 
 #include "csgen/kernel/file_text.h"
@@ -20,9 +23,11 @@ using json = nlohmann::json;
 // Builds a json DOM; float literals become strings with their exact text.
 class ExactDomBuilder : public nlohmann::json_sax<json> {
  public:
-  ExactDomBuilder(std::string file, std::string_view text, const JsonLimits& limits,
-                  const std::vector<std::string>& count_only)
-      : file_(std::move(file)), text_(text), limits_(limits), count_only_(count_only) {}
+  // `where` names a byte position of the text as "line L, column C".
+  using Where = std::function<std::string(std::size_t)>;
+  ExactDomBuilder(std::string file, Where where, const JsonLimits& limits, const std::vector<std::string>& count_only,
+                  const JsonArrayStream* stream = nullptr)
+      : file_(std::move(file)), where_(std::move(where)), limits_(limits), count_only_(count_only), stream_(stream) {}
 
   json take() { return std::move(root_); }
 
@@ -34,14 +39,27 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
   bool string(string_t& s) override { return value(json(std::move(s))); }
   bool binary(binary_t&) override { return fail_here("binary values are not accepted"); }
 
-  bool start_object(std::size_t) override { return counting_open() || open(json::object()); }
+  bool start_object(std::size_t) override {
+    stream_next_ = false;
+    return counting_open() || open(json::object());
+  }
   bool end_object() override { return counting_close() || close(); }
-  bool start_array(std::size_t) override { return counting_open() || open(json::array()); }
+  bool start_array(std::size_t) override {
+    if (counting_open()) return true;
+    const bool streamed = std::exchange(stream_next_, false);
+    open(json::array());
+    if (streamed) {
+      stream_array_ = stack_.back();
+      stream_->opened(root_);
+    }
+    return true;
+  }
   bool end_array() override { return counting_close() || close(); }
 
   bool key(string_t& k) override {
     if (counting_depth_ > 0) return true;
     count_next_ = std::find(count_only_.begin(), count_only_.end(), k) != count_only_.end();
+    stream_next_ = stream_ && stack_.size() == 1 && k == stream_->key;
     json* top = stack_.back();
     if (top->contains(k)) return fail_here("duplicate key \"" + k + "\"");
     key_ = std::move(k);
@@ -52,23 +70,10 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
     std::string msg = ex.what();
     // nlohmann's message starts with "[json.exception.parse_error.101] parse error at line ..."
     auto colon = msg.find(": ");
-    throw InputError(file_, where(position), "invalid JSON: " + (colon == std::string::npos ? msg : msg.substr(colon + 2)));
+    throw InputError(file_, where_(position), "invalid JSON: " + (colon == std::string::npos ? msg : msg.substr(colon + 2)));
   }
 
  private:
-  std::string where(std::size_t position) const {
-    std::size_t line = 1, col = 1;
-    for (std::size_t i = 0; i < position && i < text_.size(); ++i) {
-      if (text_[i] == '\n') {
-        ++line;
-        col = 1;
-      } else {
-        ++col;
-      }
-    }
-    return "line " + std::to_string(line) + ", column " + std::to_string(col);
-  }
-
   bool fail_here(const std::string& problem) { throw InputError(file_, "", problem); }
 
   json* insert(json v) {
@@ -92,8 +97,19 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
       return true;
     }
     count_next_ = false;
+    stream_next_ = false;
     insert(std::move(v));
+    hand_on_element();
     return true;
+  }
+
+  // A complete element of the streamed array leaves the DOM for the
+  // caller; when the array closes, its place holds the element count.
+  void hand_on_element() {
+    if (!stream_array_ || stack_.back() != stream_array_ || stream_array_->empty()) return;
+    json element = std::move(stream_array_->back());
+    stream_array_->clear();
+    stream_->element(std::move(element), streamed_++);
   }
 
   // Inside a counted container only its direct elements are counted; true
@@ -128,12 +144,17 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
   }
 
   bool close() {
+    if (stack_.back() == stream_array_) {
+      *stream_array_ = json(streamed_);
+      stream_array_ = nullptr;
+    }
     stack_.pop_back();
+    hand_on_element();
     return true;
   }
 
   std::string file_;
-  std::string_view text_;
+  Where where_;
   JsonLimits limits_;
   std::vector<std::string> count_only_;
   bool count_next_ = false;          // the key just read is one of count_only_
@@ -142,7 +163,26 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
   json root_;
   std::vector<json*> stack_;
   std::string key_;
+  const JsonArrayStream* stream_ = nullptr;
+  bool stream_next_ = false;        // the key just read names the streamed array
+  json* stream_array_ = nullptr;    // that array, while it is read
+  std::uint64_t streamed_ = 0;      // its elements handed on so far
 };
+
+// Line and column of byte `position` of the characters [it, end).
+template <class It>
+std::string line_and_column(It it, It end, std::size_t position) {
+  std::size_t line = 1, col = 1;
+  for (std::size_t i = 0; i < position && it != end; ++i, ++it) {
+    if (*it == '\n') {
+      ++line;
+      col = 1;
+    } else {
+      ++col;
+    }
+  }
+  return "line " + std::to_string(line) + ", column " + std::to_string(col);
+}
 
 std::string index_place(const std::string& base, std::size_t i) { return base + "[" + std::to_string(i) + "]"; }
 std::string key_place(const std::string& base, const std::string& key) { return base.empty() ? key : base + "." + key; }
@@ -312,8 +352,20 @@ json parse_json_exact(std::string_view text, const std::string& file, const Json
   if (text.size() > limits.max_bytes) {
     throw InputError(file, "", "file is larger than " + std::to_string(limits.max_bytes >> 20) + " MiB");
   }
-  ExactDomBuilder builder(file, text, limits, count_only);
+  ExactDomBuilder builder(file, [text](std::size_t p) { return line_and_column(text.begin(), text.end(), p); }, limits, count_only);
   json::sax_parse(text.begin(), text.end(), &builder, nlohmann::detail::input_format_t::json, true);
+  return builder.take();
+}
+
+json read_json_file_exact_streaming(const std::string& path, const JsonArrayStream& stream, const JsonLimits& limits) {
+  TextIStream in(path, limits.max_bytes);
+  // (A parse error's place is found by reading the text again to it.)
+  auto where = [&](std::size_t p) {
+    TextIStream again(path, limits.max_bytes);
+    return line_and_column(std::istreambuf_iterator<char>(again.rdbuf()), std::istreambuf_iterator<char>(), p);
+  };
+  ExactDomBuilder builder(path, where, limits, {}, &stream);
+  json::sax_parse(in, &builder, nlohmann::detail::input_format_t::json, true);
   return builder.take();
 }
 

@@ -129,27 +129,49 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
   if (w.endpoint_tightened) w.endpoint_centre = r.numbers(r.member(e, "centre", ep), ep + ".centre", r.variables);
   return w;
 }
+
+Scene header_scene(const json& root, const std::string& path) {
+  if (!root.is_object()) throw InputError(path, "", "expected a JSON object");
+  auto f = root.find("format");
+  if (f == root.end() || !f->is_string() || f->get<std::string>() != "csgen-graph/1") {
+    throw InputError(path, "format", "not a csgen-graph/1 file");
+  }
+  auto s = root.find("scene");
+  if (s == root.end()) throw InputError(path, "", "missing \"scene\"");
+  return scene_from_json(*s, path, "scene");
+}
 }  // namespace
 
 GraphFile::GraphFile(const std::string& path, const Limits& limits)
     : GraphFile(read_json_file_exact(path), path, limits) {}
 
 GraphFile::GraphFile(nlohmann::json root, const std::string& path, const Limits& limits)
-    : path_(path),
-      limits_(limits),
-      root_(std::move(root)),
-      scene_([&]() -> Scene {
-        if (!root_.is_object()) throw InputError(path, "", "expected a JSON object");
-        auto f = root_.find("format");
-        if (f == root_.end() || !f->is_string() || f->get<std::string>() != "csgen-graph/1") {
-          throw InputError(path, "format", "not a csgen-graph/1 file");
-        }
-        auto s = root_.find("scene");
-        if (s == root_.end()) throw InputError(path, "", "missing \"scene\"");
-        return scene_from_json(*s, path, "scene");
-      }()) {
+    : path_(path), limits_(limits), root_(std::move(root)), scene_(header_scene(root_, path)) {
+  read_states(root_);
   Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
-  const json& states = r.array(r.member(root_, "states", ""), "states", limits_.max_states);
+  r.array(r.member(root_, "transitions", ""), "transitions", limits_.max_transitions);
+  transitions_json_ = &root_.at("transitions");
+  if (const json* st = r.optional_member(root_, "stats")) read_stats(r, *st);
+}
+
+GraphFile::GraphFile(const nlohmann::json& header, const std::string& path, const Limits& limits, Streamed)
+    : path_(path), limits_(limits), scene_(header_scene(header, path)) {
+  read_states(header);
+}
+
+bool GraphFile::header_complete(const nlohmann::json& before) {
+  return before.is_object() && before.contains("format") && before.contains("scene") && before.contains("states");
+}
+
+void GraphFile::finish_stream(const nlohmann::json& root, std::size_t transitions) {
+  Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
+  streamed_transitions_ = transitions;
+  if (const json* st = r.optional_member(root, "stats")) read_stats(r, *st);
+}
+
+void GraphFile::read_states(const nlohmann::json& root) {
+  Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
+  const json& states = r.array(r.member(root, "states", ""), "states", limits_.max_states);
   for (std::size_t i = 0; i < states.size(); ++i) {
     const std::string place = "states[" + std::to_string(i) + "]";
     const json& sj = states[i];
@@ -202,9 +224,6 @@ GraphFile::GraphFile(nlohmann::json root, const std::string& path, const Limits&
     }
     states_.push_back(std::move(s));
   }
-  r.array(r.member(root_, "transitions", ""), "transitions", limits_.max_transitions);
-  transitions_json_ = &root_.at("transitions");
-  if (const json* st = r.optional_member(root_, "stats")) read_stats(r, *st);
 }
 
 void GraphFile::read_stats(const Reader& r, const json& st) {
@@ -236,15 +255,14 @@ void GraphFile::read_stats(const Reader& r, const json& st) {
 }
 
 FileTransition GraphFile::take_transition(std::size_t i) {
-  FileTransition t = convert_transition(i);
+  FileTransition t = convert_transition((*transitions_json_)[i], i);
   (*transitions_json_)[i] = nullptr;  // frees this transition's subtree only
   return t;
 }
 
-FileTransition GraphFile::convert_transition(std::size_t i) const {
+FileTransition GraphFile::convert_transition(const json& tj, std::size_t i) const {
   Reader r{path_, limits_, 2 * (scene_.chain.links() + 1)};
   const std::string place = "transitions[" + std::to_string(i) + "]";
-  const json& tj = (*transitions_json_)[i];
   FileTransition t;
   const long states = long(states_.size());
   t.id = int(r.integer(r.member(tj, "id", place), place + ".id", 0, long(limits_.max_transitions)));

@@ -130,9 +130,20 @@ class GraphFile {
   GraphFile(const std::string& path, const Limits& limits = {});
   // A file already parsed (exact numbers kept as text); `path` names it in errors.
   GraphFile(nlohmann::json root, const std::string& path, const Limits& limits = {});
+  // A file read as a stream (parse_json_exact_streaming over "transitions"):
+  // `header` holds the members written before the transitions, which must
+  // include the format, the scene and the states; each transition is then
+  // converted as it arrives (convert_transition) and finish_stream reads
+  // what follows them (the statistics).
+  struct Streamed {};
+  GraphFile(const nlohmann::json& header, const std::string& path, const Limits& limits, Streamed);
+  // Whether the members read so far let a streamed file be read that way.
+  static bool header_complete(const nlohmann::json& before);
+  void finish_stream(const nlohmann::json& root, std::size_t transitions);
+
   const Scene& scene() const { return scene_; }
   std::size_t state_count() const { return states_.size(); }
-  std::size_t transition_count() const { return transitions_json_->size(); }
+  std::size_t transition_count() const { return transitions_json_ ? transitions_json_->size() : streamed_transitions_; }
   const FileState& state(std::size_t i) const { return states_[i]; }
   const FileStats& stats() const { return stats_; }
   // Converted on demand (the file's transitions are most of it), and the
@@ -140,9 +151,11 @@ class GraphFile {
   // check goes and its teardown is spread over the workers. Safe to call
   // from several threads for distinct i; each i once.
   FileTransition take_transition(std::size_t i);
+  // Transition i from its own JSON (a streamed file's element). Thread-safe.
+  FileTransition convert_transition(const nlohmann::json& tj, std::size_t i) const;
 
  private:
-  FileTransition convert_transition(std::size_t i) const;
+  void read_states(const nlohmann::json& root);
   void read_stats(const Reader& r, const nlohmann::json& stats);
 
   std::string path_;
@@ -152,6 +165,7 @@ class GraphFile {
   std::vector<FileState> states_;
   FileStats stats_;
   nlohmann::json* transitions_json_ = nullptr;
+  std::size_t streamed_transitions_ = 0;
 };
 
 }  // namespace csgen::proofs

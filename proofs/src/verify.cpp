@@ -3,7 +3,10 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
+#include <deque>
 #include <exception>
+#include <functional>
 #include <map>
 #include <optional>
 #include <mutex>
@@ -528,8 +531,7 @@ void check_transition(const Scene& scene, const Catalogue& cat, const GraphFile&
   if (t.reverse_of >= 0) {
     // Certified as another transition run backwards: that one must be the
     // opposite motion (to -> from) with a witness of its own, and verifies
-    // on its own (checked after all transitions, verify_graph_file).
-    if (t.reverse_of >= int(file.transition_count())) fail("reverse_of names no transition");
+    // on its own (checked after all transitions, GraphCheck::finish).
     if (t.from_representative != -1) fail("a reversed transition starts at no representative (from_representative must be -1)");
     if (t.from_region >= 0) fail("a reversed transition leaves no known region (from_region must be absent)");
     return;
@@ -625,62 +627,153 @@ std::vector<std::vector<int>> regions_from_joins(const FileState& s) {
   return out;
 }
 
-}  // namespace
 
-VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const ItemNames* names) {
-  const auto t0 = std::chrono::steady_clock::now();
-  VerifyReport out;
-  const Scene& scene = file.scene();
-  const Catalogue cat(scene);
-  const Rational slack = float_view_slack(scene);
-  auto record = [&](std::string item, std::string reason) { out.failures.push_back({std::move(item), std::move(reason)}); };
+// The check of one graph file, fed its transitions in any order and from
+// several threads (transition() is thread-safe), so that a file can be
+// checked while it is read (verify_graph_file) as well as from its DOM
+// (verify_graph). States are checked first, serially; the seed flags need
+// the statistics, written after the transitions, and are checked in
+// finish(), which reports the failures in file order.
+class GraphCheck {
+ public:
+  GraphCheck(const GraphFile& file, const VerifyOptions& options, const ItemNames* names)
+      : file_(file), options_(options), names_(names), cat_(file.scene()), slack_(float_view_slack(file.scene())) {}
 
-  // An empty graph certifies nothing: not a verified one. (A validation
-  // report's certified items may be none: it has its own claims.)
-  if (!names && file.state_count() == 0) record("graph", "the file has no state: it certifies nothing");
-
-  // States: ids in order, CFs distinct, every certificate checked.
-  std::map<std::set<Pc>, int> by_cf;
-  for (std::size_t i = 0; i < file.state_count(); ++i) {
-    const FileState& s = file.state(i);
-    const std::string item = names ? names->states.at(i) : "state " + std::to_string(s.id) + " " + to_string(s.cf);
-    ++out.states;
-    try {
-      if (s.id != int(i)) fail("its id is not its position " + std::to_string(i));
-      auto [it, fresh] = by_cf.emplace(s.cf, s.id);
-      if (!fresh) fail("duplicates state " + std::to_string(it->second) + " (states are identified by their CF)");
-      check_state(scene, cat, s, slack);
-      if (auto why = seed_problem(file, s)) fail(*why);
-      for (std::size_t k = 0; k < s.representatives.size(); ++k) {
-        try {
-          check_state(scene, cat, s.representatives[k], slack);
-        } catch (const Failed& f) {
-          fail("representative " + std::to_string(k + 1) + ": " + f.reason);
+  void check_states() {
+    const Scene& scene = file_.scene();
+    std::map<std::set<Pc>, int> by_cf;
+    for (std::size_t i = 0; i < file_.state_count(); ++i) {
+      const FileState& s = file_.state(i);
+      ++states_checked_;
+      try {
+        if (s.id != int(i)) fail("its id is not its position " + std::to_string(i));
+        auto [it, fresh] = by_cf.emplace(s.cf, s.id);
+        if (!fresh) fail("duplicates state " + std::to_string(it->second) + " (states are identified by their CF)");
+        check_state(scene, cat_, s, slack_);
+        for (std::size_t k = 0; k < s.representatives.size(); ++k) {
+          try {
+            check_state(scene, cat_, s.representatives[k], slack_);
+          } catch (const Failed& f) {
+            fail("representative " + std::to_string(k + 1) + ": " + f.reason);
+          }
         }
-      }
-      // Regions: every join a certified path between two representatives,
-      // and the listed regions exactly what the joins make.
-      for (std::size_t k = 0; k < s.joins.size(); ++k) {
-        try {
-          TransitionCounts join_counts;
-          check_join(scene, cat, s, s.joins[k], join_counts, slack);
-        } catch (const Failed& f) {
-          fail("join " + std::to_string(k) + " (" + std::to_string(s.joins[k].from) + " -> " + std::to_string(s.joins[k].to) + "): " + f.reason);
+        // Regions: every join a certified path between two representatives,
+        // and the listed regions exactly what the joins make.
+        for (std::size_t k = 0; k < s.joins.size(); ++k) {
+          try {
+            TransitionCounts join_counts;
+            check_join(scene, cat_, s, s.joins[k], join_counts, slack_);
+          } catch (const Failed& f) {
+            fail("join " + std::to_string(k) + " (" + std::to_string(s.joins[k].from) + " -> " + std::to_string(s.joins[k].to) + "): " + f.reason);
+          }
         }
+        if (!s.joins.empty() && s.regions.empty()) fail("joins but no regions listed");
+        if (!s.regions.empty() && s.regions != regions_from_joins(s)) fail("the regions listed are not those its certified joins make");
+      } catch (const Failed& f) {
+        state_failures_.emplace(i, f.reason);
+        if (!options_.all) break;
       }
-      if (!s.joins.empty() && s.regions.empty()) fail("joins but no regions listed");
-      if (!s.regions.empty() && s.regions != regions_from_joins(s)) fail("the regions listed are not those its certified joins make");
-    } catch (const Failed& f) {
-      ++out.states_failed;
-      record(item, f.reason);
-      if (!options.all) break;
     }
+    if (!options_.all && !state_failures_.empty()) stop_ = true;
   }
 
-  // Transitions, in parallel; failures reported in file order.
-  const std::size_t count = out.failures.empty() || options.all ? file.transition_count() : 0;
-  std::vector<std::optional<VerifyFailure>> results(count);
-  std::vector<TransitionCounts> counts(count);
+  // Whether further transitions are wanted (none after the first failure,
+  // unless every failure is asked for).
+  bool wants_transitions() const { return !stop_; }
+
+  // Transition i, converted by `read` (which may throw InputError: the file
+  // is bad, exit 2).
+  template <class Read>
+  void transition(std::size_t i, Read&& read) {
+    if (stop_) return;
+    Summary me;
+    TransitionCounts counts;
+    std::optional<VerifyFailure> result;
+    me.item = names_ ? names_->transitions.at(i) : "transition " + std::to_string(i);
+    try {
+      FileTransition t = read();
+      if (!names_) me.item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
+      me.read = true;
+      me.from = t.from;
+      me.to = t.to;
+      me.reverse_of = t.reverse_of;
+      me.from_representative = t.from_representative;
+      me.to_region = t.to_region;
+      me.kind = t.kind;
+      me.samples = t.samples;
+      if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
+      check_transition(file_.scene(), cat_, file_, t, counts, slack_);
+    } catch (const Failed& f) {
+      result = VerifyFailure{me.item, f.reason};
+      if (!options_.all) stop_ = true;
+    } catch (const InputError& e) {
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!input_error_) input_error_ = e;
+      stop_ = true;
+    } catch (...) {
+      // An internal error or an exhausted resource: rethrown by finish()
+      // (exit 3), not left to terminate a worker thread (and the process).
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!other_error_) other_error_ = std::current_exception();
+      stop_ = true;
+    }
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (summaries_.size() <= i) {
+      summaries_.resize(i + 1);
+      counts_.resize(i + 1);
+      results_.resize(i + 1);
+    }
+    summaries_[i] = std::move(me);
+    counts_[i] = counts;
+    results_[i] = std::move(result);
+  }
+
+  // After the last transition: the checks across transitions (reverses,
+  // duplicates), the seed flags, the statistics; failures in file order.
+  VerifyReport finish(std::size_t count) {
+    if (input_error_) throw *input_error_;
+    if (other_error_) std::rethrow_exception(other_error_);
+    VerifyReport out;
+    // An empty graph certifies nothing: not a verified one. (A validation
+    // report's certified items may be none: it has its own claims.)
+    if (!names_ && file_.state_count() == 0) out.failures.push_back({"graph", "the file has no state: it certifies nothing"});
+    for (std::size_t i = 0; i < file_.state_count(); ++i)
+      if (!state_failures_.count(i))
+        if (auto why = seed_problem(file_, file_.state(i))) state_failures_.emplace(i, *why);
+    for (const auto& [i, reason] : state_failures_) {
+      const FileState& s = file_.state(i);
+      if (options_.all || out.failures.empty()) out.failures.push_back({names_ ? names_->states.at(i) : "state " + std::to_string(s.id) + " " + to_string(s.cf), reason});
+    }
+    out.states = states_checked_;
+    out.states_failed = state_failures_.size();
+    const bool states_ok = out.failures.empty();
+    const std::size_t checked = std::min(count, summaries_.size());
+    summaries_.resize(checked);
+    counts_.resize(checked);
+    results_.resize(checked);
+    check_reverses(count);
+    if (!names_) check_duplicates();
+    if (options_.all || states_ok) {
+      for (std::size_t i = 0; i < checked; ++i) {
+        ++out.transitions;
+        out.segments += counts_[i].segments;
+        out.pieces += counts_[i].pieces;
+        if (results_[i]) {
+          ++out.transitions_failed;
+          if (options_.all || out.failures.empty()) out.failures.push_back(*results_[i]);
+        }
+      }
+    }
+    // The statistics that can be recounted (a validation report's synthetic
+    // graph has none).
+    if (options_.all || out.failures.empty()) {
+      if (auto why = stats_problem(file_)) out.failures.push_back({"stats", *why});
+    }
+    out.ok = out.failures.empty();
+    return out;
+  }
+
+ private:
   // What a reversed transition needs of the one it names (checked at the end).
   struct Summary {
     bool read = false;
@@ -689,36 +782,136 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
     std::string item;
     std::vector<std::vector<Rational>> samples;  // drawn (a reversed one's are its reverse's, backwards)
   };
-  std::vector<Summary> summaries(count);
-  std::atomic<std::size_t> next{0};
-  std::atomic<bool> stop{false};
-  std::mutex input_error_mutex;
-  std::optional<InputError> input_error;
-  std::exception_ptr other_error;
-  auto work = [&]() {
-    for (std::size_t i = next++; i < count && !stop; i = next++) {
-      std::string item = names ? names->transitions.at(i) : "transition " + std::to_string(i);
-      try {
-        FileTransition t = file.take_transition(i);
-        if (!names) item = "transition " + std::to_string(t.id) + " (" + std::to_string(t.from) + " -> " + std::to_string(t.to) + ")";
-        summaries[i] = Summary{true, t.from, t.to, t.reverse_of, t.from_representative, t.to_region, t.kind, item, t.samples};
-        if (t.id != int(i)) fail("its id is not its position " + std::to_string(i));
-        check_transition(scene, cat, file, t, counts[i], slack);
-      } catch (const Failed& f) {
-        results[i] = VerifyFailure{item, f.reason};
-        if (!options.all) stop = true;
-      } catch (const InputError& e) {
-        std::lock_guard<std::mutex> lock(input_error_mutex);
-        if (!input_error) input_error = e;
-        stop = true;
-      } catch (...) {
-        // An internal error or an exhausted resource: rethrown below (exit
-        // 3), not left to terminate the worker thread (and the process).
-        std::lock_guard<std::mutex> lock(input_error_mutex);
-        if (!other_error) other_error = std::current_exception();
-        stop = true;
+
+  // A reversed transition holds when the one it names is the opposite
+  // motion (to -> from, the other kind), has a witness of its own, and
+  // verified: its witness read from s = 1 to 0 is this motion.
+  void check_reverses(std::size_t count) {
+    for (std::size_t i = 0; i < summaries_.size(); ++i) {
+      const Summary& me = summaries_[i];
+      if (!me.read || me.reverse_of < 0 || results_[i]) continue;
+      const std::size_t r = std::size_t(me.reverse_of);
+      std::string why;
+      if (r >= count) {
+        why = "reverse_of names no transition";
+      } else if (r >= summaries_.size() || !summaries_[r].read) {
+        why = "transition " + std::to_string(me.reverse_of) + ", its reverse, was not checked";
+      } else {
+        const Summary& other = summaries_[r];
+        if (other.reverse_of >= 0) why = "transition " + std::to_string(me.reverse_of) + " is itself a reverse";
+        else if (other.from != me.to || other.to != me.from) why = "transition " + std::to_string(me.reverse_of) + " is not the opposite motion";
+        else if (other.kind == me.kind) why = "transition " + std::to_string(me.reverse_of) + " has the same kind, " + me.kind + ", not the opposite";
+        else if (results_[r]) why = "its reverse, transition " + std::to_string(me.reverse_of) + ", fails";
+        else if (me.to_region >= 0 && me.to_region != region_index(file_.state(std::size_t(me.to)), other.from_representative))
+          why = "to_region " + std::to_string(me.to_region) + " is not the region its reverse leaves";
+        else if (!me.samples.empty() && !std::equal(me.samples.begin(), me.samples.end(), other.samples.rbegin(), other.samples.rend()))
+          why = "its samples (drawn) are not those of its reverse, transition " + std::to_string(me.reverse_of) + ", backwards";
+      }
+      if (!why.empty()) results_[i] = VerifyFailure{me.item, why};
+    }
+  }
+
+  // A transition is identified by its two states: a second one is a
+  // duplicate (in a validation report, edges of duplicated foreign states
+  // may share their CFs: not checked there).
+  void check_duplicates() {
+    std::map<std::pair<int, int>, std::size_t> seen;
+    for (std::size_t i = 0; i < summaries_.size(); ++i) {
+      const Summary& me = summaries_[i];
+      if (!me.read || results_[i]) continue;
+      auto [it, fresh] = seen.emplace(std::pair{me.from, me.to}, i);
+      if (!fresh) {
+        results_[i] = VerifyFailure{me.item, "duplicates transition " + std::to_string(it->second) + " (a transition is identified by its two states)"};
       }
     }
+  }
+
+  const GraphFile& file_;
+  const VerifyOptions& options_;
+  const ItemNames* names_;
+  const Catalogue cat_;
+  const Rational slack_;
+  std::map<std::size_t, std::string> state_failures_;
+  std::size_t states_checked_ = 0;
+  std::atomic<bool> stop_{false};
+  std::mutex mutex_;  // guards what follows
+  std::vector<Summary> summaries_;
+  std::vector<TransitionCounts> counts_;
+  std::vector<std::optional<VerifyFailure>> results_;
+  std::optional<InputError> input_error_;
+  std::exception_ptr other_error_;
+};
+
+// Transitions handed from the thread that parses the file to `threads`
+// workers through a queue of bounded length: a streamed check holds the
+// states and the transitions in flight, never the whole file's witnesses.
+// With one thread the parsing thread checks each transition itself.
+class TransitionQueue {
+ public:
+  using Work = std::function<void(std::size_t, nlohmann::json&&)>;
+  TransitionQueue(int threads, Work work) : work_(std::move(work)), capacity_(std::size_t(4 * std::max(1, threads))) {
+    for (int k = 0; k < threads && threads > 1; ++k)
+      workers_.emplace_back([this] {
+        run();
+        release_thread_caches();  // (MPFR's per-thread caches: kernel/mpfi_interval.h)
+      });
+  }
+  ~TransitionQueue() { finish(); }
+
+  void push(std::size_t i, nlohmann::json&& element) {
+    if (workers_.empty()) return work_(i, std::move(element));
+    std::unique_lock<std::mutex> lock(mutex_);
+    space_.wait(lock, [&] { return queue_.size() < capacity_; });
+    queue_.emplace_back(i, std::move(element));
+    ready_.notify_one();
+  }
+
+  void finish() {
+    {
+      std::lock_guard<std::mutex> lock(mutex_);
+      closed_ = true;
+    }
+    ready_.notify_all();
+    for (auto& w : workers_) w.join();
+    workers_.clear();
+  }
+
+ private:
+  void run() {
+    for (;;) {
+      std::pair<std::size_t, nlohmann::json> item;
+      {
+        std::unique_lock<std::mutex> lock(mutex_);
+        ready_.wait(lock, [&] { return closed_ || !queue_.empty(); });
+        if (queue_.empty()) return;
+        item = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      space_.notify_one();
+      work_(item.first, std::move(item.second));
+    }
+  }
+
+  Work work_;
+  std::size_t capacity_;
+  std::mutex mutex_;
+  std::condition_variable ready_, space_;
+  std::deque<std::pair<std::size_t, nlohmann::json>> queue_;
+  bool closed_ = false;
+  std::vector<std::thread> workers_;
+};
+
+}  // namespace
+
+VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const ItemNames* names) {
+  const auto t0 = std::chrono::steady_clock::now();
+  GraphCheck check(file, options, names);
+  check.check_states();
+  const std::size_t count = file.transition_count();
+  std::atomic<std::size_t> next{0};
+  auto work = [&] {
+    for (std::size_t i = next++; i < count && check.wants_transitions(); i = next++)
+      check.transition(i, [&] { return file.take_transition(i); });
   };
   std::vector<std::thread> pool;
   for (int k = 1; k < std::max(1, options.threads); ++k)
@@ -728,57 +921,7 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
     });
   work();
   for (auto& th : pool) th.join();
-  if (input_error) throw *input_error;
-  if (other_error) std::rethrow_exception(other_error);
-  // A reversed transition holds when the one it names is the opposite
-  // motion (to -> from, the other kind), has a witness of its own, and
-  // verified: its witness read from s = 1 to 0 is this motion.
-  for (std::size_t i = 0; i < count; ++i) {
-    const Summary& me = summaries[i];
-    if (!me.read || me.reverse_of < 0 || results[i]) continue;
-    const Summary& other = summaries[std::size_t(me.reverse_of)];
-    std::string why;
-    if (!other.read) why = "transition " + std::to_string(me.reverse_of) + ", its reverse, was not checked";
-    else if (other.reverse_of >= 0) why = "transition " + std::to_string(me.reverse_of) + " is itself a reverse";
-    else if (other.from != me.to || other.to != me.from) why = "transition " + std::to_string(me.reverse_of) + " is not the opposite motion";
-    else if (other.kind == me.kind) why = "transition " + std::to_string(me.reverse_of) + " has the same kind, " + me.kind + ", not the opposite";
-    else if (results[std::size_t(me.reverse_of)]) why = "its reverse, transition " + std::to_string(me.reverse_of) + ", fails";
-    else if (me.to_region >= 0 && me.to_region != region_index(file.state(std::size_t(me.to)), other.from_representative))
-      why = "to_region " + std::to_string(me.to_region) + " is not the region its reverse leaves";
-    else if (!me.samples.empty() && !std::equal(me.samples.begin(), me.samples.end(), other.samples.rbegin(), other.samples.rend()))
-      why = "its samples (drawn) are not those of its reverse, transition " + std::to_string(me.reverse_of) + ", backwards";
-    if (!why.empty()) results[i] = VerifyFailure{me.item, why};
-  }
-  // A transition is identified by its two states: a second one is a
-  // duplicate (in a validation report, edges of duplicated foreign states
-  // may share their CFs: not checked there).
-  if (!names) {
-    std::map<std::pair<int, int>, std::size_t> seen;
-    for (std::size_t i = 0; i < count; ++i) {
-      const Summary& me = summaries[i];
-      if (!me.read || results[i]) continue;
-      auto [it, fresh] = seen.emplace(std::pair{me.from, me.to}, i);
-      if (!fresh) {
-        results[i] = VerifyFailure{me.item, "duplicates transition " + std::to_string(it->second) +
-                                                " (a transition is identified by its two states)"};
-      }
-    }
-  }
-  for (std::size_t i = 0; i < count; ++i) {
-    ++out.transitions;
-    out.segments += counts[i].segments;
-    out.pieces += counts[i].pieces;
-    if (results[i]) {
-      ++out.transitions_failed;
-      if (options.all || out.failures.empty()) out.failures.push_back(*results[i]);
-    }
-  }
-  // The statistics that can be recounted (a validation report's synthetic
-  // graph has none).
-  if (options.all || out.failures.empty()) {
-    if (auto why = stats_problem(file)) record("stats", *why);
-  }
-  out.ok = out.failures.empty();
+  VerifyReport out = check.finish(count);
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }
@@ -817,30 +960,115 @@ std::string first_scene_difference(const Scene& file, const Scene& user) {
 
 }  // namespace
 
-VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
-  using json = nlohmann::json;
-  const auto t0 = std::chrono::steady_clock::now();
-  json root = read_json_file_exact(path);
-  const json* format = root.is_object() ? &root["format"] : nullptr;
-  VerifyReport out;
+namespace {
+
+// The user's scene (--scene): "paper" or a scene file.
+Scene user_scene(const VerifyOptions& options) {
+  return options.scene == "paper" ? builtin_paper_scene() : read_scene_file(options.scene);
+}
+
+// A whole document already in memory: a validation report, or a graph file
+// whose members came in an order that cannot be streamed.
+VerifyReport verify_document(nlohmann::json root, const std::string& path, const VerifyOptions& options) {
+  const nlohmann::json* format = root.is_object() && root.contains("format") ? &root["format"] : nullptr;
   if (!options.scene.empty()) {
     // The user's scene, and the file's (read again below with the rest).
-    const Scene user = options.scene == "paper" ? builtin_paper_scene() : read_scene_file(options.scene);
     auto it = root.is_object() ? root.find("scene") : root.end();
     if (it == root.end()) throw InputError(path, "", "missing \"scene\"");
-    const std::string difference = first_scene_difference(scene_from_json(*it, path, "scene"), user);
+    const std::string difference = first_scene_difference(scene_from_json(*it, path, "scene"), user_scene(options));
     if (!difference.empty()) {
+      VerifyReport out;
       out.failures.push_back({"scene", "the file's scene is not " + options.scene + ": " + difference});
-      out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
       return out;
     }
   }
   if (format && format->is_string() && format->get<std::string>() == "csgen-validation/1") {
-    out = verify_validation_report(std::move(root), path, options);
-  } else {
-    GraphFile file(std::move(root), path);  // (not const: transitions are taken out one by one)
-    out = verify_graph(file, options, nullptr);
+    return verify_validation_report(std::move(root), path, options);
   }
+  GraphFile file(std::move(root), path);  // (not const: transitions are taken out one by one)
+  return verify_graph(file, options, nullptr);
+}
+
+// A graph file checked as it is parsed: when the transitions' array opens
+// after the format, the scene and the states (as csgen writes them), the
+// states are checked and each transition is handed to the workers as soon
+// as its text has been read, then dropped. Otherwise the transitions are
+// kept and the document is checked whole (verify_document).
+class StreamedVerification {
+ public:
+  StreamedVerification(const std::string& path, const VerifyOptions& options) : path_(path), options_(options) {}
+
+  JsonArrayStream stream() {
+    return {"transitions", [this](nlohmann::json& before) { opened(before); },
+            [this](nlohmann::json&& element, std::size_t i) { element_read(std::move(element), i); }};
+  }
+
+  VerifyReport finish(nlohmann::json root) {
+    if (queue_) queue_->finish();
+    if (!check_) {
+      if (buffered_) root["transitions"] = std::move(*buffered_);
+      return verify_document(std::move(root), path_, options_);
+    }
+    if (scene_failure_) return std::move(*scene_failure_);
+    file_->finish_stream(root, streamed_);
+    return check_->finish(streamed_);
+  }
+
+ private:
+  void opened(nlohmann::json& before) {
+    const auto format = before.find("format");
+    if (!GraphFile::header_complete(before) || !format->is_string() || format->get<std::string>() != "csgen-graph/1") {
+      buffered_ = nlohmann::json::array();
+      return;
+    }
+    file_.emplace(before, path_, Limits{}, GraphFile::Streamed{});
+    before["states"] = nullptr;  // (converted: its DOM is not needed while the transitions stream)
+    check_.emplace(*file_, options_, nullptr);
+    if (!options_.scene.empty()) {
+      const std::string difference = first_scene_difference(file_->scene(), user_scene(options_));
+      if (!difference.empty()) {
+        scene_failure_.emplace();
+        scene_failure_->failures.push_back({"scene", "the file's scene is not " + options_.scene + ": " + difference});
+        return;
+      }
+    }
+    check_->check_states();
+    queue_.emplace(options_.threads, [this](std::size_t i, nlohmann::json&& tj) {
+      check_->transition(i, [&] { return file_->convert_transition(tj, i); });
+    });
+  }
+
+  void element_read(nlohmann::json&& element, std::size_t i) {
+    if (i >= Limits{}.max_transitions) {
+      throw InputError(path_, "transitions", "more than " + std::to_string(Limits{}.max_transitions) + " transitions");
+    }
+    streamed_ = i + 1;
+    if (buffered_) buffered_->push_back(std::move(element));
+    else if (queue_ && check_->wants_transitions()) queue_->push(i, std::move(element));
+  }
+
+  const std::string& path_;
+  const VerifyOptions& options_;
+  std::optional<GraphFile> file_;
+  std::optional<GraphCheck> check_;
+  std::optional<TransitionQueue> queue_;
+  std::optional<nlohmann::json> buffered_;  // the transitions, when they cannot be checked as they come
+  std::optional<VerifyReport> scene_failure_;
+  std::size_t streamed_ = 0;
+};
+
+}  // namespace
+
+VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
+  const auto t0 = std::chrono::steady_clock::now();
+  // The file is read as it is checked: memory holds the states and the
+  // transitions in flight, not the file (so files larger than memory
+  // verify; the cap only bounds a hostile file's time).
+  JsonLimits limits;
+  limits.max_bytes = std::size_t(64) << 30;
+  StreamedVerification verification(path, options);
+  nlohmann::json rest = read_json_file_exact_streaming(path, verification.stream(), limits);
+  VerifyReport out = verification.finish(std::move(rest));
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;
 }

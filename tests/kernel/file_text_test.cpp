@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <iterator>
 #include <sstream>
 #include <string>
 
@@ -43,14 +44,31 @@ std::string sample_text() {
   return s + "{}]}";
 }
 
+// The text as TextIStream hands it out, read through its buffer (as
+// nlohmann's parser reads it).
+std::string streamed(const std::string& path, std::size_t limit) {
+  TextIStream in(path, limit);
+  return std::string(std::istreambuf_iterator<char>(in.rdbuf()), std::istreambuf_iterator<char>());
+}
+
+// Why the file is refused, read whole and read as a stream: the two
+// readers must refuse the same files for the same reason.
 std::string problem_of(const std::string& path, std::size_t limit) {
+  std::string whole = "accepted", stream = "accepted";
   try {
     read_file_text(path, limit);
   } catch (const InputError& e) {
     EXPECT_EQ(e.file(), path);
-    return e.problem();
+    whole = e.problem();
   }
-  return "accepted";
+  try {
+    streamed(path, limit);
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.file(), path);
+    stream = e.problem();
+  }
+  EXPECT_EQ(whole, stream) << path;
+  return whole;
 }
 
 TEST(FileText, ACompressedFileReadsAsItsText) {
@@ -63,6 +81,7 @@ TEST(FileText, ACompressedFileReadsAsItsText) {
   EXPECT_LT(z.size() * 5, text.size());
   write_raw(path, z);
   EXPECT_EQ(read_file_text(path, text.size()), text);  // exactly at the limit: accepted
+  EXPECT_EQ(streamed(path, text.size()), text);
   EXPECT_EQ(read_file_head(path, 12), text.substr(0, 12));
   std::remove(path.c_str());
 }
@@ -71,6 +90,7 @@ TEST(FileText, APlainFileReadsAsItIs) {
   const std::string path = temp_path("plain.json");
   write_raw(path, "{\"a\": 1}");
   EXPECT_EQ(read_file_text(path, 100), "{\"a\": 1}");
+  EXPECT_EQ(streamed(path, 100), "{\"a\": 1}");
   EXPECT_EQ(read_file_head(path, 3), "{\"a");
   EXPECT_EQ(problem_of(path, 4), "file is larger than 0 MiB");
   std::remove(path.c_str());
@@ -81,6 +101,7 @@ TEST(FileText, ConcatenatedFramesReadAsOneText) {
   const std::string path = temp_path("two.zst");
   write_raw(path, compressed("first half, ") + compressed("second half"));
   EXPECT_EQ(read_file_text(path, 1000), "first half, second half");
+  EXPECT_EQ(streamed(path, 1000), "first half, second half");
   std::remove(path.c_str());
 }
 
@@ -111,6 +132,23 @@ TEST(FileText, TheLimitHoldsForTheDecompressedText) {
   write_raw(path, z);
   EXPECT_EQ(problem_of(path, std::size_t(2) << 20), "file is larger than 2 MiB once decompressed");
   EXPECT_EQ(read_file_head(path, 5), "xxxxx");
+  std::remove(path.c_str());
+}
+
+TEST(FileText, AStreamHandsOutTheWholeTextOfLargeFiles) {
+  // More than one read chunk (128 KiB) each way, plain and compressed, and
+  // an empty file and one shorter than zstd's 4-byte magic.
+  const std::string text = sample_text(), path = temp_path("large");
+  ASSERT_GT(text.size(), std::size_t(1) << 20);
+  write_raw(path, text);
+  EXPECT_EQ(streamed(path, text.size()), text);
+  EXPECT_EQ(problem_of(path, text.size() - 1), "file is larger than " + std::to_string((text.size() - 1) >> 20) + " MiB");
+  write_raw(path, compressed(text));
+  EXPECT_EQ(streamed(path, text.size()), text);
+  write_raw(path, "");
+  EXPECT_EQ(streamed(path, 10), "");
+  write_raw(path, "\x28\xb5");
+  EXPECT_EQ(streamed(path, 10), "\x28\xb5");
   std::remove(path.c_str());
 }
 

@@ -4,7 +4,12 @@
 #include <gtest/gtest.h>
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
 #include <fstream>
+#include <string>
+#include <vector>
+
+#include <unistd.h>
 #include <sstream>
 
 #include "csgen/kernel/input_error.h"
@@ -214,6 +219,64 @@ TEST(ExactJson, CountOnlyKeysKeepTheirSizeNotTheirContent) {
   EXPECT_EQ(j["b"][0]["pieces"], 0);
   // What is skipped must still be JSON.
   EXPECT_THROW(parse_json_exact(R"({"pieces": [1, }]})", "t.json", {}, {"pieces"}), InputError);
+}
+
+// Streaming one top-level array (a graph file's transitions): its
+// elements come one by one with their indices, the members before it are
+// seen when it opens, and the rest of the document is kept with the
+// element count in the array's place. The file is read as a stream, so a
+// compressed file reads the same and a parse error still names its line.
+TEST(ExactJson, AStreamedArrayHandsOnItsElementsInOrder) {
+  const std::string path = ::testing::TempDir() + "/csgen_stream_" + std::to_string(::getpid()) + ".json";
+  {
+    std::ofstream f(path);
+    f << R"({"head": {"n": 2.50}, "items": [{"items": [1, 2]}, 7, [8, [9]], "x", 0.1],
+             "after": 3, "b": [{"items": []}]})";
+  }
+  std::vector<std::string> elements;
+  std::vector<std::size_t> indices;
+  nlohmann::json seen_before;
+  JsonArrayStream stream{"items", [&](nlohmann::json& before) { seen_before = before; },
+                         [&](nlohmann::json&& e, std::size_t i) {
+                           elements.push_back(e.dump());
+                           indices.push_back(i);
+                         }};
+  const nlohmann::json rest = read_json_file_exact_streaming(path, stream);
+  // A nested "items" is not the top-level array: it stays in its element.
+  EXPECT_EQ(elements, (std::vector<std::string>{R"({"items":[1,2]})", "7", "[8,[9]]", R"("x")", R"("0.1")"}));
+  EXPECT_EQ(indices, (std::vector<std::size_t>{0, 1, 2, 3, 4}));
+  EXPECT_EQ(seen_before["head"]["n"], "2.50");  // exact text, as parse_json_exact keeps it
+  EXPECT_FALSE(seen_before.contains("after"));
+  EXPECT_EQ(rest["items"], 5);
+  EXPECT_EQ(rest["after"], 3);
+  EXPECT_EQ(rest["b"][0]["items"].size(), 0u);
+  // Errors: the place of a syntax error (line 3 of the text below), a
+  // duplicate of the streamed key, and what the callbacks throw.
+  {
+    std::ofstream f(path);
+    f << "{\"items\": [1,\n 2,\n ]}";
+  }
+  try {
+    read_json_file_exact_streaming(path, stream);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.place().rfind("line 3, column", 0), 0u) << e.what();
+  }
+  {
+    std::ofstream f(path);
+    f << R"({"items": [], "items": []})";
+  }
+  EXPECT_THROW(read_json_file_exact_streaming(path, stream), InputError);
+  {
+    std::ofstream f(path);
+    f << R"({"items": [1, 2, 3]})";
+  }
+  JsonArrayStream refusing{"items", [](nlohmann::json&) {},
+                           [&](nlohmann::json&&, std::size_t i) {
+                             if (i == 1) throw InputError(path, "items[1]", "refused");
+                           }};
+  EXPECT_THROW(read_json_file_exact_streaming(path, refusing), InputError);
+  std::remove(path.c_str());
 }
 
 // Large polygons (issue 15): validation sorts the vertices to find

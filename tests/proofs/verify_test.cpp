@@ -927,6 +927,44 @@ TEST(Verify, DuplicatesAndEmptyGraphsAreRefuted) {
   std::remove(path.c_str());
 }
 
+// The checker reads a graph file as a stream: when the transitions come
+// after the format, the scene and the states (as csgen writes them, and as
+// nlohmann writes keys: sorted), each is checked as soon as it is read.
+// JSON members may come in any order, though: a file whose transitions
+// come first is checked whole, with the same verdicts.
+TEST(Verify, TheFilesMembersMayComeInAnyOrder) {
+  std::ifstream in(generated("segment_triangle.json"));
+  const json original = json::parse(in);
+  const std::string path = temp_path("order");
+  auto transitions_first = [](const json& g) {
+    std::string text = "{\"transitions\": " + g["transitions"].dump();
+    for (const char* key : {"stats", "states", "scene", "format"}) text += ", \"" + std::string(key) + "\": " + g[key].dump();
+    return text + "}";
+  };
+  write(path, original.dump());
+  const proofs::VerifyReport streamed = verify(path);
+  write(path, transitions_first(original));
+  const proofs::VerifyReport whole = verify(path);
+  ASSERT_TRUE(streamed.ok);
+  ASSERT_TRUE(whole.ok) << whole.failures[0].item << ": " << whole.failures[0].reason;
+  EXPECT_EQ(whole.states, streamed.states);
+  EXPECT_EQ(whole.transitions, original["transitions"].size());
+  EXPECT_EQ(whole.transitions, streamed.transitions);
+  EXPECT_EQ(whole.pieces, streamed.pieces);
+  // A duplicate: the same refutation either way.
+  json g = original;
+  json copy = g["transitions"][3];
+  copy["id"] = g["transitions"].size();
+  g["transitions"].push_back(copy);
+  for (const std::string& text : {g.dump(), transitions_first(g)}) {
+    write(path, text);
+    const proofs::VerifyReport r = verify(path);
+    ASSERT_FALSE(r.ok);
+    EXPECT_EQ(r.failures[0].reason, "duplicates transition 3 (a transition is identified by its two states)");
+  }
+  std::remove(path.c_str());
+}
+
 TEST(Verify, TheEmbeddedSceneMustBeTheUsersScene) {
   // --scene: the segment-triangle graph checked against its own scene file
   // (equal), against the same scene with its numbers written otherwise
@@ -975,6 +1013,9 @@ TEST(Verify, RejectsReversalsThatAreNotTheOppositeMotion) {
   };
   // Naming transition 0 (the seed's first motion, not this one's opposite).
   expect_rejected(text.substr(0, digits) + "0" + text.substr(digits_end), "is not the opposite motion");
+  // Naming one beyond the last (known only once the whole file is read:
+  // the checker reads the transitions as a stream).
+  expect_rejected(text.substr(0, digits) + "999999" + text.substr(digits_end), "reverse_of names no transition");
   // Claiming it leaves a region: it starts where its reverse ended, at no
   // representative.
   const std::size_t brace = text.find('{', line) + 1;

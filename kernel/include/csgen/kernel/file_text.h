@@ -10,6 +10,7 @@
 
 #include <cstddef>
 #include <memory>
+#include <istream>
 #include <ostream>
 #include <string>
 #include <string_view>
@@ -24,6 +25,25 @@ std::string read_file_text(const std::string& path, std::size_t max_bytes);
 // At most the first `n` bytes of the file's text (decompressed if zstd);
 // empty when it cannot be read. For sniffing a file's kind.
 std::string read_file_head(const std::string& path, std::size_t n);
+
+// The file's text as a stream, decompressed as it is read when it is zstd
+// data: the text is never held whole. The constructor throws InputError when
+// the file cannot be opened; reading throws InputError (naming `path`) when
+// it cannot be read, when the zstd data is corrupt or truncated, or past
+// `max_bytes` of text. Those errors pass through readers that use the
+// stream's buffer directly (nlohmann's parser does); istream's own
+// operations would turn them into badbit.
+class TextIStream : public std::istream {
+ public:
+  TextIStream(const std::string& path, std::size_t max_bytes);
+  ~TextIStream() override;
+  TextIStream(const TextIStream&) = delete;
+  TextIStream& operator=(const TextIStream&) = delete;
+
+ private:
+  class Buffer;
+  std::unique_ptr<Buffer> buffer_;
+};
 
 // Whether `path` names a compressed file: it ends in ".zst".
 bool wants_zstd(const std::string& path);

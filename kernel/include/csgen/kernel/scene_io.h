@@ -8,6 +8,7 @@
 #include <nlohmann/json_fwd.hpp>
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <string_view>
 #include <vector>
@@ -33,6 +34,25 @@ nlohmann::json parse_json_exact(std::string_view text, const std::string& file, 
                                 const std::vector<std::string>& count_only = {});
 nlohmann::json read_json_file_exact(const std::string& path, const JsonLimits& limits = {},
                                     const std::vector<std::string>& count_only = {});
+
+// Reading a document whose bulk is one top-level array (a graph file's
+// transitions) without holding that array: its elements are handed to
+// `element` one at a time as they are parsed (each a DOM of its own, freed
+// when the call returns), and `opened` is called when the array starts,
+// with the members read before it (a reader can prepare what the elements
+// need when the file writes them first, and release the members it has
+// taken in, e.g. by setting them to null). The returned DOM holds the rest of
+// the document, and under `key` the number of elements handed on. Errors
+// thrown by the callbacks pass through.
+struct JsonArrayStream {
+  std::string key;
+  std::function<void(nlohmann::json& before)> opened;
+  std::function<void(nlohmann::json&& element, std::size_t index)> element;
+};
+// The file is read as a stream (TextIStream: decompressed as it is read),
+// so neither its text nor that array is ever held whole.
+nlohmann::json read_json_file_exact_streaming(const std::string& path, const JsonArrayStream& stream,
+                                              const JsonLimits& limits = {});
 
 // An exact number from a JSON value (number or numeric string).
 Rational json_exact_number(const nlohmann::json& v, const std::string& file, const std::string& place,
