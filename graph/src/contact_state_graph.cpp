@@ -199,6 +199,7 @@ class GraphBuilder {
   std::deque<WorkItem> frontier_;
   std::mutex stats_mutex_;
   std::size_t checked_ = 0;
+  std::shared_ptr<TextSpool> spool_;  // graph_.witness_spool, writable
   std::size_t compacted_ = 0;  // transitions before this one have compact witnesses (options_.compact_witnesses)
   std::set<ContactFormation> hypothesized_cfs_;
   std::map<std::pair<int, ContactFormation>, Failure> failed_;
@@ -328,12 +329,16 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
 void GraphBuilder::compact_witnesses() {
   auto& ts = graph_.transitions;
   if (!options_.compact_witnesses || compacted_ >= ts.size()) return;
+  if (!spool_) {
+    spool_ = std::make_shared<TextSpool>();
+    graph_.witness_spool = spool_;
+  }
   parallel_for(ts.size() - compacted_, [&](std::size_t k) {
     Transition& t = ts[compacted_ + k];
     if (!t.witness) return;
     std::string text;
     append_witness_text(text, *t.witness);
-    t.witness_zstd = zstd_compress(text);
+    t.witness_spooled = spool_->append(text);
     t.witness_samples = std::move(t.witness->samples);
     t.witness.reset();
   });

@@ -241,13 +241,14 @@ namespace {
 
 // A transition's witness as the file's text, from whichever form it is
 // kept in (the structure, or compact: the text compressed); false if none.
-bool append_transition_witness(std::string& out, const Transition& t) {
+bool append_transition_witness(std::string& out, const ContactStateGraph& graph, const Transition& t) {
   if (t.witness) {
     append_witness(out, *t.witness);
     return true;
   }
-  if (t.witness_zstd.empty()) return false;
-  out += zstd_decompress(t.witness_zstd);
+  if (!t.witness_spooled) return false;
+  if (!graph.witness_spool) throw std::logic_error("a spooled witness without the graph's spool");
+  out += graph.witness_spool->read(*t.witness_spooled);
   return true;
 }
 
@@ -255,7 +256,7 @@ bool append_transition_witness(std::string& out, const Transition& t) {
 std::string transition_line(const ContactStateGraph& graph, const json& item_json, std::size_t i) {
   std::string item = item_json.dump();
   std::string witness;
-  if (append_transition_witness(witness, graph.transitions[i])) {
+  if (append_transition_witness(witness, graph, graph.transitions[i])) {
     item.pop_back();  // the closing brace
     item += ",\"certificate\":" + witness + '}';
   }
@@ -345,11 +346,11 @@ namespace {
 // float-only one the numeric path's.
 std::vector<std::vector<double>> drawn_samples(const ContactStateGraph& g, const Transition& t) {
   if (t.witness) return t.witness->samples;
-  if (!t.witness_zstd.empty()) return t.witness_samples;
+  if (t.witness_spooled) return t.witness_samples;
   if (t.reverse_of >= 0) {
     const Transition& r = g.transitions[std::size_t(t.reverse_of)];
     if (r.witness) return {r.witness->samples.rbegin(), r.witness->samples.rend()};
-    if (!r.witness_zstd.empty()) return {r.witness_samples.rbegin(), r.witness_samples.rend()};
+    if (r.witness_spooled) return {r.witness_samples.rbegin(), r.witness_samples.rend()};
   }
   return t.samples;
 }
@@ -415,7 +416,7 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
       const Transition& r = g.transitions[std::size_t(t.reverse_of)];
       tj["to_region"] = g.states[std::size_t(t.to)].region_of(r.from_representative);
     }
-    if (std::string text; with_witnesses && append_transition_witness(text, t)) tj["certificate"] = json::parse(text);
+    if (std::string text; with_witnesses && append_transition_witness(text, g, t)) tj["certificate"] = json::parse(text);
     transitions.push_back(tj);
   }
   j["transitions"] = transitions;

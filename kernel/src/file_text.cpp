@@ -3,12 +3,18 @@
 #include <zstd.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstdlib>
+#include <cstring>
 #include <fstream>
 #include <stdexcept>
 #include <streambuf>
 #include <vector>
 
 #include "csgen/kernel/input_error.h"
+
+#include <fcntl.h>
+#include <unistd.h>
 
 namespace csgen {
 namespace {
@@ -257,6 +263,43 @@ TextIStream::TextIStream(const std::string& path, std::size_t max_bytes)
 }
 
 TextIStream::~TextIStream() = default;
+
+TextSpool::TextSpool() {
+  const char* env = std::getenv("TMPDIR");
+  const std::string dir = env && *env ? env : "/tmp";
+  std::string name = dir + "/csgen-spool-XXXXXX";
+  fd_ = ::mkstemp(name.data());
+  if (fd_ < 0) throw std::runtime_error("cannot make a temporary file in " + dir + " (set TMPDIR): " + std::strerror(errno));
+  ::unlink(name.c_str());
+}
+
+TextSpool::~TextSpool() {
+  if (fd_ >= 0) ::close(fd_);
+}
+
+TextSpool::Handle TextSpool::append(std::string_view text) {
+  const std::string frame = zstd_compress(text);
+  // Each frame gets its own place; writes to distinct places need no lock.
+  const Handle h{end_.fetch_add(frame.size()), frame.size()};
+  for (std::size_t done = 0; done < frame.size();) {
+    const ssize_t n = ::pwrite(fd_, frame.data() + done, frame.size() - done, off_t(h.offset + done));
+    if (n <= 0) throw std::runtime_error(std::string("cannot write the temporary witness file: ") + std::strerror(errno));
+    done += std::size_t(n);
+  }
+  return h;
+}
+
+std::string TextSpool::read(const Handle& handle) const {
+  std::string frame(handle.size, '\0');
+  for (std::size_t done = 0; done < frame.size();) {
+    const ssize_t n = ::pread(fd_, frame.data() + done, frame.size() - done, off_t(handle.offset + done));
+    if (n <= 0) throw std::runtime_error(std::string("cannot read the temporary witness file: ") + std::strerror(errno));
+    done += std::size_t(n);
+  }
+  return zstd_decompress(frame);
+}
+
+std::uint64_t TextSpool::bytes() const { return end_.load(); }
 
 ZstdOStream::ZstdOStream(std::ostream& sink, int level)
     : std::ostream(nullptr), buffer_(std::make_unique<Buffer>(sink, level)) {

@@ -294,7 +294,8 @@ TEST(Graph, TheGraphFileIsTheSameTextWrittenOnSeveralThreads) {
 
 TEST(Graph, CompactWitnessesWriteTheSameFile) {
   // Issue 16: with compact_witnesses (what `csgen generate` uses) each
-  // witness is kept only as its graph-file text, compressed, once its BFS
+  // witness is kept only as its graph-file text, compressed into the
+  // graph's witness spool (a temporary file), once its BFS
   // round is merged. The file must not change: the same JSON, timings
   // aside, witnesses and their drawing samples included (the channel
   // scene, 140 transitions).
@@ -306,7 +307,7 @@ TEST(Graph, CompactWitnessesWriteTheSameFile) {
     std::size_t kept = 0, packed = 0;
     for (const auto& t : g.transitions) {
       kept += t.witness.has_value();
-      packed += !t.witness_zstd.empty();
+      packed += t.witness_spooled.has_value();
     }
     // Every certified transition's witness is in the one form asked for.
     EXPECT_EQ(compact ? kept : packed, 0u);

@@ -8,6 +8,8 @@
 #include <iterator>
 #include <sstream>
 #include <string>
+#include <thread>
+#include <vector>
 
 #include <unistd.h>
 
@@ -150,6 +152,30 @@ TEST(FileText, AStreamHandsOutTheWholeTextOfLargeFiles) {
   write_raw(path, "\x28\xb5");
   EXPECT_EQ(streamed(path, 10), "\x28\xb5");
   std::remove(path.c_str());
+}
+
+// The generator's witness spool: what goes in comes back, by handle, from
+// any thread, and takes compressed space on disk, not memory.
+TEST(TextSpool, ReadsBackEveryTextByItsHandle) {
+  TextSpool spool;
+  const std::string big = sample_text();
+  std::vector<std::string> texts = {"", "one", big, "{\"certificate\": []}"};
+  std::vector<TextSpool::Handle> handles;
+  for (const std::string& t : texts) handles.push_back(spool.append(t));
+  for (std::size_t k = 0; k < texts.size(); ++k) EXPECT_EQ(spool.read(handles[k]), texts[k]) << k;
+  // The sample text repeats like a witness: its frame is at least five times smaller.
+  EXPECT_LT(handles[2].size * 5, big.size());
+  EXPECT_EQ(spool.bytes(), handles[0].size + handles[1].size + handles[2].size + handles[3].size);
+  // Appended from 4 threads at once: each text under its own handle.
+  std::vector<TextSpool::Handle> parallel(64);
+  std::vector<std::thread> pool;
+  for (int w = 0; w < 4; ++w)
+    pool.emplace_back([&, w] {
+      for (std::size_t k = std::size_t(w); k < parallel.size(); k += 4) parallel[k] = spool.append("text " + std::to_string(k));
+    });
+  for (auto& th : pool) th.join();
+  for (std::size_t k = 0; k < parallel.size(); ++k) EXPECT_EQ(spool.read(parallel[k]), "text " + std::to_string(k));
+  EXPECT_EQ(spool.read(handles[2]), big);  // still there
 }
 
 TEST(FileText, AMissingFileCannotBeOpened) {

@@ -13,10 +13,12 @@
 #include <array>
 #include <functional>
 #include <map>
+#include <memory>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "csgen/kernel/file_text.h"
 #include "csgen/motion/transition.h"
 
 namespace csgen {
@@ -62,9 +64,10 @@ struct Transition {
   std::string variant;                    // search variant that found it
   std::optional<WitnessPath> witness;     // certified mode
   // GenerateOptions::compact_witnesses: the witness kept only as the graph
-  // file's text of it, one zstd frame (a tenth of the memory), and its
-  // drawing samples; `witness` is then empty.
-  std::string witness_zstd;
+  // file's text of it, one zstd frame in the graph's witness spool (on
+  // disk: ContactStateGraph::witness_spool), and its drawing samples;
+  // `witness` is then empty.
+  std::optional<TextSpool::Handle> witness_spooled;
   std::vector<std::vector<double>> witness_samples;
   std::vector<std::vector<double>> samples;  // a few configurations along the path, for drawing
   bool certified = false;                 // false: float-only, or kept uncertified on request
@@ -122,6 +125,9 @@ struct ContactStateGraph {
   std::vector<ContactState> states;
   std::vector<Transition> transitions;
   GraphStats stats;
+  // Where compact witnesses are kept (Transition::witness_spooled); shared
+  // by copies of the graph, and gone with the last of them.
+  std::shared_ptr<const TextSpool> witness_spool;
 
   int find(const ContactFormation& cf) const;  // state id, or -1
   // Undirected adjacency: neighbours of each state.
@@ -145,9 +151,11 @@ struct GenerateOptions {
   int samples_per_state = 6;    // float configurations of each new state's CF looked at for other regions
   bool reverse_arrivals = true; // failed arrivals into CFs that are no state: certify the CF, search the opposite departure
   // Keep each transition's witness only as its graph-file text, compressed
-  // (Transition::witness_zstd), once its BFS round is merged: memory grows by
-  // about 6 KB per transition instead of about 50 KB (the paper's example).
-  // For callers that write the graph rather than take its witnesses apart.
+  // into a temporary file (Transition::witness_spooled), once its BFS round
+  // is merged: memory then holds no witness beyond the round's, about 1.5 KB
+  // per transition (its drawing samples) instead of about 25 KB (the
+  // paper's example). For callers that write the graph rather than take
+  // its witnesses apart.
   bool compact_witnesses = false;
   std::function<void(const GenerateProgress&)> progress;  // called now and then
   // Called for every hypothesis checked, in BFS order (for --log).

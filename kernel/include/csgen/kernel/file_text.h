@@ -8,7 +8,9 @@
 // Writers compress when the file name ends in ".zst" (`wants_zstd`).
 // libzstd is used privately: this header names none of it.
 
+#include <atomic>
 #include <cstddef>
+#include <cstdint>
 #include <memory>
 #include <istream>
 #include <ostream>
@@ -43,6 +45,30 @@ class TextIStream : public std::istream {
  private:
   class Buffer;
   std::unique_ptr<Buffer> buffer_;
+};
+
+// Texts kept on disk rather than in memory: each appended text becomes one
+// zstd frame in an anonymous temporary file (in $TMPDIR, else /tmp; unlinked
+// as soon as it is made, so it goes with the process) and is read back by
+// the handle append returned. Safe to use from several threads. Throws
+// std::runtime_error when the file cannot be made, written or read (an
+// exhausted resource, not bad input).
+class TextSpool {
+ public:
+  struct Handle {
+    std::uint64_t offset = 0, size = 0;  // the frame's place in the file
+  };
+  TextSpool();
+  ~TextSpool();
+  TextSpool(const TextSpool&) = delete;
+  TextSpool& operator=(const TextSpool&) = delete;
+  Handle append(std::string_view text);
+  std::string read(const Handle& handle) const;
+  std::uint64_t bytes() const;  // written so far (compressed)
+
+ private:
+  int fd_ = -1;
+  std::atomic<std::uint64_t> end_{0};
 };
 
 // Whether `path` names a compressed file: it ends in ".zst".
