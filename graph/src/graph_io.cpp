@@ -131,29 +131,110 @@ void append_piece(std::string& out, const CertifiedPiece& p) {
   out += '}';
 }
 
-json segment_json_without_pieces(const CertifiedSegment& cs) {
-  const PathSegment& seg = cs.segment;
-  json rows = json::array();
-  for (const auto& r : seg.rows) {
-    rows.push_back({{"label", r.label}, {"p0", polynomial_to_json(r.p0)}, {"p1", polynomial_to_json(r.p1)}});
+// The rest of a witness by hand too, in the form nlohmann's dump() gives
+// (keys sorted, no blanks): building it as a JSON tree and dumping that was
+// half of the witness text's cost (the rows' polynomials), which every
+// certified transition pays once (compact_witnesses, or the file's writing).
+void append_string(std::string& out, const std::string& text) {
+  if (text.find_first_of("\"\\") == std::string::npos &&
+      std::none_of(text.begin(), text.end(), [](char c) { return static_cast<unsigned char>(c) < 0x20; })) {
+    out += '"';
+    out += text;
+    out += '"';
+  } else {
+    out += json(text).dump();  // (escapes: never in csgen's own labels)
   }
-  json sj = {{"kind", to_string(seg.kind)},
-             {"holds", cf_json(seg.holds)},
-             {"rows", rows},
-             {"end_box", box_json(cs.end_box)},
-             {"end_tightened", cs.end_tightened}};
-  if (seg.end_cf) {
-    sj["end_cf"] = cf_json(*seg.end_cf);
-    sj["end_side"] = seg.end_side > 0 ? "s=1" : "s=0";
-  }
-  if (cs.end_tightened) sj["end_centre"] = exact_vector(cs.end_centre);
-  return sj;
 }
 
-json endpoint_json(const WitnessPath& path) {
-  json e = {{"box", box_json(path.endpoint)}, {"tightened", path.endpoint_tightened}};
-  if (path.endpoint_tightened) e["centre"] = exact_vector(path.endpoint_centre);
-  return e;
+template <class List, class Each>
+void append_list(std::string& out, const List& list, Each&& each) {
+  out += '[';
+  bool first = true;
+  for (const auto& x : list) {
+    if (!first) out += ',';
+    first = false;
+    each(x);
+  }
+  out += ']';
+}
+
+void append_exact_list(std::string& out, const std::vector<Rational>& v) {
+  append_list(out, v, [&](const Rational& x) { append_string(out, to_exact_string(x)); });
+}
+
+void append_exact_box(std::string& out, const Box& b) {
+  out += '[';
+  for (std::size_t i = 0; i < b.size(); ++i) {
+    if (i) out += ',';
+    out += '[';
+    append_string(out, to_exact_string(b.lo[i]));
+    out += ',';
+    append_string(out, to_exact_string(b.hi[i]));
+    out += ']';
+  }
+  out += ']';
+}
+
+void append_cf(std::string& out, const ContactFormation& cf) {
+  append_list(out, cf, [&](const PrincipalContact& pc) { append_string(out, to_string(pc)); });
+}
+
+// polynomial_to_json's form: [["c", "x0", "y1"], ["c", "x2"], ["c"], ...].
+void append_polynomial(std::string& out, const QuadraticPolynomial& p) {
+  auto var = [&](int v) {
+    out += ",\"";
+    out += v % 2 == 0 ? 'x' : 'y';
+    out += std::to_string(v / 2);
+    out += '"';
+  };
+  append_list(out, p.terms(), [&](const Term& t) {
+    out += '[';
+    append_string(out, to_exact_string(t.c));
+    if (t.i >= 0) var(t.i);
+    if (t.j >= 0) var(t.j);
+    out += ']';
+  });
+}
+
+// A segment's object without its closing brace (the pieces follow).
+void append_segment_head(std::string& out, const CertifiedSegment& cs) {
+  const PathSegment& seg = cs.segment;
+  out += "{\"end_box\":";
+  append_exact_box(out, cs.end_box);
+  if (cs.end_tightened) {
+    out += ",\"end_centre\":";
+    append_exact_list(out, cs.end_centre);
+  }
+  if (seg.end_cf) {
+    out += ",\"end_cf\":";
+    append_cf(out, *seg.end_cf);
+    out += seg.end_side > 0 ? ",\"end_side\":\"s=1\"" : ",\"end_side\":\"s=0\"";
+  }
+  out += cs.end_tightened ? ",\"end_tightened\":true" : ",\"end_tightened\":false";
+  out += ",\"holds\":";
+  append_cf(out, seg.holds);
+  out += ",\"kind\":";
+  append_string(out, to_string(seg.kind));
+  out += ",\"rows\":";
+  append_list(out, seg.rows, [&](const auto& r) {
+    out += "{\"label\":";
+    append_string(out, r.label);
+    out += ",\"p0\":";
+    append_polynomial(out, r.p0);
+    out += ",\"p1\":";
+    append_polynomial(out, r.p1);
+    out += '}';
+  });
+}
+
+void append_endpoint(std::string& out, const WitnessPath& path) {
+  out += "{\"box\":";
+  append_exact_box(out, path.endpoint);
+  if (path.endpoint_tightened) {
+    out += ",\"centre\":";
+    append_exact_list(out, path.endpoint_centre);
+  }
+  out += path.endpoint_tightened ? ",\"tightened\":true}" : ",\"tightened\":false}";
 }
 
 // The witness as JSON text: each segment's object with "pieces" appended.
@@ -161,9 +242,8 @@ void append_witness(std::string& out, const WitnessPath& path) {
   out += "{\"segments\":[";
   for (std::size_t k = 0; k < path.segments.size(); ++k) {
     if (k) out += ',';
-    std::string seg = segment_json_without_pieces(path.segments[k]).dump();
-    seg.pop_back();  // the closing brace
-    out += seg + ",\"pieces\":[";
+    append_segment_head(out, path.segments[k]);
+    out += ",\"pieces\":[";
     const auto& pieces = path.segments[k].pieces;
     for (std::size_t p = 0; p < pieces.size(); ++p) {
       if (p) out += ',';
@@ -171,7 +251,9 @@ void append_witness(std::string& out, const WitnessPath& path) {
     }
     out += "]}";
   }
-  out += "],\"endpoint\":" + endpoint_json(path).dump() + "}";
+  out += "],\"endpoint\":";
+  append_endpoint(out, path);
+  out += '}';
 }
 
 }  // namespace
