@@ -16,6 +16,7 @@
 
 #include "csgen/graph/contact_state_graph.h"
 #include "csgen/graph/graph_io.h"
+#include "csgen/motion/certificate_json.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/hypotheses.h"
 #include "csgen/topology/neighbours.h"
@@ -317,6 +318,52 @@ TEST(Graph, CompactWitnessesWriteTheSameFile) {
   const nlohmann::json full = text(false);
   EXPECT_EQ(full.at("transitions").size(), 140u);
   EXPECT_EQ(text(true), full);
+}
+
+TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
+  // The witnesses are written as text by hand (most of a graph file; a JSON
+  // tree of them cost more than the search). Read back, each segment's rows
+  // are polynomial_to_json's form of its rows, its CFs and box their
+  // strings, for every witness of a generated graph (the channel scene:
+  // approach, change and departure segments, tightened ends among them).
+  GenerateOptions o;
+  const ContactStateGraph g = generate_graph(scene("channel.json"), o);
+  std::size_t checked = 0, tightened = 0;
+  auto cf_strings = [](const ContactFormation& cf) {
+    nlohmann::json a = nlohmann::json::array();
+    for (const auto& pc : cf) a.push_back(to_string(pc));
+    return a;
+  };
+  for (const auto& t : g.transitions) {
+    if (!t.witness) continue;
+    std::string text;
+    append_witness_text(text, *t.witness);
+    const nlohmann::json w = nlohmann::json::parse(text);
+    ASSERT_EQ(w.at("segments").size(), t.witness->segments.size());
+    for (std::size_t k = 0; k < t.witness->segments.size(); ++k) {
+      const CertifiedSegment& cs = t.witness->segments[k];
+      const nlohmann::json& sj = w["segments"][k];
+      ASSERT_EQ(sj.at("rows").size(), cs.segment.rows.size());
+      for (std::size_t r = 0; r < cs.segment.rows.size(); ++r) {
+        EXPECT_EQ(sj["rows"][r].at("label"), cs.segment.rows[r].label);
+        EXPECT_EQ(sj["rows"][r].at("p0"), polynomial_to_json(cs.segment.rows[r].p0));
+        EXPECT_EQ(sj["rows"][r].at("p1"), polynomial_to_json(cs.segment.rows[r].p1));
+      }
+      EXPECT_EQ(sj.at("holds"), cf_strings(cs.segment.holds));
+      EXPECT_EQ(sj.at("kind"), to_string(cs.segment.kind));
+      EXPECT_EQ(sj.contains("end_cf"), cs.segment.end_cf.has_value());
+      if (cs.segment.end_cf) EXPECT_EQ(sj["end_cf"], cf_strings(*cs.segment.end_cf));
+      ASSERT_EQ(sj.at("end_box").size(), cs.end_box.size());
+      EXPECT_EQ(sj["end_box"][0][1], to_exact_string(cs.end_box.hi[0]));
+      EXPECT_EQ(sj.at("end_tightened"), cs.end_tightened);
+      EXPECT_EQ(sj.at("pieces").size(), cs.pieces.size());
+      tightened += cs.end_tightened;
+    }
+    EXPECT_EQ(w.at("endpoint").at("tightened"), t.witness->endpoint_tightened);
+    ++checked;
+  }
+  EXPECT_GT(checked, 100u);
+  EXPECT_GT(tightened, 0u);
 }
 
 // The notch scene: non-convex A (a V-shaped notch with its reflex bottom v4)
