@@ -177,6 +177,12 @@ MpfiInterval atan2(const MpfiInterval& y, const MpfiInterval& x) {
   return r;
 }
 
+MpfiInterval tan(const MpfiInterval& x) {
+  MpfiInterval r(x.precision(), 0);
+  mpfi_tan(r.value_, x.value_);
+  return r;
+}
+
 Sign sign_of(const MpfiInterval& i) {
   if (mpfi_is_strictly_pos(i.get())) return Sign::Positive;
   if (mpfi_is_strictly_neg(i.get())) return Sign::Negative;

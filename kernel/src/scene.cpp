@@ -5,6 +5,7 @@
 
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/interval.h"
+#include "csgen/kernel/mpfi_interval.h"
 
 namespace csgen {
 namespace {
@@ -143,6 +144,13 @@ Chain::Chain(std::vector<Rational> lengths, std::vector<JointLimit> limits, cons
     }
     if (l.lo_deg >= l.hi_deg) {
       throw InputError(file, where, "lower limit must be below upper limit");
+    }
+    for (const Rational& degrees : {l.lo_deg, l.hi_deg}) {
+      // L / 2 lies in (-90, 90) degrees: tan is finite and increasing there.
+      const MpfiInterval::Precision prec = 128;
+      const MpfiInterval half = MpfiInterval(degrees, prec) * MpfiInterval::pi(prec) / MpfiInterval(Rational(360), prec);
+      const MpfiInterval t = tan(half);
+      limit_half_tangents_.push_back({t.lower(), t.upper()});
     }
   }
 }

@@ -213,6 +213,15 @@ class BoxSigns {
       return sign_of(Rational(along == Sign::Positive ? 0 : 180) - degrees);
     }
     auto [c, s] = turn_components(at(prev), at(mid), at(next));
+    if constexpr (std::is_same_v<NT, Interval>) {
+      // The double-interval filter first (atan2 in MPFI costs microseconds:
+      // most of a scene with joint limits was spent there).
+      const JointLimit& lim = chain().joint_limit(j);
+      if (degrees == lim.lo_deg || degrees == lim.hi_deg) {
+        const Sign f = compare_turn_half_tangent(c, s, chain().limit_half_tangent(j, degrees == lim.hi_deg));
+        if (is_certain(f)) return certified(f);
+      }
+    }
     return certified(compare_atan2_degrees(NumberOps<NT>::to_mpfi(s), NumberOps<NT>::to_mpfi(c), degrees));
   }
 

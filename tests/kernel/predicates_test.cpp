@@ -1,8 +1,12 @@
 // Composite contact predicates over the exact, filtered sign source.
 
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <cmath>
 
 #include "csgen/kernel/contact_predicates.h"
+#include "csgen/kernel/interval.h"
 #include "csgen/kernel/predicate_stats.h"
 
 namespace csgen {
@@ -169,6 +173,53 @@ TEST(JointAngle, ExactLimitsAndMpfiComparisons) {
   // Folded: 180 degrees is above every limit inside (-180, 180).
   EXPECT_EQ(compare_turn_degrees_exact(Rational(-1), Rational(0), Rational(179)), Sign::Positive);
   EXPECT_EQ(compare_turn_degrees_exact(Rational(1), Rational(0), Rational(0)), Sign::Zero);
+}
+
+// The joint-limit predicate's double-interval filter (box classification
+// asks it first; MPFI's atan2 only where it cannot tell).
+Sign half_tangent_filter(double c_lo, double c_hi, double s_lo, double s_hi, const Chain& chain, bool upper) {
+  RoundingGuard guard;
+  return compare_turn_half_tangent(Interval(c_lo, c_hi), Interval(s_lo, s_hi), chain.limit_half_tangent(1, upper));
+}
+
+TEST(JointAngle, TheHalfTangentFilterDecidesAwayFromTheLimit) {
+  // Limits 53 and 60 degrees; (c, s) = (3, 4) turns by atan2(4, 3) = 53.13
+  // degrees: above 53, below 60.
+  const Chain chain({Rational(1), Rational(1)}, {{Rational(53), Rational(60)}});
+  EXPECT_EQ(half_tangent_filter(3, 3, 4, 4, chain, false), Sign::Positive);
+  EXPECT_EQ(half_tangent_filter(3, 3, 4, 4, chain, true), Sign::Negative);
+  // Nearly folded, (-1, 1/1000): 179.94 degrees, above a limit of 179
+  // (tan(89.5 deg) = 114.6 times r + c = 5e-7 is far below s).
+  const Chain wide({Rational(1), Rational(1)}, {{Rational(-179), Rational(179)}});
+  EXPECT_EQ(half_tangent_filter(-1, -1, 0.001, 0.001, wide, true), Sign::Positive);
+  EXPECT_EQ(half_tangent_filter(-1, -1, -0.001, -0.001, wide, false), Sign::Negative);
+  // Folded exactly, or a box across the fold: r + c reaches 0, no sign.
+  EXPECT_EQ(half_tangent_filter(-1, -1, 0, 0, wide, true), Sign::Uncertain);
+  EXPECT_EQ(half_tangent_filter(-1, -0.9, -0.01, 0.01, wide, true), Sign::Uncertain);
+  // A box that holds the limit's own direction: no sign either.
+  const double c60 = 0.5, s60 = std::sqrt(3.0) / 2;
+  EXPECT_EQ(half_tangent_filter(c60 - 1e-9, c60 + 1e-9, s60 - 1e-9, s60 + 1e-9, chain, true), Sign::Uncertain);
+}
+
+// Soundness: wherever the filter gives a sign, MPFI's atan2 comparison does
+// not give the other one, for random boxes of directions and random limits.
+RC_GTEST_PROP(JointAngle, TheHalfTangentFilterNeverContradictsMpfi, ()) {
+  const double theta = *rc::gen::inRange(-179999, 180000) / 1000.0 * M_PI / 180;
+  const double r = *rc::gen::inRange(1, 1000) / 100.0;
+  const double w = std::ldexp(1.0, -*rc::gen::inRange(3, 50));
+  const Rational lo = ratio(*rc::gen::inRange(-1799, 1790), 10);
+  const Rational hi = lo + ratio(*rc::gen::inRange(1, 1799 - int(std::floor(to_double(lo) * 10))), 10);
+  RC_PRE(hi < 180);
+  const Chain chain({Rational(1), Rational(1)}, {{lo, hi}});
+  const double c = r * std::cos(theta), s = r * std::sin(theta);
+  for (bool upper : {false, true}) {
+    const Sign f = half_tangent_filter(c - w, c + w, s - w, s + w, chain, upper);
+    const Sign m = compare_atan2_degrees(MpfiInterval(s - w, s + w, 128), MpfiInterval(c - w, c + w, 128), upper ? hi : lo);
+    if (is_certain(f) && is_certain(m)) RC_ASSERT(f == m);
+    // Thin boxes at least a degree from the limit are decided by the filter.
+    const double limit = to_double(upper ? hi : lo) * M_PI / 180;
+    if (w < 1e-6 && std::abs(theta - limit) > M_PI / 180) RC_ASSERT(is_certain(f));
+  }
 }
 
 }  // namespace

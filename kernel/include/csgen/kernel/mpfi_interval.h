@@ -60,6 +60,8 @@ class MpfiInterval {
 
   // atan2(y, x) in radians; the enclosure is (-pi, pi] aware.
   friend MpfiInterval atan2(const MpfiInterval& y, const MpfiInterval& x);
+  // tan(x) in radians (MPFI's enclosure; unbounded across a pole).
+  friend MpfiInterval tan(const MpfiInterval& x);
 
  private:
   explicit MpfiInterval(Precision prec, int /*uninitialised tag*/);

@@ -68,11 +68,18 @@ class Chain {
   bool has_joint_limits() const { return !limits_.empty(); }
   // Limit of joint vj (1 <= j <= n-1).
   const JointLimit& joint_limit(std::size_t j) const { return limits_[j - 1]; }
+  // Doubles [lo, hi] enclosing tan(L / 2) for joint vj's lower (upper)
+  // limit L, certified (MPFI): the double-interval filter of the joint-limit
+  // predicates (kernel/exact_signs.h, compare_turn_half_tangent).
+  const std::array<double, 2>& limit_half_tangent(std::size_t j, bool upper) const {
+    return limit_half_tangents_[2 * (j - 1) + (upper ? 1 : 0)];
+  }
 
  private:
   std::vector<Rational> lengths_;
   std::vector<Rational> lengths_squared_;
   std::vector<JointLimit> limits_;
+  std::vector<std::array<double, 2>> limit_half_tangents_;
 };
 
 // A seed as written in the scene file; its PCs are parsed by topology/, which
