@@ -1,5 +1,7 @@
 #include "csgen/graph/graph_view.h"
 
+#include "csgen/kernel/rational.h"
+
 #include <nlohmann/json.hpp>
 
 #include <algorithm>
@@ -48,6 +50,15 @@ struct ViewReader {
     if (j.is_number()) return j.get<double>();
     if (!j.is_string()) fail(place, "expected a number");
     const std::string& s = j.get_ref<const std::string&>();
+    if (s.find('/') != std::string::npos) {
+      // A fraction (exact numbers are decimals or fractions, "p/q"): read
+      // exactly, then rounded to the nearest double.
+      const ParsedNumber p = parse_exact_number(s);
+      if (!p.value) fail(place, "not a finite number: \"" + s.substr(0, 40) + "\"");
+      const double v = to_double(*p.value);
+      if (!std::isfinite(v)) fail(place, "not a finite number: \"" + s.substr(0, 40) + "\"");
+      return v;
+    }
     char* end = nullptr;
     const double v = std::strtod(s.c_str(), &end);
     if (end == s.c_str() || *end != '\0' || !std::isfinite(v)) fail(place, "not a finite number: \"" + s.substr(0, 40) + "\"");

@@ -158,6 +158,10 @@ ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limit
   return {value, {}};
 }
 
+namespace {
+constexpr std::size_t kLongDecimal = 20;
+}  // namespace
+
 std::string to_exact_string(const Rational& q) {
   mpz_class den = q.get_den();
   unsigned long twos = 0, fives = 0;
@@ -180,7 +184,15 @@ std::string to_exact_string(const Rational& q) {
   std::string digits = scaled.get_str();
   if (digits.size() <= places) digits = std::string(places - digits.size() + 1, '0') + digits;
   std::string out = digits.substr(0, digits.size() - places) + "." + digits.substr(digits.size() - places);
-  return negative ? "-" + out : out;
+  if (negative) out = "-" + out;
+  // A long decimal is a machine number (a double's exact value has up to
+  // 1074 places): its fraction is shorter, e.g. m/2^51 in 33 characters
+  // where the decimal takes 53. Short decimals, as people write them, stay.
+  if (out.size() > kLongDecimal) {
+    std::string fraction = q.get_str();
+    if (fraction.size() < out.size()) return fraction;
+  }
+  return out;
 }
 
 namespace {

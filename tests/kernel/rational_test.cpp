@@ -72,6 +72,14 @@ TEST(ExactString, TerminatingDecimalsPrintAsDecimalsOthersAsFractions) {
   EXPECT_EQ(to_exact_string(Rational(3)), "3");
   EXPECT_EQ(to_exact_string(ratio(1, 3)), "1/3");
   EXPECT_EQ(to_exact_string(ratio(-1, 80)), "-0.0125");
+  // A long decimal (a double's exact value) is written as its shorter
+  // fraction: 2^-30 has 30 decimal places ("0.000000000931322574615478515625",
+  // 32 characters) and is "1/1073741824" (12); 20 characters or fewer stay
+  // decimal even where the fraction is shorter ("-0.0125" above, not "-1/80").
+  EXPECT_EQ(to_exact_string(ratio(1, 1073741824)), "1/1073741824");
+  EXPECT_EQ(to_exact_string(ratio(-3, 1073741824)), "-3/1073741824");
+  EXPECT_EQ(to_exact_string(ratio(1, 1048576)), "1/1048576");         // 2^-20: 22 characters as a decimal
+  EXPECT_EQ(to_exact_string(ratio(1, 131072)), "0.00000762939453125");  // 2^-17: 19, stays
   // Round trip for a few values, including a dyadic rational from a double.
   for (const Rational& v : {ratio(106, 25), ratio(-7, 3), rational_from_double(0.1), ratio(1, 1024)}) {
     EXPECT_EQ(parse(to_exact_string(v).c_str()), v);

@@ -32,7 +32,10 @@ struct ParsedNumber {
 ParsedNumber parse_exact_number(std::string_view text, const NumberLimits& limits = {});
 
 // Exact text: a terminating decimal ("4.24", "-0.5", "3") when the reduced
-// denominator is 2^a 5^b, otherwise "p/q". parse_exact_number reads it back.
+// denominator is 2^a 5^b, otherwise "p/q"; a decimal longer than 20
+// characters is written as its fraction when that is shorter (a double's
+// value "2.025906765270354181751599753624759614467620849609375" as
+// "4561851744463929/2251799813685248"). parse_exact_number reads it back.
 std::string to_exact_string(const Rational& q);
 // A double's exact value, as the shorter of its terminating decimal and its
 // fraction m/2^k ("0.375", "7563057512069/2251799813685248"); a fast path
