@@ -221,8 +221,10 @@ void append_segment_head(std::string& out, const CertifiedSegment& cs) {
     append_string(out, r.label);
     out += ",\"p0\":";
     append_polynomial(out, r.p0);
-    out += ",\"p1\":";
-    append_polynomial(out, r.p1);
+    if (!(r.p1 == r.p0)) {  // (a row constant in s has p0 only: most rows are)
+      out += ",\"p1\":";
+      append_polynomial(out, r.p1);
+    }
     out += '}';
   });
 }

@@ -96,7 +96,11 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
     const json& rows = r.array(r.member(sj, "rows", sp), sp + ".rows", r.variables);
     for (std::size_t w = 0; w < rows.size(); ++w) {
       const std::string rp = sp + ".rows[" + std::to_string(w) + "]";
-      s.rows.push_back({r.poly(r.member(rows[w], "p0", rp), rp + ".p0"), r.poly(r.member(rows[w], "p1", rp), rp + ".p1")});
+      // A row constant in s may give p0 only (p1 = p0).
+      Poly p0 = r.poly(r.member(rows[w], "p0", rp), rp + ".p0");
+      const json* p1 = r.optional_member(rows[w], "p1");
+      Poly q1 = p1 ? r.poly(*p1, rp + ".p1") : p0;
+      s.rows.push_back({std::move(p0), std::move(q1)});
     }
     const json& pieces = r.array(r.member(sj, "pieces", sp), sp + ".pieces", r.limits.max_pieces);
     s.pieces.reserve(pieces.size());

@@ -328,7 +328,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   // approach, change and departure segments, tightened ends among them).
   GenerateOptions o;
   const ContactStateGraph g = generate_graph(scene("channel.json"), o);
-  std::size_t checked = 0, tightened = 0;
+  std::size_t checked = 0, tightened = 0, moving_rows = 0;
   auto cf_strings = [](const ContactFormation& cf) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& pc : cf) a.push_back(to_string(pc));
@@ -347,7 +347,11 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
       for (std::size_t r = 0; r < cs.segment.rows.size(); ++r) {
         EXPECT_EQ(sj["rows"][r].at("label"), cs.segment.rows[r].label);
         EXPECT_EQ(sj["rows"][r].at("p0"), polynomial_to_json(cs.segment.rows[r].p0));
-        EXPECT_EQ(sj["rows"][r].at("p1"), polynomial_to_json(cs.segment.rows[r].p1));
+        // A row constant in s gives p0 only (the checker reads p1 = p0).
+        const bool moving = !(cs.segment.rows[r].p1 == cs.segment.rows[r].p0);
+        EXPECT_EQ(sj["rows"][r].contains("p1"), moving);
+        if (moving) EXPECT_EQ(sj["rows"][r].at("p1"), polynomial_to_json(cs.segment.rows[r].p1));
+        moving_rows += moving;
       }
       EXPECT_EQ(sj.at("holds"), cf_strings(cs.segment.holds));
       EXPECT_EQ(sj.at("kind"), to_string(cs.segment.kind));
@@ -364,6 +368,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   }
   EXPECT_GT(checked, 100u);
   EXPECT_GT(tightened, 0u);
+  EXPECT_GT(moving_rows, checked);  // every segment has a moving row (its progress), most have one
 }
 
 // The notch scene: non-convex A (a V-shaped notch with its reflex bottom v4)

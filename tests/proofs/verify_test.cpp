@@ -507,7 +507,7 @@ std::vector<Mutation> mutations(const json& original) {
                [=](json& g) {
                  json& seg = state_where(g, joined)["joins"][0]["certificate"]["segments"].back();
                  for (auto& row : seg["rows"]) {
-                   if (row["p0"] == row["p1"]) continue;  // (the CF's equations)
+                   if (!row.contains("p1")) continue;  // (the CF's equations: constant in s, p0 only)
                    for (auto& term : row["p1"])
                      if (term.size() == 1) term[0] = str(num(term[0]) + Rational(1, 1000));  // the constant
                    return;
