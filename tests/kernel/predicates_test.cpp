@@ -222,5 +222,20 @@ RC_GTEST_PROP(JointAngle, TheHalfTangentFilterNeverContradictsMpfi, ()) {
   }
 }
 
+// The exact sign source asks the same filter first: its answer must be the
+// exact comparison's, for random rational chains and limits.
+RC_GTEST_PROP(JointAngle, ExactSignsAgreeWithTheExactComparison, ()) {
+  Fixture f;
+  const int lo = *rc::gen::inRange(-179, 178);
+  const int hi = *rc::gen::inRange(lo + 1, 180);
+  const Chain chain({Rational(1), Rational(1)}, {{Rational(lo), Rational(hi)}});
+  std::vector<ExactPoint> pts;
+  for (int k = 0; k < 3; ++k) pts.push_back({ratio(*rc::gen::inRange(-1000, 1000), 97), ratio(*rc::gen::inRange(-1000, 1000), 89)});
+  RC_PRE(pts[0] != pts[1] && pts[1] != pts[2]);
+  const ExactSigns signs(f.triangle, chain, pts);
+  auto [c, s] = turn_components(pts[0], pts[1], pts[2]);
+  for (const Rational& limit : {Rational(lo), Rational(hi)}) RC_ASSERT(signs.joint_turn_minus(1, limit) == compare_turn_degrees_exact(c, s, limit));
+}
+
 }  // namespace
 }  // namespace csgen
