@@ -182,9 +182,10 @@ class ZstdOStream::Buffer : public std::streambuf {
 // as it is read. Errors are InputErrors thrown from underflow().
 class TextIStream::Buffer : public std::streambuf {
  public:
-  Buffer(const std::string& path, std::size_t max_bytes)
+  Buffer(const std::string& path, std::size_t max_bytes, std::size_t max_held)
       : path_(path),
         max_bytes_(max_bytes),
+        max_held_(max_held),
         file_(path, std::ios::binary),
         raw_(ZSTD_DStreamInSize()),
         text_(std::max(ZSTD_DStreamOutSize(), raw_.size())) {  // (text_ takes a first plain chunk whole)
@@ -200,12 +201,48 @@ class TextIStream::Buffer : public std::streambuf {
  protected:
   int_type underflow() override {
     if (gptr() < egptr()) return traits_type::to_int_type(*gptr());
+    count_lines(egptr());  // (the chunk handed out before)
     const std::size_t n = zstd_ ? next_decompressed() : next_plain();
     if (n == 0) return traits_type::eof();
+    chunk_start_ = total_;
     total_ += n;
     if (total_ > max_bytes_) throw InputError(path_, "", too_large(max_bytes_) + (zstd_ ? " once decompressed" : ""));
+    if (total_ - released_ > max_held_) {
+      throw InputError(path_, "", "more than " + std::to_string(max_held_ >> 20) + " MiB of text to hold at once");
+    }
     setg(text_.data(), text_.data(), text_.data() + n);
     return traits_type::to_int_type(*gptr());
+  }
+
+ public:
+  // The text read so far is no longer held by the reader (TextIStream::release).
+  void release() { released_ = total_ - std::size_t(egptr() - gptr()); }
+
+  // "line L, column C" of byte `position` when it lies in the chunk being
+  // read (where a parser stops), else "byte N": the text before is gone.
+  std::string where(std::size_t position) const {
+    if (position < chunk_start_ || position > total_) return "byte " + std::to_string(position);
+    std::size_t line = lines_, column_start = last_line_start_;
+    const char* base = eback();
+    for (std::size_t i = chunk_start_; i < position; ++i) {
+      if (base[i - chunk_start_] == '\n') {
+        ++line;
+        column_start = i + 1;
+      }
+    }
+    return "line " + std::to_string(line) + ", column " + std::to_string(position - column_start + 1);
+  }
+
+ private:
+  // Lines and the start of the last one, up to the end of the chunk that ends at `end`.
+  void count_lines(const char* end) {
+    if (!eback()) return;
+    for (const char* c = eback(); c < end; ++c) {
+      if (*c == '\n') {
+        ++lines_;
+        last_line_start_ = chunk_start_ + std::size_t(c - eback()) + 1;
+      }
+    }
   }
 
  private:
@@ -255,12 +292,21 @@ class TextIStream::Buffer : public std::streambuf {
   std::size_t raw_size_ = 0, raw_pos_ = 0;
   std::size_t last_ = 0;   // ZSTD_decompressStream's last answer: 0 at a frame's end
   std::size_t total_ = 0;  // text handed out
+  std::size_t max_held_;
+  std::size_t released_ = 0;      // text the reader no longer holds
+  std::size_t chunk_start_ = 0;   // offset of the chunk being read
+  std::size_t lines_ = 1;         // the line the chunk starts in
+  std::size_t last_line_start_ = 0;
 };
 
-TextIStream::TextIStream(const std::string& path, std::size_t max_bytes)
-    : std::istream(nullptr), buffer_(std::make_unique<Buffer>(path, max_bytes)) {
+TextIStream::TextIStream(const std::string& path, std::size_t max_bytes, std::size_t max_held)
+    : std::istream(nullptr), buffer_(std::make_unique<Buffer>(path, max_bytes, std::min(max_bytes, max_held))) {
   rdbuf(buffer_.get());
 }
+
+void TextIStream::release() { buffer_->release(); }
+
+std::string TextIStream::where(std::size_t position) const { return buffer_->where(position); }
 
 TextIStream::~TextIStream() = default;
 
@@ -268,7 +314,7 @@ TextSpool::TextSpool() {
   const char* env = std::getenv("TMPDIR");
   const std::string dir = env && *env ? env : "/tmp";
   std::string name = dir + "/csgen-spool-XXXXXX";
-  fd_ = ::mkstemp(name.data());
+  fd_ = ::mkostemp(name.data(), O_CLOEXEC);
   if (fd_ < 0) throw std::runtime_error("cannot make a temporary file in " + dir + " (set TMPDIR): " + std::strerror(errno));
   ::unlink(name.c_str());
 }
@@ -283,7 +329,8 @@ TextSpool::Handle TextSpool::append(std::string_view text) {
   const Handle h{end_.fetch_add(frame.size()), frame.size()};
   for (std::size_t done = 0; done < frame.size();) {
     const ssize_t n = ::pwrite(fd_, frame.data() + done, frame.size() - done, off_t(h.offset + done));
-    if (n <= 0) throw std::runtime_error(std::string("cannot write the temporary witness file: ") + std::strerror(errno));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(std::string("cannot write the temporary witness file: ") + (n < 0 ? std::strerror(errno) : "nothing written"));
     done += std::size_t(n);
   }
   return h;
@@ -293,7 +340,8 @@ std::string TextSpool::read(const Handle& handle) const {
   std::string frame(handle.size, '\0');
   for (std::size_t done = 0; done < frame.size();) {
     const ssize_t n = ::pread(fd_, frame.data() + done, frame.size() - done, off_t(handle.offset + done));
-    if (n <= 0) throw std::runtime_error(std::string("cannot read the temporary witness file: ") + std::strerror(errno));
+    if (n < 0 && errno == EINTR) continue;
+    if (n <= 0) throw std::runtime_error(std::string("cannot read the temporary witness file: ") + (n < 0 ? std::strerror(errno) : "it ends early"));
     done += std::size_t(n);
   }
   return zstd_decompress(frame);

@@ -109,8 +109,15 @@ class ExactDomBuilder : public nlohmann::json_sax<json> {
     if (!stream_array_ || stack_.back() != stream_array_ || stream_array_->empty()) return;
     json element = std::move(stream_array_->back());
     stream_array_->clear();
-    stream_->element(std::move(element), streamed_++);
+    if (stream_->element(std::move(element), streamed_++) && on_release_) on_release_();
   }
+
+ public:
+  // Called when the caller has dropped a streamed element (its text is no
+  // longer held: TextIStream::release).
+  std::function<void()> on_release_;
+
+ private:
 
   // Inside a counted container only its direct elements are counted; true
   // when the event was taken here.
@@ -357,14 +364,13 @@ json parse_json_exact(std::string_view text, const std::string& file, const Json
   return builder.take();
 }
 
-json read_json_file_exact_streaming(const std::string& path, const JsonArrayStream& stream, const JsonLimits& limits) {
-  TextIStream in(path, limits.max_bytes);
-  // (A parse error's place is found by reading the text again to it.)
-  auto where = [&](std::size_t p) {
-    TextIStream again(path, limits.max_bytes);
-    return line_and_column(std::istreambuf_iterator<char>(again.rdbuf()), std::istreambuf_iterator<char>(), p);
-  };
-  ExactDomBuilder builder(path, where, limits, {}, &stream);
+json read_json_file_exact_streaming(const std::string& path, const JsonArrayStream& stream, const JsonLimits& limits,
+                                    std::size_t max_file_bytes) {
+  // At most limits.max_bytes held at once: outside the streamed array, or in
+  // one of its elements, or in all of them when the caller keeps them.
+  TextIStream in(path, std::max(max_file_bytes, limits.max_bytes), limits.max_bytes);
+  ExactDomBuilder builder(path, [&](std::size_t p) { return in.where(p); }, limits, {}, &stream);
+  builder.on_release_ = [&] { in.release(); };
   json::sax_parse(in, &builder, nlohmann::detail::input_format_t::json, true);
   return builder.take();
 }

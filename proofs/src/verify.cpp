@@ -686,6 +686,27 @@ class GraphCheck {
   template <class Read>
   void transition(std::size_t i, Read&& read) {
     if (stop_) return;
+    try {
+      check_one(i, read);
+    } catch (...) {
+      // An exhausted resource while recording (exit 3 from finish()), not
+      // left to terminate a worker thread.
+      std::lock_guard<std::mutex> lock(mutex_);
+      if (!other_error_) other_error_ = std::current_exception();
+      stop_ = true;
+    }
+  }
+
+  // The first bad-input error a transition met, rethrown on the parsing
+  // thread so that the rest of the file is not read for nothing.
+  void rethrow_input_error() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    if (input_error_) throw *input_error_;
+  }
+
+ private:
+  template <class Read>
+  void check_one(std::size_t i, Read& read) {
     Summary me;
     TransitionCounts counts;
     std::optional<VerifyFailure> result;
@@ -728,6 +749,8 @@ class GraphCheck {
     results_[i] = std::move(result);
   }
 
+ public:
+
   // After the last transition: the checks across transitions (reverses,
   // duplicates), the seed flags, the statistics; failures in file order.
   VerifyReport finish(std::size_t count) {
@@ -737,7 +760,7 @@ class GraphCheck {
     // An empty graph certifies nothing: not a verified one. (A validation
     // report's certified items may be none: it has its own claims.)
     if (!names_ && file_.state_count() == 0) out.failures.push_back({"graph", "the file has no state: it certifies nothing"});
-    for (std::size_t i = 0; i < file_.state_count(); ++i)
+    for (std::size_t i = 0; i < states_checked_; ++i)  // (without --all, up to the first failing state)
       if (!state_failures_.count(i))
         if (auto why = seed_problem(file_, file_.state(i))) state_failures_.emplace(i, *why);
     for (const auto& [i, reason] : state_failures_) {
@@ -850,13 +873,20 @@ class TransitionQueue {
  public:
   using Work = std::function<void(std::size_t, nlohmann::json&&)>;
   TransitionQueue(int threads, Work work) : work_(std::move(work)), capacity_(std::size_t(4 * std::max(1, threads))) {
-    for (int k = 0; k < threads && threads > 1; ++k)
-      workers_.emplace_back([this] {
-        run();
-        release_thread_caches();  // (MPFR's per-thread caches: kernel/mpfi_interval.h)
-      });
+    try {
+      for (int k = 0; k < threads && threads > 1; ++k)
+        workers_.emplace_back([this] {
+          run();
+          release_thread_caches();  // (MPFR's per-thread caches: kernel/mpfi_interval.h)
+        });
+    } catch (...) {
+      finish(false);  // (a thread that cannot start: the ones that did are joined)
+      throw;
+    }
   }
-  ~TransitionQueue() { finish(); }
+  // Unwinding (bad input, or an error on the parsing thread): the
+  // transitions still queued are dropped, not checked first.
+  ~TransitionQueue() { finish(std::uncaught_exceptions() == 0); }
 
   void push(std::size_t i, nlohmann::json&& element) {
     if (workers_.empty()) return work_(i, std::move(element));
@@ -866,11 +896,13 @@ class TransitionQueue {
     ready_.notify_one();
   }
 
-  void finish() {
+  void finish(bool drain = true) {
     {
       std::lock_guard<std::mutex> lock(mutex_);
       closed_ = true;
+      if (!drain) queue_.clear();
     }
+    space_.notify_all();
     ready_.notify_all();
     for (auto& w : workers_) w.join();
     workers_.clear();
@@ -1000,16 +1032,16 @@ class StreamedVerification {
 
   JsonArrayStream stream() {
     return {"transitions", [this](nlohmann::json& before) { opened(before); },
-            [this](nlohmann::json&& element, std::size_t i) { element_read(std::move(element), i); }};
+            [this](nlohmann::json&& element, std::size_t i) { return element_read(std::move(element), i); }};
   }
 
   VerifyReport finish(nlohmann::json root) {
     if (queue_) queue_->finish();
+    if (scene_failure_) return std::move(*scene_failure_);
     if (!check_) {
       if (buffered_) root["transitions"] = std::move(*buffered_);
       return verify_document(std::move(root), path_, options_);
     }
-    if (scene_failure_) return std::move(*scene_failure_);
     file_->finish_stream(root, streamed_);
     return check_->finish(streamed_);
   }
@@ -1021,30 +1053,37 @@ class StreamedVerification {
       buffered_ = nlohmann::json::array();
       return;
     }
-    file_.emplace(before, path_, Limits{}, GraphFile::Streamed{});
-    before["states"] = nullptr;  // (converted: its DOM is not needed while the transitions stream)
-    check_.emplace(*file_, options_, nullptr);
     if (!options_.scene.empty()) {
-      const std::string difference = first_scene_difference(file_->scene(), user_scene(options_));
+      // (Before the states are read, as when the file is checked whole.)
+      const std::string difference = first_scene_difference(scene_from_json(before["scene"], path_, "scene"), user_scene(options_));
       if (!difference.empty()) {
         scene_failure_.emplace();
         scene_failure_->failures.push_back({"scene", "the file's scene is not " + options_.scene + ": " + difference});
-        return;
+        return;  // (the transitions are still read, the file must parse, and dropped)
       }
     }
+    file_.emplace(before, path_, Limits{}, GraphFile::Streamed{});
+    before["states"] = nullptr;  // (converted: its DOM is not needed while the transitions stream)
+    check_.emplace(*file_, options_, nullptr);
     check_->check_states();
     queue_.emplace(options_.threads, [this](std::size_t i, nlohmann::json&& tj) {
       check_->transition(i, [&] { return file_->convert_transition(tj, i); });
     });
   }
 
-  void element_read(nlohmann::json&& element, std::size_t i) {
+  // Returns whether the element was dropped (its text is no longer held).
+  bool element_read(nlohmann::json&& element, std::size_t i) {
     if (i >= Limits{}.max_transitions) {
       throw InputError(path_, "transitions", "more than " + std::to_string(Limits{}.max_transitions) + " transitions");
     }
     streamed_ = i + 1;
-    if (buffered_) buffered_->push_back(std::move(element));
-    else if (queue_ && check_->wants_transitions()) queue_->push(i, std::move(element));
+    if (buffered_) {
+      buffered_->push_back(std::move(element));
+      return false;
+    }
+    if (check_) check_->rethrow_input_error();
+    if (queue_ && check_->wants_transitions()) queue_->push(i, std::move(element));
+    return true;
   }
 
   const std::string& path_;
@@ -1062,12 +1101,12 @@ class StreamedVerification {
 VerifyReport verify_graph_file(const std::string& path, const VerifyOptions& options) {
   const auto t0 = std::chrono::steady_clock::now();
   // The file is read as it is checked: memory holds the states and the
-  // transitions in flight, not the file (so files larger than memory
-  // verify; the cap only bounds a hostile file's time).
-  JsonLimits limits;
-  limits.max_bytes = std::size_t(64) << 30;
+  // transitions in flight, not the file, so files larger than memory
+  // verify. At most 512 MiB of its text is held at once (what is not
+  // streamed, one transition, or all of them when they must be kept);
+  // 64 GiB in all, which only bounds a hostile file's time.
   StreamedVerification verification(path, options);
-  nlohmann::json rest = read_json_file_exact_streaming(path, verification.stream(), limits);
+  nlohmann::json rest = read_json_file_exact_streaming(path, verification.stream(), JsonLimits{}, std::size_t(64) << 30);
   VerifyReport out = verification.finish(std::move(rest));
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   return out;

@@ -240,6 +240,7 @@ TEST(ExactJson, AStreamedArrayHandsOnItsElementsInOrder) {
                          [&](nlohmann::json&& e, std::size_t i) {
                            elements.push_back(e.dump());
                            indices.push_back(i);
+                           return true;
                          }};
   const nlohmann::json rest = read_json_file_exact_streaming(path, stream);
   // A nested "items" is not the top-level array: it stays in its element.
@@ -274,8 +275,57 @@ TEST(ExactJson, AStreamedArrayHandsOnItsElementsInOrder) {
   JsonArrayStream refusing{"items", [](nlohmann::json&) {},
                            [&](nlohmann::json&&, std::size_t i) {
                              if (i == 1) throw InputError(path, "items[1]", "refused");
+                             return true;
                            }};
   EXPECT_THROW(read_json_file_exact_streaming(path, refusing), InputError);
+  std::remove(path.c_str());
+}
+
+// What a streamed read holds at once is bounded by limits.max_bytes (a
+// hostile file cannot make it hold more): elements dropped as they come
+// do not count, what is not streamed and elements kept do. With a 1 MiB
+// bound: 3 MiB of 1 KB elements read; a 2 MiB member, or the same
+// elements kept, refused.
+TEST(ExactJson, AStreamedReadHoldsAtMostTheLimit) {
+  const std::string path = ::testing::TempDir() + "/csgen_stream_held_" + std::to_string(::getpid()) + ".json";
+  const std::string element = "\"" + std::string(1000, 'x') + "\"";
+  auto write = [&](const std::string& head) {
+    std::ofstream f(path);
+    f << "{" << head << "\"items\": [";
+    for (int k = 0; k < 3000; ++k) f << (k ? "," : "") << element;
+    f << "]}";
+  };
+  JsonLimits limits;
+  limits.max_bytes = std::size_t(1) << 20;
+  std::size_t seen = 0;
+  auto stream = [&](bool drop) {
+    return JsonArrayStream{"items", [](nlohmann::json&) {}, [&, drop](nlohmann::json&&, std::size_t) {
+                             ++seen;
+                             return drop;
+                           }};
+  };
+  write("");
+  EXPECT_EQ(read_json_file_exact_streaming(path, stream(true), limits, std::size_t(64) << 20)["items"], 3000);
+  EXPECT_EQ(seen, 3000u);
+  auto refusal = [&](bool drop) {
+    try {
+      read_json_file_exact_streaming(path, stream(drop), limits, std::size_t(64) << 20);
+    } catch (const InputError& e) {
+      return e.problem();
+    }
+    return std::string("accepted");
+  };
+  EXPECT_EQ(refusal(false), "more than 1 MiB of text to hold at once");
+  write("\"head\": \"" + std::string(std::size_t(2) << 20, 'y') + "\", ");
+  EXPECT_EQ(refusal(true), "more than 1 MiB of text to hold at once");
+  // The file's own cap still holds (here below its 3 MiB).
+  write("");
+  try {
+    read_json_file_exact_streaming(path, stream(true), limits, std::size_t(2) << 20);
+    ADD_FAILURE() << "accepted";
+  } catch (const InputError& e) {
+    EXPECT_EQ(e.problem(), "file is larger than 2 MiB");
+  }
   std::remove(path.c_str());
 }
 

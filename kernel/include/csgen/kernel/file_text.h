@@ -35,9 +35,18 @@ std::string read_file_head(const std::string& path, std::size_t n);
 // `max_bytes` of text. Those errors pass through readers that use the
 // stream's buffer directly (nlohmann's parser does); istream's own
 // operations would turn them into badbit.
+//
+// `max_held` bounds the text a reader holds at once: at most that much may be
+// read past the last release() (a streaming reader releases after each
+// element it drops), so no single part of a hostile file can take more.
 class TextIStream : public std::istream {
  public:
-  TextIStream(const std::string& path, std::size_t max_bytes);
+  TextIStream(const std::string& path, std::size_t max_bytes, std::size_t max_held = SIZE_MAX);
+  // What has been read so far is no longer held (see max_held).
+  void release();
+  // "line L, column C" of text offset `position` if it lies in the chunk
+  // being read, else "byte N" (the stream does not keep the text before).
+  std::string where(std::size_t position) const;
   ~TextIStream() override;
   TextIStream(const TextIStream&) = delete;
   TextIStream& operator=(const TextIStream&) = delete;

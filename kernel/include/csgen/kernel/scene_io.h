@@ -47,12 +47,18 @@ nlohmann::json read_json_file_exact(const std::string& path, const JsonLimits& l
 struct JsonArrayStream {
   std::string key;
   std::function<void(nlohmann::json& before)> opened;
-  std::function<void(nlohmann::json&& element, std::size_t index)> element;
+  // Returns true when it has dropped the element (kept nothing of it): the
+  // text read so far then no longer counts against limits.max_bytes.
+  std::function<bool(nlohmann::json&& element, std::size_t index)> element;
 };
 // The file is read as a stream (TextIStream: decompressed as it is read),
-// so neither its text nor that array is ever held whole.
+// so neither its text nor that array is ever held whole. The file may be up
+// to max_file_bytes long; at most limits.max_bytes of it is held at once
+// (what is not streamed, one element, and the elements not dropped), so a
+// hostile file cannot make the reader hold more. A syntax error is placed
+// by line and column in the chunk being read, else by byte.
 nlohmann::json read_json_file_exact_streaming(const std::string& path, const JsonArrayStream& stream,
-                                              const JsonLimits& limits = {});
+                                              const JsonLimits& limits = {}, std::size_t max_file_bytes = 0);
 
 // An exact number from a JSON value (number or numeric string).
 Rational json_exact_number(const nlohmann::json& v, const std::string& file, const std::string& place,
