@@ -285,6 +285,7 @@ class TextIStream::Buffer : public std::streambuf {
 
   std::string path_;
   std::size_t max_bytes_;
+  std::size_t max_held_;
   std::ifstream file_;
   bool zstd_ = false;
   std::unique_ptr<ZSTD_DCtx, decltype(&ZSTD_freeDCtx)> dctx_{nullptr, ZSTD_freeDCtx};
@@ -292,7 +293,6 @@ class TextIStream::Buffer : public std::streambuf {
   std::size_t raw_size_ = 0, raw_pos_ = 0;
   std::size_t last_ = 0;   // ZSTD_decompressStream's last answer: 0 at a frame's end
   std::size_t total_ = 0;  // text handed out
-  std::size_t max_held_;
   std::size_t released_ = 0;      // text the reader no longer holds
   std::size_t chunk_start_ = 0;   // offset of the chunk being read
   std::size_t lines_ = 1;         // the line the chunk starts in
