@@ -81,15 +81,12 @@ Sign ExactSigns::joint_turn_minus(std::size_t joint, const Rational& degrees) co
   auto [c, s] = turn_components(*b_[joint - 1].exact, *b_[joint].exact, *b_[joint + 1].exact);
   // The same double-interval filter as box classification's, before the
   // exact cases and MPFI (a rational turn is rarely within 1e-15 of a limit).
-  if (chain_->has_joint_limits() && sgn(s) != 0) {
-    const JointLimit& lim = chain_->joint_limit(joint);
-    if (degrees == lim.lo_deg || degrees == lim.hi_deg) {
-      RoundingGuard guard;
-      const Sign f = compare_turn_half_tangent(to_interval(c), to_interval(s), chain_->limit_half_tangent(joint, degrees == lim.hi_deg));
-      if (is_certain(f)) {
-        predicate_stats().record(PredicateKind::JointAngle, FilterStage::Interval);
-        return f;
-      }
+  if (const std::array<double, 2>* t = chain_->limit_half_tangent(joint, degrees); t && sgn(s) != 0) {
+    RoundingGuard guard;
+    const Sign f = compare_turn_half_tangent(to_interval(c), to_interval(s), *t);
+    if (is_certain(f)) {
+      predicate_stats().record(PredicateKind::JointAngle, FilterStage::Interval);
+      return f;
     }
   }
   return compare_turn_degrees_exact(c, s, degrees);

@@ -216,9 +216,8 @@ class BoxSigns {
     if constexpr (std::is_same_v<NT, Interval>) {
       // The double-interval filter first (atan2 in MPFI costs microseconds:
       // most of a scene with joint limits was spent there).
-      const JointLimit& lim = chain().joint_limit(j);
-      if (degrees == lim.lo_deg || degrees == lim.hi_deg) {
-        const Sign f = compare_turn_half_tangent(c, s, chain().limit_half_tangent(j, degrees == lim.hi_deg));
+      if (const std::array<double, 2>* t = chain().limit_half_tangent(j, degrees)) {
+        const Sign f = compare_turn_half_tangent(c, s, *t);
         if (is_certain(f)) return certified(f);
       }
     }

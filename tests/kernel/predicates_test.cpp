@@ -179,7 +179,8 @@ TEST(JointAngle, ExactLimitsAndMpfiComparisons) {
 // asks it first; MPFI's atan2 only where it cannot tell).
 Sign half_tangent_filter(double c_lo, double c_hi, double s_lo, double s_hi, const Chain& chain, bool upper) {
   RoundingGuard guard;
-  return compare_turn_half_tangent(Interval(c_lo, c_hi), Interval(s_lo, s_hi), chain.limit_half_tangent(1, upper));
+  const JointLimit& lim = chain.joint_limit(1);
+  return compare_turn_half_tangent(Interval(c_lo, c_hi), Interval(s_lo, s_hi), *chain.limit_half_tangent(1, upper ? lim.hi_deg : lim.lo_deg));
 }
 
 TEST(JointAngle, TheHalfTangentFilterDecidesAwayFromTheLimit) {

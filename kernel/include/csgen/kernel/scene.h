@@ -68,11 +68,16 @@ class Chain {
   bool has_joint_limits() const { return !limits_.empty(); }
   // Limit of joint vj (1 <= j <= n-1).
   const JointLimit& joint_limit(std::size_t j) const { return limits_[j - 1]; }
-  // Doubles [lo, hi] enclosing tan(L / 2) for joint vj's lower (upper)
-  // limit L, certified (MPFI): the double-interval filter of the joint-limit
-  // predicates (kernel/exact_signs.h, compare_turn_half_tangent).
-  const std::array<double, 2>& limit_half_tangent(std::size_t j, bool upper) const {
-    return limit_half_tangents_[2 * (j - 1) + (upper ? 1 : 0)];
+  // Doubles [lo, hi] enclosing tan(L / 2) when `degrees` is one of joint
+  // vj's limits L, certified (MPFI); nullptr for any other angle: the
+  // double-interval filter of the joint-limit predicates
+  // (compare_turn_half_tangent, kernel/interval.h).
+  const std::array<double, 2>* limit_half_tangent(std::size_t j, const Rational& degrees) const {
+    if (limits_.empty()) return nullptr;
+    const JointLimit& lim = limits_[j - 1];
+    if (degrees == lim.lo_deg) return &limit_half_tangents_[2 * (j - 1)];
+    if (degrees == lim.hi_deg) return &limit_half_tangents_[2 * (j - 1) + 1];
+    return nullptr;
   }
 
  private:
