@@ -286,7 +286,7 @@ json stats_to_json(const ContactStateGraph& graph) {
   for (const auto& [k, v] : st.found_by_variant) variants[k] = v;
   json families = json::object();
   for (const auto& [k, v] : st.search.variants)
-    families[k] = {{"tried", v.tried}, {"ended_not_free", v.ended_not_free}, {"tracked", v.tracked}, {"valid", v.valid}, {"seconds", v.seconds}};
+    families[k] = {{"tried", v.tried}, {"ended_not_free", v.ended_not_free}, {"failed_before_tracking", v.failed_before_tracking}, {"tracked", v.tracked}, {"valid", v.valid}, {"seconds", v.seconds}};
   return {{"raw_combinations", st.raw_combinations},
           {"candidates", st.candidates},
           {"hypothesized", st.hypothesized},

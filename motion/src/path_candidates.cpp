@@ -126,6 +126,29 @@ std::optional<std::vector<std::vector<double>>> compliant_route(const SearchCont
 }
 
 // Numerically tracks the candidate's segments one after another.
+namespace {
+// Measured on the paper's example (issue 16): after arrival_end_is_free, a
+// quarter of the search's time still went to arrival candidates tracked
+// through all their segments (60 and more) only to fail the check at the
+// last one's end, s = 1 (not free, another CF, or undecided there). That end
+// is where the tracker's corrector lands from the numeric path's end (the
+// slices' final values are its coordinates, the progress rows' targets are
+// met there): the same check, made there first, fails the candidate with
+// the reason the tracker would give. Made after the first segment tracks,
+// so that candidates failing at once (most) do not pay for it.
+bool end_checks_out(const SearchContext& ctx, const PathCandidate& cand, std::string& reason) {
+  if (!ctx.options.check_ends_before_tracking || cand.aimed_end.empty() || cand.segments.size() < 2) return true;
+  const PathSegment& last = cand.segments.back();
+  if (last.end_side <= 0 || !last.end_cf) return true;
+  const std::optional<FloatCheck> check = check_end_near(ctx.scene, last, cand.aimed_end, ctx.incidences(*last.end_cf));
+  if (!check || check->ok || !check->decided) return true;  // (undecided: the tracked end, a rounding away, may decide)
+  reason = to_string(last.kind) + " segment " + std::to_string(cand.segments.size() - 1) + ": " + check->problem +
+           " at s = " + std::to_string(1.0);
+  ++transition_stats().variants[variant_family(cand.variant)].failed_before_tracking;
+  return false;
+}
+}  // namespace
+
 bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reason) {
   std::vector<double> q = ctx.q_start;
   cand.tracks.clear();
@@ -138,6 +161,7 @@ bool track_all(const SearchContext& ctx, PathCandidate& cand, std::string& reaso
     }
     q = tr.q.back();
     cand.tracks.push_back(std::move(tr));
+    if (k == 0 && !end_checks_out(ctx, cand, reason)) return false;
   }
   return true;
 }
@@ -551,6 +575,7 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
   if (!follow_waypoints(ctx, current, r, switch_at, waypoints, &targets, PathSegment::Kind::Change, cand.segments, reason)) {
     return std::nullopt;
   }
+  cand.aimed_end = path.back();  // (the last waypoint: the slices' final values are its coordinates)
   return cand;
 }
 
@@ -602,6 +627,7 @@ std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, con
     return std::nullopt;
   }
   const std::vector<double>& junction = waypoints.back();
+  prep.junction = junction;
   if (progress.size() != lost) {
     // A change may lose fewer constraints than its rows say, when the kept
     // PCs already force part of it: two links lying on one edge line (DESIGN
@@ -670,7 +696,25 @@ PathSegment departure_segment(const SearchContext& ctx, const PreparedDeparture&
 
 bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const std::vector<int>& signs,
                      PathCandidate& out, std::string& reason) {
+  PathSegment seg = departure_segment(ctx, prep, signs);
   if (!prep.approach_tracked) {
+    // Measured on the paper's example (issue 16): departures after a long
+    // approach (a pivot, a walk) mostly fail at the departure's first step,
+    // after the approach was tracked for it (1.7 ms each after a pivot).
+    // The approach ends where its numeric path does (its slices take their
+    // values there): the departure tracked from that point first, a failure
+    // there that is decided (not free, another CF) fails this sign choice
+    // without the approach tracked. Undecided or stalled, the tracked
+    // approach's end, a rounding away, may differ: tracked then.
+    if (ctx.options.check_ends_before_tracking && !prep.approach.segments.empty() && !prep.junction.empty()) {
+      TrackResult guess = track_segment(ctx.scene, seg, prep.junction, ctx.incidences(seg.holds),
+                                        seg.end_cf ? &ctx.incidences(*seg.end_cf) : nullptr);
+      if (!guess.reached && guess.stopped_decided) {
+        reason = "departure segment " + std::to_string(prep.approach.segments.size()) + ": " + guess.stop_reason;
+        ++transition_stats().variants[variant_family(out.variant)].failed_before_tracking;
+        return false;
+      }
+    }
     prep.approach_tracked = true;
     prep.approach_ok = track_all(ctx, prep.approach, prep.approach_failure);
   }
@@ -680,7 +724,6 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
   }
   // Tracked before the approach is copied into the candidate: most
   // departures fail at their first step (25 000 of the paper's builds).
-  PathSegment seg = departure_segment(ctx, prep, signs);
   const std::vector<double>& q0 = prep.approach.tracks.empty() ? ctx.q_start : prep.approach.tracks.back().q.back();
   TrackResult tr = track_segment(ctx.scene, seg, q0, ctx.incidences(seg.holds), seg.end_cf ? &ctx.incidences(*seg.end_cf) : nullptr);
   if (!tr.reached) {

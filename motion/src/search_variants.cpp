@@ -311,6 +311,7 @@ std::optional<PathCandidate> leave_after(const SearchContext& ctx, SharedDepartu
     return std::nullopt;
   }
   PathCandidate c;
+  c.variant = name;  // (named before tracking: what fails is counted by family)
   if (!track_departure(ctx, *shared.prepared, signs, c, why)) return std::nullopt;
   c.variant = name;
   return c;

@@ -28,6 +28,24 @@ std::string pc_list(const std::vector<PrincipalContact>& pcs) {
   return s;
 }
 
+// Newton's corrector on G(., s) from x, in place (the tracker's: at most 8
+// steps, converged when a step is below 1e-14 of the scale and the residual
+// below 1e-11 of its square); J, F and dx are the caller's buffers.
+bool correct_at(const PathSegment& seg, double s, double scale, std::vector<double>& x, SmallRowMatrix& Jrow,
+                SmallVector& F, SmallVector& dx) {
+  const std::size_t n = x.size();
+  for (int it = 0; it < 8; ++it) {
+    evaluate_into(seg, x.data(), s, F.data());
+    jacobian_q_into(seg, x.data(), s, Jrow.data());
+    Eigen::PartialPivLU<SmallMatrix> lu(Jrow);
+    if (!(std::fabs(lu.determinant()) > 0)) return false;
+    dx = lu.solve(F);
+    for (std::size_t i = 0; i < n; ++i) x[i] -= dx(static_cast<Eigen::Index>(i));
+    if (dx.cwiseAbs().maxCoeff() <= 1e-14 * scale) return max_abs(evaluate(seg, x, s)) <= 1e-11 * scale * scale;
+  }
+  return false;
+}
+
 }  // namespace
 
 double scene_size(const Scene& scene) {
@@ -114,19 +132,7 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
     std::vector<double> x(n);
     for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + (s1 - s) * (*t)(static_cast<Eigen::Index>(i));
     // Corrector: Newton on G(., s1).
-    bool converged = false;
-    for (int it = 0; it < 8; ++it) {
-      evaluate_into(seg, x.data(), s1, F.data());
-      jacobian_q_into(seg, x.data(), s1, Jrow.data());
-      Eigen::PartialPivLU<SmallMatrix> lu(Jrow);
-      if (!(std::fabs(lu.determinant()) > 0)) break;
-      dx = lu.solve(F);
-      for (std::size_t i = 0; i < n; ++i) x[i] -= dx(static_cast<Eigen::Index>(i));
-      if (dx.cwiseAbs().maxCoeff() <= 1e-14 * scale) {
-        converged = max_abs(evaluate(seg, x, s1)) <= 1e-11 * scale * scale;
-        break;
-      }
-    }
+    const bool converged = correct_at(seg, s1, scale, x, Jrow, F, dx);
     double moved = 0;
     for (std::size_t i = 0; i < n; ++i) moved = std::max(moved, std::fabs(x[i] - q[i]));
     if (!converged || moved > 0.05 * scale) {
@@ -145,6 +151,7 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
     if (!check.ok) {
       r.stop_reason = check.problem + " at s = " + std::to_string(s1);
       r.stop_s = s1;
+      r.stopped_decided = check.decided;
       return r;
     }
     q = x;
@@ -155,6 +162,19 @@ TrackResult track_segment(const Scene& scene, const PathSegment& seg, const std:
   }
   r.reached = true;
   return r;
+}
+
+std::optional<FloatCheck> check_end_near(const Scene& scene, const PathSegment& seg, const std::vector<double>& aim,
+                                         const IncidenceStructure& end) {
+  if (seg.end_side <= 0 || !seg.end_cf) return std::nullopt;
+  const std::size_t n = aim.size();
+  require_small(n, "check_end_near");
+  const auto N = static_cast<Eigen::Index>(n);
+  SmallRowMatrix Jrow(N, N);
+  SmallVector F(N), dx(N);
+  std::vector<double> x = aim;
+  if (!correct_at(seg, 1.0, std::max(1.0, max_abs(aim)), x, Jrow, F, dx)) return std::nullopt;
+  return check_configuration(scene, end, *seg.end_cf, x);
 }
 
 NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const std::vector<QuadraticPolynomial>& progress,

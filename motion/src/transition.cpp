@@ -44,6 +44,7 @@ void TransitionStats::merge(const TransitionStats& o) {
     t.tracked += v.tracked;
     t.valid += v.valid;
     t.ended_not_free += v.ended_not_free;
+    t.failed_before_tracking += v.failed_before_tracking;
     t.seconds += v.seconds;
   }
   mixed += o.mixed;

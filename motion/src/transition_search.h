@@ -22,6 +22,9 @@ struct PathCandidate {
   std::vector<PathSegment> segments;
   std::vector<TrackResult> tracks;
   std::string variant;
+  // An arrival's numeric path end: its last segment's changing end is
+  // checked there first (check_end_near), before the segments are tracked.
+  std::vector<double> aimed_end = {};
 };
 
 // One hypothesis's search: state i, the CF sought, the assignment tried.
@@ -87,6 +90,7 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
 // when first needed) and the departure segment's rows held or moving;
 struct PreparedDeparture {
   PathCandidate approach;
+  std::vector<double> junction;  // the numeric approach's end, where the departure is aimed from
   bool approach_tracked = false, approach_ok = false;
   std::string approach_failure;
   std::vector<PathRow> equations, slices;  // of the departure segment, constant in s

@@ -244,6 +244,70 @@ TEST(Transitions, LiftingOffIntoAIsRejectedByTheTracker) {
   EXPECT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
 }
 
+// A one-link segment of segment_triangle (A: (0,0), (6,0), (2,3), its
+// interior above e0 = v0 v1 near x = 3; the link 2.5 long) holding the
+// length, x0 = x1 = 3 and moving y0 from -1 to `to`: at s = 1 the link hangs
+// straight down from (3, to) to (3, to - 2.5).
+PathSegment hanging_link(const Scene& s, const Rational& to, const ContactFormation& end) {
+  auto var = [](int v) {
+    QuadraticPolynomial p;
+    p.add_linear(v, Rational(1));
+    return p;
+  };
+  PathSegment seg;
+  seg.kind = PathSegment::Kind::Change;
+  seg.holds = ContactFormation{};
+  seg.end_cf = end;
+  seg.end_side = +1;
+  seg.rows = constant_rows(ConstraintSystem(s, ContactFormation{}));
+  seg.rows.push_back(moving_row(var(y_var(0)), Rational(-1), var(y_var(0)), to, "y0"));
+  seg.rows.push_back(moving_row(var(x_var(0)), Rational(3), var(x_var(0)), Rational(3), "x0"));
+  seg.rows.push_back(moving_row(var(x_var(1)), Rational(3), var(x_var(1)), Rational(3), "x1"));
+  return seg;
+}
+
+TEST(CheapRejection, AnEndCheckedFromNearItIsTheEndTheTrackerChecks) {
+  // check_end_near lands, from a point near the segment's end, where the
+  // tracker's corrector lands at s = 1, and makes the tracker's check there.
+  const Scene s = scene("segment_triangle.json");
+  const std::vector<double> start{3, -1, 3, -3.5};
+  // To y0 = -1/2: free, no contact, the CF expected ({}). From an aim off
+  // the rows (x0 = 3.1, x1 = 2.9, y0 = -0.4) the corrector still lands at
+  // (3, -0.5, 3, -3): the check passes there, as the tracker's does.
+  const PathSegment free_end = hanging_link(s, Rational(-1, 2), ContactFormation{});
+  const IncidenceStructure none(s, ContactFormation{});
+  std::optional<FloatCheck> c = check_end_near(s, free_end, {3.1, -0.4, 2.9, -3.0}, none);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(c->ok) << c->problem;
+  EXPECT_TRUE(track_segment(s, free_end, start).reached);
+  // To y0 = 0: p0 = (3, 0) lies inside e0 (0 < 3 < 6), an arrival at
+  // {e0-v0}: the tracker ends there, and the end checks out against that
+  // CF. Against the empty CF the touching is undecided: a zero is known
+  // only from a CF's equations, never from intervals (so an undecided end
+  // check fails nothing: the tracked end, a rounding away, may decide).
+  const ContactFormation touch = cf(s, "{e0-v0}");
+  const PathSegment arrival = hanging_link(s, Rational(0), touch);
+  const IncidenceStructure touching(s, touch);
+  c = check_end_near(s, arrival, {3, 0.01, 3, -2.49}, touching);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(c->ok) << c->problem;
+  EXPECT_TRUE(track_segment(s, arrival, start).reached);
+  c = check_end_near(s, hanging_link(s, Rational(0), ContactFormation{}), {3, 0.01, 3, -2.49}, none);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_FALSE(c->decided);
+  EXPECT_EQ(c->problem, "undecided: touching e0-v0");
+  // To y0 = 1/2: p0 = (3, 0.5) is inside the triangle (at y = 0.5 it spans
+  // x in (1/3, 35/6)), the link crosses e0: decided, not free.
+  c = check_end_near(s, hanging_link(s, Rational(1, 2), touch), {3, 0.5, 3, -2}, touching);
+  ASSERT_TRUE(c.has_value());
+  EXPECT_TRUE(c->decided);
+  EXPECT_EQ(c->problem.rfind("not free: link e0", 0), 0u) << c->problem;
+  // A departure's changing end is at s = 0: nothing to check at s = 1.
+  PathSegment departure = free_end;
+  departure.end_side = -1;
+  EXPECT_FALSE(check_end_near(s, departure, {3, -0.5, 3, -3}, none).has_value());
+}
+
 // The channel: a C-shaped A whose floor (y <= 0) and ceiling (2 <= y <= 3)
 // leave a slot 2 high and 10 deep, open to the left at x = 0, closed by the
 // back wall x = 10; one link of length 3, longer than the slot is high.
@@ -400,6 +464,37 @@ TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
       EXPECT_EQ(with.variant, without.variant) << text << " -> " << to_string(to);
     }
     EXPECT_GT(given_up, 0) << text;
+  }
+}
+
+TEST(CheapRejection, FarEndsCheckedFirstChangeNoOutcome) {
+  // Soundness for the search, as above: with the far ends checked before
+  // tracking (an arrival's end, a departure's first steps from the numeric
+  // approach's end), every hypothesis from these states of the paper's
+  // example ends the same (status and variant) as when every candidate is
+  // tracked whole, while the check fires on some (measured: 81, 41 and 15
+  // candidates).
+  const Scene& s = builtin_paper_scene();
+  TransitionOptions off;
+  off.check_ends_before_tracking = false;
+  for (const char* text : {"{e0-e0, v1-v1}", "{e1-e1, v0-e0}", "{v0-e0, v2-v3}"}) {
+    const ContactFormation c = cf(s, text);
+    CertifyResult r = certify_state(s, c, {});
+    ASSERT_TRUE(r.certified) << text << ": " << r.reason;
+    const State from{*r.certificate, ConstraintSystem(s, c)};
+    long checked_first = 0;
+    for (const auto& to : hypothesize(s, c).hypotheses) {
+      transition_stats() = {};
+      TransitionOutcome with = find_transition(s, from.anchor(), to);
+      for (const auto& [family, tally] : transition_stats().variants) checked_first += tally.failed_before_tracking;
+      transition_stats() = {};
+      TransitionOutcome without = find_transition(s, from.anchor(), to, off);
+      for (const auto& [family, tally] : transition_stats().variants) EXPECT_EQ(tally.failed_before_tracking, 0);
+      EXPECT_EQ(with.status, without.status) << text << " -> " << to_string(to) << ": " << with.reason << " / "
+                                             << without.reason;
+      EXPECT_EQ(with.variant, without.variant) << text << " -> " << to_string(to);
+    }
+    EXPECT_GT(checked_first, 0) << text;
   }
 }
 

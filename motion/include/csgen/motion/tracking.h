@@ -30,6 +30,9 @@ struct TrackResult {
   std::vector<std::vector<double>> q;
   std::string stop_reason;
   double stop_s = 0;
+  // The stop was a decided check (not free, or another CF), not a singular
+  // system, a stall or an undecided predicate.
+  bool stopped_decided = false;
 };
 
 // Predictor-corrector tracking of a segment from its zero q0 at s = 0. The
@@ -40,6 +43,14 @@ TrackResult track_segment(const Scene& scene, const PathSegment& segment, const 
 // given (built once per search, not per segment).
 TrackResult track_segment(const Scene& scene, const PathSegment& segment, const std::vector<double>& q0,
                           const IncidenceStructure& holds, const IncidenceStructure* end);
+
+// The check the tracker would make at a segment's changing end (s = 1),
+// found without tracking to it: the tracker's corrector at s = 1 from `aim`,
+// a point near that end (an arrival's numeric path end, where its slices
+// take their final values), then check_configuration with the end CF.
+// nullopt when the corrector does not converge from `aim` (nothing known).
+std::optional<FloatCheck> check_end_near(const Scene& scene, const PathSegment& segment, const std::vector<double>& aim,
+                                         const IncidenceStructure& end);
 
 // A numeric arrival path inside CF_i's manifold (DESIGN §7): Gauss-Newton
 // steps in the tangent space that reduce the progress residuals phi - target,

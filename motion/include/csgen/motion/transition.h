@@ -80,6 +80,14 @@ struct TransitionOptions {
   // per variant family as `ended_not_free`). Off: every candidate is built
   // and tracked, as before issue 16 (tests compare the two).
   bool reject_penetrating_ends = true;
+  // Check a candidate's far end before tracking all of it: an arrival's
+  // end at s = 1 where the tracker's corrector lands from the numeric
+  // path's end, a departure's first steps from the numeric approach's end
+  // before the approach is tracked. A decided failure there (not free,
+  // another CF) fails the candidate with the tracker's reason (counted per
+  // variant family as `failed_before_tracking`). Off: tracked whole, as
+  // before (tests compare the two).
+  bool check_ends_before_tracking = true;
   // The CF_i-compliant random walks from the start that the approach
   // variants begin with (approach_walks()), computed once per state's
   // representative by a caller that checks many hypotheses from it;
@@ -160,6 +168,7 @@ struct VariantTally {
   long tracked = 0;  // of them, tracked numerically to the end
   long valid = 0;    // of them, certified (or, float-only, accepted)
   long ended_not_free = 0;  // of `tried`, given up before building: the numeric end penetrates
+  long failed_before_tracking = 0;  // candidates failed by their far end's check (check_ends_before_tracking)
   double seconds = 0;  // building, tracking and certifying them
 };
 std::string variant_family(const std::string& variant);  // "approach-walk signs 1" -> "approach-walk"
