@@ -66,6 +66,18 @@ endif()
 # Python: Debian's system interpreter (/usr/bin/python3), not another one
 # that happens to be first on the PATH (pyenv, conda): the module is built
 # against its headers (python3-dev) and tested with its pytest.
+# csgen-mpi (generate --mpi over MPI ranks): on when MPI (Open MPI:
+# libopenmpi-dev) is found; the plain csgen and `make test` never need it.
+find_package(MPI COMPONENTS CXX QUIET)
+option(CSGEN_MPI "Build csgen-mpi (generate --mpi over MPI ranks)" ${MPI_CXX_FOUND})
+if(CSGEN_MPI)
+  find_package(MPI REQUIRED COMPONENTS CXX)
+  find_program(CSGEN_MPIEXEC NAMES mpirun mpiexec)
+  message(STATUS "csgen: csgen-mpi with MPI ${MPI_CXX_VERSION} (${CSGEN_MPIEXEC})")
+else()
+  message(STATUS "csgen: MPI not found (libopenmpi-dev) or CSGEN_MPI=OFF: no csgen-mpi")
+endif()
+
 option(CSGEN_BUILD_PYTHON "Build the Python module (pybind11)" ON)
 if(EXISTS /usr/bin/python3 AND NOT DEFINED Python3_EXECUTABLE)
   set(Python3_EXECUTABLE /usr/bin/python3)
@@ -147,6 +159,9 @@ write_basic_package_version_file(${CMAKE_BINARY_DIR}/csgenConfigVersion.cmake CO
 install(FILES ${CMAKE_BINARY_DIR}/csgenConfig.cmake ${CMAKE_BINARY_DIR}/csgenConfigVersion.cmake
               ${CSGEN_DEPENDENCIES_FILE} DESTINATION ${CSGEN_CMAKE_DIR})
 install(TARGETS csgen RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+if(CSGEN_MPI)
+  install(TARGETS csgen-mpi RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+endif()
 
 option(CSGEN_BUILD_BENCH "Build the benchmarks (bench/)" ON)
 if(CSGEN_BUILD_BENCH)

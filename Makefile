@@ -63,10 +63,12 @@ fuzz:
 # install/consumer test is left out: the installed static libraries carry
 # the instrumentation, which an uninstrumented consumer project cannot link
 # (the normal build tests the package).
+# (csgen-mpi is not built there: Open MPI is not built with the sanitizers;
+# its tests run in `make test`.)
 SANITIZE_DIR ?= build-sanitize
 sanitize: deps
 	@nice -n 10 cmake -S . -B $(SANITIZE_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSGEN_SANITIZE=ON \
-	  -DCSGEN_BUILD_BENCH=OFF >/dev/null
+	  -DCSGEN_BUILD_BENCH=OFF -DCSGEN_MPI=OFF >/dev/null
 	@nice -n 10 cmake --build $(SANITIZE_DIR) -j $(JOBS)
 	@cd $(SANITIZE_DIR) && ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 \
 	  UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 nice -n 10 ctest --output-on-failure -j $(JOBS) -E '^Install\.'
@@ -81,7 +83,7 @@ SANITIZE_QUICK_DIR ?= build-sanitize-quick
 SANITIZE_ENV := ASAN_OPTIONS=detect_leaks=1:abort_on_error=1:strict_string_checks=1 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1
 sanitize-quick: deps
 	@cmake -S . -B $(SANITIZE_QUICK_DIR) -G Ninja -DCMAKE_BUILD_TYPE=RelWithDebInfo -DCSGEN_SANITIZE=ON \
-	  -DCSGEN_BUILD_BENCH=OFF -DCSGEN_BUILD_PYTHON=OFF >/dev/null
+	  -DCSGEN_BUILD_BENCH=OFF -DCSGEN_BUILD_PYTHON=OFF -DCSGEN_MPI=OFF >/dev/null
 	@cmake --build $(SANITIZE_QUICK_DIR) -j $(JOBS) --target kernel_tests fuzz_replay_number fuzz_replay_verify
 	@$(SANITIZE_ENV) RC_PARAMS="max_success=300 seed=20261212" $(SANITIZE_QUICK_DIR)/tests/kernel_tests --gtest_brief=1
 	@$(SANITIZE_ENV) $(SANITIZE_QUICK_DIR)/fuzz/fuzz_replay_number fuzz/corpus/number fuzz/regressions/number

@@ -3,7 +3,7 @@ if(CSGEN_BUILD_PYTHON)
   add_subdirectory(python)
 endif()
 
-add_executable(csgen
+set(CSGEN_CLI_SOURCES
   main.cpp
   common.cpp
   cmd_classify.cpp
@@ -16,5 +16,18 @@ add_executable(csgen
   cmd_report.cpp
   cmd_validate.cpp
 )
+# The commands are compiled once, for both executables.
+add_library(csgen_cli_commands OBJECT ${CSGEN_CLI_SOURCES})
+target_link_libraries(csgen_cli_commands PRIVATE csgen_api CLI11::CLI11 nlohmann_json::nlohmann_json)
+
+add_executable(csgen $<TARGET_OBJECTS:csgen_cli_commands> no_farm.cpp)
 target_link_libraries(csgen PRIVATE csgen_api CLI11::CLI11 nlohmann_json::nlohmann_json ${CSGEN_JEMALLOC})
 set_target_properties(csgen PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+
+# csgen-mpi: the same commands, `generate --mpi` over MPI ranks (issue 17).
+# The plain csgen never links MPI.
+if(CSGEN_MPI)
+  add_executable(csgen-mpi $<TARGET_OBJECTS:csgen_cli_commands> mpi_farm.cpp)
+  target_link_libraries(csgen-mpi PRIVATE csgen_api CLI11::CLI11 nlohmann_json::nlohmann_json MPI::MPI_CXX ${CSGEN_JEMALLOC})
+  set_target_properties(csgen-mpi PROPERTIES RUNTIME_OUTPUT_DIRECTORY ${CMAKE_BINARY_DIR})
+endif()

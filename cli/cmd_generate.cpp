@@ -10,8 +10,10 @@
 #include <fstream>
 #include <iostream>
 #include <memory>
+#include <optional>
 
 #include "commands.h"
+#include "farm.h"
 #include "csgen/kernel/input_error.h"
 #include "csgen/graph/graph_io.h"
 
@@ -26,17 +28,71 @@ struct GenerateCliOptions {
   int representatives = 4;
   std::size_t max_states = GenerateOptions{}.max_states;
   bool no_reversal = false;
+  bool mpi = false;
   std::uint64_t seed = 1;
 };
 
 
+int run_generate(const GenerateCliOptions& o, WorkFarm* farm);
+
+// --mpi: every rank runs the same BFS over the farm (csgen-mpi); only rank
+// 0 prints and writes. An error that ends one rank but not the others
+// (anything but bad input, which every rank meets alike) ends them all.
 int run_generate(const GenerateCliOptions& o) {
-  Scene scene = load_scene(o.scene);
-  if (o.threads < 1 || o.threads > 256) throw ArgumentError("--threads", "must be between 1 and 256");
-  check_writable(o.output, "-o");
-  check_writable(o.graphml, "--graphml");
-  check_writable(o.dot, "--dot");
-  check_writable(o.log, "--log");
+  if (!o.mpi) return run_generate(o, nullptr);
+  WorkFarm& farm = mpi_farm();
+  try {
+    return run_generate(o, &farm);
+  } catch (const InputError&) {
+    throw;  // (met before the BFS, and agreed on: see below)
+  } catch (const ArgumentError&) {
+    throw;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "csgen: internal error (MPI rank %d): %s\n", farm.rank(), e.what());
+    abort_farm(3);
+    throw;
+  }
+}
+
+int run_generate(const GenerateCliOptions& o, WorkFarm* farm) {
+  const bool owner = !farm || farm->rank() == 0;
+  // Bad input ends every rank before the BFS (the ranks agree on it first:
+  // only rank 0 writes, so only it checks the outputs).
+  std::optional<Scene> loaded;
+  std::exception_ptr bad_input;
+  try {
+    loaded = load_scene(o.scene);
+    if (o.threads < 1 || o.threads > 256) throw ArgumentError("--threads", "must be between 1 and 256");
+    if (owner) {
+      check_writable(o.output, "-o");
+      check_writable(o.graphml, "--graphml");
+      check_writable(o.dot, "--dot");
+      check_writable(o.log, "--log");
+    }
+  } catch (const InputError&) {
+    bad_input = std::current_exception();
+  } catch (const ArgumentError&) {
+    bad_input = std::current_exception();
+  }
+  if (farm && !farm->all(!bad_input)) {
+    // Rank 0 says what it met; a rank whose input alone was bad (a file
+    // another node cannot read) says so itself.
+    const bool owner_failed = !farm->all(owner ? !bad_input : true);
+    if (owner || !bad_input) {
+      if (bad_input) std::rethrow_exception(bad_input);
+      return 2;
+    }
+    if (!owner_failed) {
+      try {
+        std::rethrow_exception(bad_input);
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "csgen: error (MPI rank %d): %s\n", farm->rank(), e.what());
+      }
+    }
+    return 2;
+  }
+  if (bad_input) std::rethrow_exception(bad_input);
+  const Scene& scene = *loaded;
   GenerateOptions go;
   go.certify = !o.float_only;
   go.threads = o.threads;
@@ -49,7 +105,8 @@ int run_generate(const GenerateCliOptions& o) {
   go.max_states = o.max_states;
   go.reverse_arrivals = !o.no_reversal;
   go.compact_witnesses = true;  // the command only writes the witnesses: about half the peak memory
-  const bool tty = isatty(STDERR_FILENO) && !o.quiet;
+  go.farm = farm;
+  const bool tty = owner && isatty(STDERR_FILENO) && !o.quiet;
   if (tty) {
     go.progress = [](const GenerateProgress& p) {
       std::fprintf(stderr, "\r  states %zu, frontier %zu, hypotheses checked %zu (%.0f/s)   ", p.states, p.frontier,
@@ -64,6 +121,7 @@ int run_generate(const GenerateCliOptions& o) {
     };
   }
   ContactStateGraph g = generate_graph(scene, go);
+  if (!owner) return 0;  // (rank 0 has the graph with its witnesses)
   if (tty) std::fprintf(stderr, "\r%80s\r", "");
   // A seed that cannot be certified: a warning when others made states, and
   // bad input (nothing written) when no state came of any seed.
@@ -107,6 +165,8 @@ Runner add_generate(CLI::App& app) {
                  "stop adding states at N (default 100000); the summary says INCOMPLETE and how many motions were left out");
   app.add_flag("--no-reversal", o->no_reversal, "do not try failed arrivals as the opposite departure run backwards");
   app.add_flag("-q,--quiet", o->quiet, "print nothing");
+  app.add_flag("--mpi", o->mpi,
+               "spread the hypotheses over MPI ranks (csgen-mpi under mpirun; --threads per rank): the same graph file");
   return [o] { return run_generate(*o); };
 }
 

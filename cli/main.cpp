@@ -15,6 +15,7 @@
 #include <new>
 
 #include "commands.h"
+#include "farm.h"
 #include "csgen/kernel/input_error.h"
 
 namespace {
@@ -81,10 +82,10 @@ int main(int argc, char** argv) {
       if (sub->parsed()) return run();
     }
   } catch (const InputError& e) {
-    std::cerr << "csgen: error: " << e.what() << "\n";
+    if (cli::farm_rank() == 0) std::cerr << "csgen: error: " << e.what() << "\n";  // (every MPI rank meets it)
     return 2;
   } catch (const cli::ArgumentError& e) {
-    std::cerr << "csgen: error: " << e.what() << "\n";
+    if (cli::farm_rank() == 0) std::cerr << "csgen: error: " << e.what() << "\n";
     return 2;
   } catch (const std::bad_alloc&) {
     std::cerr << "csgen: internal error: out of memory\n";

@@ -1,5 +1,6 @@
 add_library(csgen_graph
   src/contact_state_graph.cpp
+  src/farm_codec.cpp
   src/graph_io.cpp
   src/graph_view.cpp
   src/render_svg.cpp

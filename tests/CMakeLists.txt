@@ -33,7 +33,7 @@ csgen_test(motion_tests
   LIBS csgen_motion csgen_testing)
 
 csgen_test(graph_tests
-  SOURCES graph/graph_test.cpp graph/render_test.cpp graph/completeness_test.cpp graph/validate_test.cpp
+  SOURCES graph/graph_test.cpp graph/render_test.cpp graph/completeness_test.cpp graph/validate_test.cpp graph/farm_test.cpp
   LIBS csgen_graph csgen_proofs csgen_testing nlohmann_json::nlohmann_json)
 
 csgen_test(proofs_tests
@@ -88,3 +88,16 @@ find_package(Python3 REQUIRED COMPONENTS Interpreter)
 add_test(NAME ReportInChromium.PaperExample
          COMMAND ${Python3_EXECUTABLE} ${CMAKE_CURRENT_SOURCE_DIR}/report/report_in_browser.py $<TARGET_FILE:csgen>)
 set_tests_properties(ReportInChromium.PaperExample PROPERTIES TIMEOUT 1800)
+
+# csgen-mpi (issue 17): 1, 2 and 3 ranks on this machine write the file one
+# process writes, apart from timing statistics; bad input and a rank that
+# dies end the run with one message and no graph file.
+if(CSGEN_MPI)
+  add_test(NAME Mpi.SameGraphFileForAnyRanks
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/same_graph_any_ranks.sh $<TARGET_FILE:csgen> $<TARGET_FILE:csgen-mpi>
+                   ${CSGEN_MPIEXEC} ${PROJECT_SOURCE_DIR})
+  add_test(NAME Mpi.FaultsEndTheRunWithoutAFile
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/faults.sh $<TARGET_FILE:csgen> $<TARGET_FILE:csgen-mpi>
+                   ${CSGEN_MPIEXEC} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Mpi.SameGraphFileForAnyRanks Mpi.FaultsEndTheRunWithoutAFile PROPERTIES TIMEOUT 900 LABELS mpi)
+endif()

@@ -18,6 +18,7 @@
 #include "csgen/kernel/predicate_stats.h"
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
+#include "farm_codec.h"
 #include "parallel_for.h"
 #include "csgen/topology/hypotheses.h"
 
@@ -137,10 +138,17 @@ class GraphBuilder {
   struct WorkItem {
     int node, rep;
   };
+  // A witness as its graph-file text (one zstd frame) and drawing samples:
+  // how it arrives from a farm's process.
+  struct SpooledWitness {
+    std::string frame;
+    std::vector<std::vector<double>> samples;
+  };
   // The result of checking one hypothesis (possibly on a worker thread).
   struct HypothesisResult {
     ContactFormation to;
     TransitionOutcome outcome;
+    std::optional<SpooledWitness> witness;  // (farm: the outcome has no path, rank 0 this)
     std::optional<Rep> new_state;       // the reached CF's first representative, when it is no state yet
     std::string new_state_failure;
     std::vector<double> typical;        // where the motion ended, walked into the CF
@@ -170,8 +178,14 @@ class GraphBuilder {
   bool joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const;
   std::optional<Rep> certified_rep(const ConstraintSystem& sys, const std::vector<double>& q,
                                    const std::vector<double>* fallback, std::string* failure) const;
-  void add_transition(int from, int to, int from_rep, const TransitionOutcome& o);
+  void add_transition(int from, int to, int from_rep, const TransitionOutcome& o,
+                      std::optional<SpooledWitness> spooled = std::nullopt);
+  TextSpool& spool();
   void compact_witnesses();
+  // The hypothesis tasks of a batch on the farm's processes.
+  template <class Task, class Search>
+  void search_on_farm(const std::vector<Task>& tasks, std::vector<HypothesisResult>& results,
+                      std::vector<std::vector<std::vector<double>>>& samples, Search&& search);
 
   // --- phases
   void try_seed(const ContactFormation& cf, std::optional<std::vector<std::array<double, 2>>> guess, bool automatic,
@@ -304,7 +318,8 @@ bool GraphBuilder::add_representative(int id, const std::vector<double>& q) {
   return true;
 }
 
-void GraphBuilder::add_transition(int from, int to, int from_rep, const TransitionOutcome& o) {
+void GraphBuilder::add_transition(int from, int to, int from_rep, const TransitionOutcome& o,
+                                  std::optional<SpooledWitness> spooled) {
   if (o.status == TransitionOutcome::Status::Valid) {
     ++st_.geometrically_valid;
     ++st_.found_by_variant[o.variant];
@@ -322,23 +337,32 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
   // the path's end).
   const std::size_t count = o.samples.size();
   for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
+  if (spooled) {
+    t.witness_spooled = spool().append_frame(spooled->frame);
+    t.witness_samples = std::move(spooled->samples);
+  }
   graph_.transitions.push_back(std::move(t));
   nodes_[std::size_t(from)].reached.insert(nodes_[std::size_t(to)].state.cf);
+}
+
+TextSpool& GraphBuilder::spool() {
+  if (!spool_) {
+    spool_ = std::make_shared<TextSpool>();
+    graph_.witness_spool = spool_;
+  }
+  return *spool_;
 }
 
 void GraphBuilder::compact_witnesses() {
   auto& ts = graph_.transitions;
   if (!options_.compact_witnesses || compacted_ >= ts.size()) return;
-  if (!spool_) {
-    spool_ = std::make_shared<TextSpool>();
-    graph_.witness_spool = spool_;
-  }
+  TextSpool& out = spool();
   parallel_for(ts.size() - compacted_, [&](std::size_t k) {
     Transition& t = ts[compacted_ + k];
     if (!t.witness) return;
     std::string text;
     append_witness_text(text, *t.witness);
-    t.witness_spooled = spool_->append(text);
+    t.witness_spooled = out.append(text);
     t.witness_samples = std::move(t.witness->samples);
     t.witness.reset();
   });
@@ -379,6 +403,75 @@ void GraphBuilder::try_seed(const ContactFormation& cf, std::optional<std::vecto
     info.reason = q ? "" : "no configuration found";
     st_.seeds.push_back(info);
     if (q) add_node(cf, Rep{std::nullopt, *q}, seed_index, true);
+  }
+}
+
+// Each task computed once, on some process of the farm; every process gets
+// every outcome (without its path) and sampling task's configurations, rank 0
+// the witnesses as their file text. The search counters of the other
+// processes are added to rank 0's.
+template <class Task, class Search>
+void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<HypothesisResult>& results,
+                                  std::vector<std::vector<std::vector<double>>>& samples, Search&& search) {
+  WorkFarm& farm = *options_.farm;
+  KrawczykStats remote_krawczyk;
+  TransitionStats remote_search;
+  std::mutex remote_mutex;
+  FarmWork work;
+  work.count = tasks.size();
+  work.run = [&](std::size_t k) {
+    std::vector<std::vector<double>> sampled;
+    TransitionOutcome o = search(tasks[k], &sampled);
+    FarmItem item;
+    farm::ByteWriter shared;
+    if (tasks[k].sampling) {
+      shared.u64(sampled.size());
+      for (const auto& q : sampled) shared.doubles(q);
+      item.shared = shared.take();
+      return item;
+    }
+    item.shared = farm::encode_outcome(o);
+    if (o.path) {
+      std::string text;
+      append_witness_text(text, *o.path);
+      farm::ByteWriter owner;
+      owner.str(zstd_compress(text));
+      owner.u64(o.path->samples.size());
+      for (const auto& q : o.path->samples) owner.doubles(q);
+      item.owner = owner.take();
+    }
+    return item;
+  };
+  const bool owner = farm.rank() == 0;
+  work.begin_worker = [] {
+    krawczyk_stats() = {};
+    transition_stats() = {};
+  };
+  work.end_worker = [&] {
+    std::lock_guard<std::mutex> lock(owner ? stats_mutex_ : remote_mutex);
+    (owner ? st_.krawczyk : remote_krawczyk).merge(krawczyk_stats());
+    (owner ? st_.search : remote_search).merge(transition_stats());
+  };
+  work.statistics = [&] { return farm::encode_counters(remote_krawczyk, remote_search); };
+  work.absorb = [&](const std::string& bytes) { farm::decode_counters(bytes, st_.krawczyk, st_.search); };
+  std::vector<FarmItem> items = farm.map(work, std::max(1, options_.threads));
+  if (items.size() != tasks.size()) throw std::logic_error("work farm: wrong number of results");
+  for (std::size_t k = 0; k < tasks.size(); ++k) {
+    if (tasks[k].sampling) {
+      farm::ByteReader r(items[k].shared);
+      auto& out = samples[tasks[k].item];
+      for (std::uint64_t n = r.u64(); n > 0; --n) out.push_back(r.doubles());
+      continue;
+    }
+    results[k].to = tasks[k].to;
+    results[k].outcome = farm::decode_outcome(items[k].shared);
+    if (!items[k].owner.empty()) {
+      farm::ByteReader r(items[k].owner);
+      SpooledWitness w;
+      w.frame = r.str();
+      for (std::uint64_t n = r.u64(); n > 0; --n) w.samples.push_back(r.doubles());
+      results[k].witness = std::move(w);
+    }
   }
 }
 
@@ -446,23 +539,43 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     StateCertificate float_cert;
     walks[b] = approach_walks(scene_, anchor(nodes_[std::size_t(item.node)], item.rep, float_cert), options_for(item));
   });
-  parallel_for(tasks.size(), [&](std::size_t k) {
-    const Task& task = tasks[k];
+  // Task k: a sampling task's configurations, or a hypothesis's outcome.
+  auto sample = [&](const Task& task) {
     const WorkItem& item = batch[task.item];
     const Node& node = nodes_[std::size_t(item.node)];
-    if (task.sampling) {
-      for (auto& q : sample_float_states(scene_, node.state.cf, options_.samples_per_state, 4 * options_.samples_per_state,
-                                         options_.seed * 7919u + unsigned(item.node)))
-        if (!joins_any(node, q, 0)) samples[task.item].push_back(std::move(q));
-      return;
-    }
-    HypothesisResult& res = results[k];
-    res.to = task.to;
+    std::vector<std::vector<double>> out;
+    for (auto& q : sample_float_states(scene_, node.state.cf, options_.samples_per_state, 4 * options_.samples_per_state,
+                                       options_.seed * 7919u + unsigned(item.node)))
+      if (!joins_any(node, q, 0)) out.push_back(std::move(q));
+    return out;
+  };
+  auto search = [&](const Task& task) {
+    const WorkItem& item = batch[task.item];
     StateCertificate float_cert;
     TransitionOptions o = options_for(item);
     if (!walks[task.item].empty()) o.approach_walks = &walks[task.item];
-    res.outcome = find_transition(scene_, anchor(node, item.rep, float_cert), res.to, o, systems_.at(res.to).get());
-  });
+    return find_transition(scene_, anchor(nodes_[std::size_t(item.node)], item.rep, float_cert), task.to, o,
+                           systems_.at(task.to).get());
+  };
+  if (options_.farm) {
+    search_on_farm(tasks, results, samples, [&](const Task& task, std::vector<std::vector<double>>* sampled) {
+      if (task.sampling) {
+        *sampled = sample(task);
+        return TransitionOutcome{};
+      }
+      return search(task);
+    });
+  } else {
+    parallel_for(tasks.size(), [&](std::size_t k) {
+      const Task& task = tasks[k];
+      if (task.sampling) {
+        samples[task.item] = sample(task);
+        return;
+      }
+      results[k].to = task.to;
+      results[k].outcome = search(task);
+    });
+  }
   st_.seconds_transitions += since(t_t);
   // Where each valid motion leads, in batch order: a state there already,
   // a CF that the first motion reaching it in this batch makes a state, or
@@ -560,7 +673,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     } else if (role[k] == Role::Joins || !res.joined) {
       candidates.push_back({to, res.typical, role[k] == Role::Joins ? 0 : res.reps_seen});
     }
-    add_transition(id, to, item.rep, o);
+    add_transition(id, to, item.rep, o, std::move(res.witness));
   }
   // Candidates for further representatives: whether a route joins each to
   // the representatives its state had (in parallel), then, in order, the

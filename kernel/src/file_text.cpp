@@ -323,8 +323,9 @@ TextSpool::~TextSpool() {
   if (fd_ >= 0) ::close(fd_);
 }
 
-TextSpool::Handle TextSpool::append(std::string_view text) {
-  const std::string frame = zstd_compress(text);
+TextSpool::Handle TextSpool::append(std::string_view text) { return append_frame(zstd_compress(text)); }
+
+TextSpool::Handle TextSpool::append_frame(std::string_view frame) {
   // Each frame gets its own place; writes to distinct places need no lock.
   const Handle h{end_.fetch_add(frame.size()), frame.size()};
   for (std::size_t done = 0; done < frame.size();) {

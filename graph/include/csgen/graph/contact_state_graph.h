@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "csgen/graph/work_farm.h"
 #include "csgen/kernel/file_text.h"
 #include "csgen/motion/transition.h"
 
@@ -160,6 +161,11 @@ struct GenerateOptions {
   std::function<void(const GenerateProgress&)> progress;  // called now and then
   // Called for every hypothesis checked, in BFS order (for --log).
   std::function<void(const ContactState& from, const ContactFormation& to, const TransitionOutcome&)> on_outcome;
+  // Not null: the BFS rounds' hypotheses are spread over the farm's
+  // processes (csgen-mpi), each running this generate_graph; rank 0's graph
+  // is the one a single process builds (the others hold no witnesses).
+  // Needs compact_witnesses (the witnesses arrive as their file text).
+  WorkFarm* farm = nullptr;
 };
 
 // BFS from each seed (paper §V): certify the seed state, hypothesise its LN

@@ -72,6 +72,9 @@ class TextSpool {
   TextSpool(const TextSpool&) = delete;
   TextSpool& operator=(const TextSpool&) = delete;
   Handle append(std::string_view text);
+  // A text already compressed (one zstd_compress frame, e.g. from another
+  // process); read() decompresses it like the others.
+  Handle append_frame(std::string_view frame);
   std::string read(const Handle& handle) const;
   std::uint64_t bytes() const;  // written so far (compressed)
 
