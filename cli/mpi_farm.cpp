@@ -16,7 +16,9 @@
 
 #include <mpi.h>
 
+#include <algorithm>
 #include <atomic>
+#include <deque>
 #include <chrono>
 #include <climits>
 #include <cstdio>
@@ -293,6 +295,111 @@ MpiFarm* MpiFarm::open_ = nullptr;
 WorkFarm& mpi_farm() {
   static MpiFarm farm;  // (finalised at exit, after main)
   return farm;
+}
+
+namespace {
+
+constexpr int kClaim = 11;    // worker -> 0: "from transition i on, a block, please"
+constexpr int kGrant = 12;    // 0 -> worker: [begin, end) (begin == end: none left)
+constexpr int kResults = 13;  // worker -> 0: its transitions' results
+constexpr std::uint64_t kBlock = 8;
+
+// verify --mpi's claims. Every rank reads the whole file, in order. A worker
+// asks rank 0 for a block when it reaches the end of its last one; rank 0
+// grants blocks ahead of where it reads (so it never grants what it took)
+// and takes every transition it reaches that no block holds. So each
+// transition is checked once, and the faster a rank the more it checks.
+class VerifyClaims {
+ public:
+  explicit VerifyClaims(MpiFarm& farm) : farm_(farm) {
+    d_.owner = farm.rank() == 0;
+    d_.claim = [this](std::size_t i) { return farm_.rank() == 0 ? take(i) : ask(i); };
+    d_.gather = [this](const std::string& mine) { return gather(mine); };
+  }
+  const proofs::VerifyOptions::Distribution& distribution() const { return d_; }
+
+ private:
+  // Rank 0 at transition i.
+  bool take(std::size_t i) {
+    position_ = i;
+    serve(false);
+    while (!granted_.empty() && granted_.front().second <= i) granted_.pop_front();
+    return granted_.empty() || i < granted_.front().first;
+  }
+  // Pending claims answered (rank 0); with `finished`, none is granted.
+  void serve(bool finished) {
+    for (;;) {
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kClaim, MPI_COMM_WORLD, &flag, &status);
+      if (!flag) return;
+      std::uint64_t from = 0;
+      MPI_Recv(&from, 1, MPI_UINT64_T, status.MPI_SOURCE, kClaim, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+      std::uint64_t range[2] = {0, 0};
+      if (!finished) {
+        const std::uint64_t begin = std::max({from, next_free_, std::uint64_t(position_) + 1});
+        range[0] = begin;
+        range[1] = begin + kBlock;
+        next_free_ = range[1];
+        granted_.emplace_back(range[0], range[1]);
+      }
+      MPI_Send(range, 2, MPI_UINT64_T, status.MPI_SOURCE, kGrant, MPI_COMM_WORLD);
+    }
+  }
+  // A worker at transition i.
+  bool ask(std::size_t i) {
+    if (i < end_) return i >= begin_;
+    if (exhausted_) return false;
+    const std::uint64_t from = i;
+    MPI_Send(&from, 1, MPI_UINT64_T, 0, kClaim, MPI_COMM_WORLD);
+    std::uint64_t range[2];
+    MPI_Recv(range, 2, MPI_UINT64_T, 0, kGrant, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+    if (range[0] >= range[1]) {
+      exhausted_ = true;
+      return false;
+    }
+    begin_ = std::size_t(range[0]);
+    end_ = std::size_t(range[1]);
+    return i >= begin_ && i < end_;
+  }
+  std::vector<std::string> gather(const std::string& mine) {
+    std::vector<std::string> others;
+    if (farm_.rank() != 0) {
+      send_text(mine, 0, kResults);
+      return others;
+    }
+    // Claims still to come are answered "none": rank 0 read the whole file
+    // and took every transition no block held.
+    while (int(others.size()) < farm_.size() - 1) {
+      serve(true);
+      int flag = 0;
+      MPI_Status status;
+      MPI_Iprobe(MPI_ANY_SOURCE, kResults, MPI_COMM_WORLD, &flag, &status);
+      if (!flag) {
+        std::this_thread::sleep_for(std::chrono::microseconds(100));
+        continue;
+      }
+      others.push_back(receive_text(status.MPI_SOURCE, kResults));
+    }
+    return others;
+  }
+
+  MpiFarm& farm_;
+  proofs::VerifyOptions::Distribution d_;
+  // rank 0
+  std::size_t position_ = 0;
+  std::uint64_t next_free_ = 0;
+  std::deque<std::pair<std::uint64_t, std::uint64_t>> granted_;
+  // a worker
+  std::size_t begin_ = 0, end_ = 0;
+  bool exhausted_ = false;
+};
+
+}  // namespace
+
+const proofs::VerifyOptions::Distribution& mpi_verify_distribution() {
+  static VerifyClaims claims(static_cast<MpiFarm&>(mpi_farm()));
+  return claims.distribution();
 }
 int farm_rank() { return MpiFarm::open_ ? MpiFarm::open_->rank() : 0; }
 void abort_farm(int code) {

@@ -90,8 +90,9 @@ add_test(NAME ReportInChromium.PaperExample
 set_tests_properties(ReportInChromium.PaperExample PROPERTIES TIMEOUT 1800)
 
 # csgen-mpi (issue 17): 1, 2 and 3 ranks on this machine write the file one
-# process writes, apart from timing statistics; bad input and a rank that
-# dies end the run with one message and no graph file.
+# process writes, apart from timing statistics, and give one process's
+# verify report; bad input and a rank that dies end the run with one
+# message and no graph file.
 if(CSGEN_MPI)
   add_test(NAME Mpi.SameGraphFileForAnyRanks
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/same_graph_any_ranks.sh $<TARGET_FILE:csgen> $<TARGET_FILE:csgen-mpi>
@@ -99,5 +100,9 @@ if(CSGEN_MPI)
   add_test(NAME Mpi.FaultsEndTheRunWithoutAFile
            COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/faults.sh $<TARGET_FILE:csgen> $<TARGET_FILE:csgen-mpi>
                    ${CSGEN_MPIEXEC} ${PROJECT_SOURCE_DIR})
-  set_tests_properties(Mpi.SameGraphFileForAnyRanks Mpi.FaultsEndTheRunWithoutAFile PROPERTIES TIMEOUT 900 LABELS mpi)
+  add_test(NAME Mpi.VerifyGivesTheOneProcessVerdict
+           COMMAND sh ${CMAKE_CURRENT_SOURCE_DIR}/mpi/verify_any_ranks.sh $<TARGET_FILE:csgen> $<TARGET_FILE:csgen-mpi>
+                   ${CSGEN_MPIEXEC} ${PROJECT_SOURCE_DIR})
+  set_tests_properties(Mpi.SameGraphFileForAnyRanks Mpi.FaultsEndTheRunWithoutAFile Mpi.VerifyGivesTheOneProcessVerdict
+                       PROPERTIES TIMEOUT 900 LABELS mpi)
 endif()

@@ -4,12 +4,15 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
+#include <cstdint>
+#include <cstring>
 #include <deque>
 #include <exception>
 #include <functional>
 #include <map>
 #include <optional>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "classify.h"
@@ -757,6 +760,14 @@ class GraphCheck {
     if (input_error_) throw *input_error_;
     if (other_error_) std::rethrow_exception(other_error_);
     VerifyReport out;
+    if (const auto* d = options_.distribution) {
+      const std::vector<std::string> others = d->gather(export_results());
+      if (!d->owner) {
+        out.ok = true;  // (not reported: the owner reports on every transition)
+        return out;
+      }
+      for (const std::string& part : others) import_results(part);
+    }
     // An empty graph certifies nothing: not a verified one. (A validation
     // report's certified items may be none: it has its own claims.)
     if (!names_ && file_.state_count() == 0) out.failures.push_back({"graph", "the file has no state: it certifies nothing"});
@@ -797,6 +808,89 @@ class GraphCheck {
   }
 
  private:
+  // The transitions this process checked, as bytes (Distribution::gather):
+  // what finish() needs of each, its summary, counts and verdict. Exact
+  // numbers travel as GMP's base-16 text.
+  std::string export_results() {
+    std::lock_guard<std::mutex> lock(mutex_);
+    std::string out;
+    auto u64 = [&](std::uint64_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); };
+    auto str = [&](const std::string& s) {
+      u64(s.size());
+      out.append(s);
+    };
+    for (std::size_t i = 0; i < summaries_.size(); ++i) {
+      const Summary& s = summaries_[i];
+      if (s.item.empty()) continue;  // (not checked here)
+      u64(i);
+      u64(s.read);
+      for (int v : {s.from, s.to, s.reverse_of, s.from_representative, s.to_region}) u64(std::uint64_t(std::int64_t(v)));
+      str(s.kind);
+      str(s.item);
+      u64(s.samples.size());
+      for (const auto& q : s.samples) {
+        u64(q.size());
+        for (const Rational& x : q) str(x.get_str(16));
+      }
+      u64(counts_[i].segments);
+      u64(counts_[i].pieces);
+      u64(results_[i].has_value());
+      if (results_[i]) {
+        str(results_[i]->item);
+        str(results_[i]->reason);
+      }
+    }
+    return out;
+  }
+  void import_results(const std::string& in) {
+    std::size_t at = 0;
+    auto u64 = [&] {
+      if (in.size() - at < 8) throw std::runtime_error("verify --mpi: a truncated result message");
+      std::uint64_t v;
+      std::memcpy(&v, in.data() + at, 8);
+      at += 8;
+      return v;
+    };
+    auto str = [&] {
+      const std::uint64_t n = u64();
+      if (n > in.size() - at) throw std::runtime_error("verify --mpi: a truncated result message");
+      std::string s = in.substr(at, n);
+      at += n;
+      return s;
+    };
+    std::lock_guard<std::mutex> lock(mutex_);
+    while (at < in.size()) {
+      const std::size_t i = std::size_t(u64());
+      if (i >= Limits{}.max_transitions) throw std::runtime_error("verify --mpi: a transition index out of range");
+      if (summaries_.size() <= i) {
+        summaries_.resize(i + 1);
+        counts_.resize(i + 1);
+        results_.resize(i + 1);
+      }
+      Summary& s = summaries_[i];
+      s.read = u64() != 0;
+      int* fields[] = {&s.from, &s.to, &s.reverse_of, &s.from_representative, &s.to_region};
+      for (int* f : fields) *f = int(std::int64_t(u64()));
+      s.kind = str();
+      s.item = str();
+      s.samples.assign(std::size_t(u64()), {});
+      for (auto& q : s.samples) {
+        q.resize(std::size_t(u64()));
+        for (Rational& x : q) x = Rational(str(), 16);
+      }
+      counts_[i].segments = std::size_t(u64());
+      counts_[i].pieces = std::size_t(u64());
+      if (u64()) {
+        VerifyFailure f;
+        f.item = str();
+        f.reason = str();
+        results_[i] = std::move(f);
+      } else {
+        results_[i].reset();
+      }
+    }
+  }
+
   // What a reversed transition needs of the one it names (checked at the end).
   struct Summary {
     bool read = false;
@@ -940,10 +1034,14 @@ VerifyReport verify_graph(GraphFile& file, const VerifyOptions& options, const I
   GraphCheck check(file, options, names);
   check.check_states();
   const std::size_t count = file.transition_count();
+  // (Claims asked here, in order, on this thread: see Distribution.)
+  std::vector<char> mine(count, 1);
+  if (options.distribution)
+    for (std::size_t i = 0; i < count; ++i) mine[i] = options.distribution->claim(i);
   std::atomic<std::size_t> next{0};
   auto work = [&] {
     for (std::size_t i = next++; i < count && check.wants_transitions(); i = next++)
-      check.transition(i, [&] { return file.take_transition(i); });
+      if (mine[i]) check.transition(i, [&] { return file.take_transition(i); });
   };
   std::vector<std::thread> pool;
   for (int k = 1; k < std::max(1, options.threads); ++k)
@@ -1015,7 +1113,9 @@ VerifyReport verify_document(nlohmann::json root, const std::string& path, const
     }
   }
   if (format && format->is_string() && format->get<std::string>() == "csgen-validation/1") {
-    return verify_validation_report(std::move(root), path, options);
+    VerifyOptions whole = options;
+    whole.distribution = nullptr;  // (a report is checked whole by every process: its claims span its items)
+    return verify_validation_report(std::move(root), path, whole);
   }
   GraphFile file(std::move(root), path);  // (not const: transitions are taken out one by one)
   return verify_graph(file, options, nullptr);
@@ -1082,7 +1182,8 @@ class StreamedVerification {
       return false;
     }
     if (check_) check_->rethrow_input_error();
-    if (queue_ && check_->wants_transitions()) queue_->push(i, std::move(element));
+    const auto* d = options_.distribution;
+    if (queue_ && check_->wants_transitions() && (!d || d->claim(i))) queue_->push(i, std::move(element));
     return true;
   }
 

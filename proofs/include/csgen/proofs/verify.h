@@ -4,6 +4,7 @@
 // alone, trusting nothing the generator computed. Uses kernel/ only.
 
 #include <cstddef>
+#include <functional>
 #include <string>
 #include <vector>
 
@@ -15,6 +16,18 @@ struct VerifyOptions {
   // The user's own scene file (or "paper"): the file's embedded scene must
   // equal it exactly (numbers compared as the exact values they write).
   std::string scene;
+  // Several processes checking one graph file (csgen-mpi verify --mpi):
+  // each reads the file and checks the states; of the transitions each
+  // checks those `claim(i)` grants it (asked in file order, on the thread
+  // that reads the file), and `gather` hands its results to the process
+  // that reports (`owner`), which gets every other's and reports on all.
+  // Null: this process checks everything.
+  struct Distribution {
+    std::function<bool(std::size_t)> claim;
+    std::function<std::vector<std::string>(const std::string& mine)> gather;  // the owner: the others' parts
+    bool owner = true;
+  };
+  const Distribution* distribution = nullptr;
 };
 
 struct VerifyFailure {

@@ -1,0 +1,49 @@
+#!/bin/sh
+# Issue 17: `csgen-mpi verify --mpi` on 1, 2 and 3 ranks gives the plain
+# csgen's verdict: the same counts, the same failures (--all), the same exit
+# code, for a sound graph file and for one with two transitions broken (a
+# piece's centre moved: its parametric Krawczyk test fails).
+# Usage: verify_any_ranks.sh CSGEN CSGEN_MPI MPIRUN SOURCE_DIR
+set -eu
+CSGEN=$1 CSGEN_MPI=$2 MPIRUN=$3 SRC=$4
+TMP=$(mktemp -d)
+trap 'rm -rf "$TMP"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_rmaps_base_oversubscribe=1
+"$CSGEN" generate "$SRC/scenes/channel.json" -q -o "$TMP/good.json"
+python3 - "$TMP/good.json" "$TMP/bad.json" <<'PY'
+import json, sys
+g = json.load(open(sys.argv[1]))
+n = len(g["transitions"])
+for idx in (n // 3, 2 * n // 3):  # two transitions, far apart
+    c = g["transitions"][idx]["certificate"]["segments"][0]["pieces"][0]["centre"]
+    c[0] = c[0] + "1"  # (a digit more: the centre moves, the test fails)
+json.dump(g, open(sys.argv[2], "w"))
+PY
+status=0
+for file in good bad; do
+  set +e
+  "$CSGEN" verify "$TMP/$file.json" --all --json > "$TMP/one.out"
+  want=$?
+  set -e
+  for ranks in 1 2 3; do
+    for threads in 1 2; do
+      set +e
+      "$MPIRUN" -np $ranks "$CSGEN_MPI" verify "$TMP/$file.json" --mpi --all --json --threads $threads > "$TMP/mpi.out" 2> "$TMP/mpi.err"
+      got=$?
+      set -e
+      # (mpirun's exit code is rank 0's: 0 verified, 1 rejected)
+      if [ $got -ne $want ]; then echo "$file, $ranks ranks x $threads: exit $got, plain csgen $want"; status=1; fi
+      if python3 - "$TMP/one.out" "$TMP/mpi.out" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for r in (a, b):
+    r.pop("seconds")
+sys.exit(0 if a == b else 1)
+PY
+      then echo "$file, $ranks ranks x $threads threads: the same report (exit $got)"
+      else echo "$file, $ranks ranks x $threads threads: another report"; cat "$TMP/one.out" "$TMP/mpi.out"; status=1
+      fi
+    done
+  done
+done
+exit $status
