@@ -15,7 +15,7 @@ Usage: bench/same_graph.py [--structure] A.json B.json
 import json
 import sys
 
-EFFORT = ("seconds", "tried", "tracked", "ended_not_free")
+EFFORT = ("seconds", "tried", "tracked", "ended_not_free", "failed_before_tracking")
 
 
 def comparable(path, structure):
