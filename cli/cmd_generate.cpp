@@ -48,8 +48,10 @@ int run_generate(const GenerateCliOptions& o) {
   } catch (const ArgumentError&) {
     throw;
   } catch (const std::exception& e) {
-    std::fprintf(stderr, "csgen: internal error (MPI rank %d): %s\n", farm.rank(), e.what());
-    abort_farm(3);
+    if (farm.size() > 1) {  // (one process: main() says it, once)
+      std::fprintf(stderr, "csgen: internal error (MPI rank %d): %s\n", farm.rank(), e.what());
+      abort_farm(3);
+    }
     throw;
   }
 }

@@ -35,6 +35,7 @@ proofs::VerifyReport verify_on_ranks(const VerifyCliOptions& o, proofs::VerifyOp
   opts.distribution = &mpi_verify_distribution();
   const int rank = farm_rank();
   auto end_all = [&](const char* kind, const char* what, int code) {
+    if (mpi_farm().size() == 1) return;  // (one process: main() says it, once)
     if (rank != 0) std::this_thread::sleep_for(std::chrono::seconds(5));
     if (rank == 0) std::fprintf(stderr, "csgen: %s: %s\n", kind, what);
     else std::fprintf(stderr, "csgen: %s (MPI rank %d): %s\n", kind, rank, what);

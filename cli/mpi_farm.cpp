@@ -23,7 +23,6 @@
 #include <climits>
 #include <cstdio>
 #include <cstdlib>
-#include <cstring>
 #include <exception>
 #include <mutex>
 #include <stdexcept>
@@ -32,6 +31,8 @@
 #include <vector>
 
 #include "commands.h"
+#include "csgen/kernel/byte_codec.h"
+#include "csgen/kernel/mpfi_interval.h"
 #include "farm.h"
 
 namespace csgen::cli {
@@ -42,39 +43,19 @@ constexpr int kChunk = 2;    // 0 -> worker: [begin, end), or begin == end: no m
 constexpr int kCounters = 3; // worker -> 0: its search counters for this call
 
 // Items of one message: index, shared, owner, one after another.
-void pack(std::string& out, std::size_t k, const FarmItem& item) {
-  auto put = [&](const std::string& s) {
-    const std::uint64_t n = s.size();
-    out.append(reinterpret_cast<const char*>(&n), sizeof n);
-    out.append(s);
-  };
-  const std::uint64_t index = k;
-  out.append(reinterpret_cast<const char*>(&index), sizeof index);
-  put(item.shared);
-  put(item.owner);
+void pack(ByteWriter& out, std::size_t k, const FarmItem& item) {
+  out.u64(k);
+  out.str(item.shared);
+  out.str(item.owner);
 }
 template <class F>
 void unpack(const std::string& in, F&& each) {
-  std::size_t at = 0;
-  auto u64 = [&] {
-    if (in.size() - at < 8) throw std::runtime_error("MPI farm: a truncated message");
-    std::uint64_t v;
-    std::memcpy(&v, in.data() + at, 8);
-    at += 8;
-    return v;
-  };
-  auto str = [&] {
-    const std::uint64_t n = u64();
-    if (n > in.size() - at) throw std::runtime_error("MPI farm: a truncated message");
-    std::string s = in.substr(at, n);
-    at += n;
-    return s;
-  };
-  while (at < in.size()) {
-    const std::uint64_t k = u64();
+  ByteReader r(in, "MPI farm message");
+  while (!r.done()) {
+    const std::uint64_t k = r.u64();
     FarmItem item;
-    item.shared = str();
-    item.owner = str();
+    item.shared = r.str();
+    item.owner = r.str();
     each(std::size_t(k), std::move(item));
   }
 }
@@ -120,9 +101,16 @@ void compute(const FarmWork& work, int threads, Take&& take, Store&& store) {
       if (!error) error = std::current_exception();
       failed = true;
     }
+    release_thread_caches();  // (MPFR's per-thread caches: kernel/mpfi_interval.h)
   };
   std::vector<std::thread> helpers;
-  for (int t = 0; t < threads; ++t) helpers.emplace_back(run);
+  try {
+    for (int t = 0; t < threads; ++t) helpers.emplace_back(run);
+  } catch (...) {
+    failed = true;  // (a thread that cannot start: the ones that did are joined first)
+    for (auto& h : helpers) h.join();
+    throw;
+  }
   for (auto& h : helpers) h.join();
   if (error) std::rethrow_exception(error);
 }
@@ -186,6 +174,7 @@ class MpiFarm final : public WorkFarm {
       end = std::min(n, begin + want);
     };
     std::exception_ptr error;
+    std::atomic<bool> local_failed{false};
     std::thread local([&] {
       try {
         compute(work, threads, [&](std::size_t& k) { return (k = next++) < n; },
@@ -195,12 +184,14 @@ class MpiFarm final : public WorkFarm {
                 });
       } catch (...) {
         error = std::current_exception();
+        local_failed = true;
       }
     });
     int finished = 0;
     std::vector<char> done(std::size_t(size_), 0);
     try {
     while (finished < size_ - 1) {
+      if (local_failed) break;  // (rethrown below: every rank ends at once)
       int flag = 0;
       MPI_Status status;
       MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
@@ -215,7 +206,12 @@ class MpiFarm final : public WorkFarm {
         ++finished;
         continue;
       }
-      unpack(text, [&](std::size_t k, FarmItem&& item) {
+      ByteReader request(text, "MPI farm request");
+      const std::uint64_t count = request.u64(), fingerprint = request.u64();
+      if (count != n || fingerprint != work.fingerprint)
+        throw std::runtime_error("rank " + std::to_string(from) + " is at other tasks than rank 0 (" + std::to_string(count) +
+                                 " against " + std::to_string(n) + "): the ranks left each other's step");
+      unpack(request.str(), [&](std::size_t k, FarmItem&& item) {
         if (k >= n) throw std::runtime_error("MPI farm: an item beyond the call's count");
         shared_in_ += item.shared.size();
         owner_in_ += item.owner.size();
@@ -239,10 +235,14 @@ class MpiFarm final : public WorkFarm {
 
   // A worker rank: chunks on request until there are none, then its counters.
   void ask(const FarmWork& work, int threads, std::vector<FarmItem>& items) {
-    std::string results;
+    ByteWriter results;
     for (;;) {
-      send_text(results, 0, kRequest);
-      results.clear();
+      ByteWriter request;
+      request.u64(work.count);
+      request.u64(work.fingerprint);
+      request.str(results.take());
+      send_text(request.take(), 0, kRequest);
+      results = ByteWriter();
       std::uint64_t range[2];
       MPI_Recv(range, 2, MPI_UINT64_T, 0, kChunk, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
       if (range[0] >= range[1]) break;
@@ -261,10 +261,11 @@ class MpiFarm final : public WorkFarm {
 
   // Every rank gets every shared part; rank 0 keeps the owner parts.
   void share(std::vector<FarmItem>& items) {
-    std::string all;
+    ByteWriter packed;
     if (rank_ == 0) {
-      for (std::size_t k = 0; k < items.size(); ++k) pack(all, k, FarmItem{items[k].shared, {}});
+      for (std::size_t k = 0; k < items.size(); ++k) pack(packed, k, FarmItem{items[k].shared, {}});
     }
+    std::string all = packed.take();
     broadcast_text(all);
     broadcast_ += all.size();
     if (rank_ == 0) return;
@@ -313,7 +314,11 @@ class VerifyClaims {
  public:
   explicit VerifyClaims(MpiFarm& farm) : farm_(farm) {
     d_.owner = farm.rank() == 0;
-    d_.claim = [this](std::size_t i) { return farm_.rank() == 0 ? take(i) : ask(i); };
+    d_.claim = [this](std::size_t i) {
+      const bool mine = farm_.rank() == 0 ? take(i) : ask(i);
+      claimed_ += mine;
+      return mine;
+    };
     d_.gather = [this](const std::string& mine) { return gather(mine); };
   }
   const proofs::VerifyOptions::Distribution& distribution() const { return d_; }
@@ -363,6 +368,9 @@ class VerifyClaims {
     return i >= begin_ && i < end_;
   }
   std::vector<std::string> gather(const std::string& mine) {
+    if (std::getenv("CSGEN_DEBUG_FARM"))  // (tests/mpi: every rank checked some)
+      std::fprintf(stderr, "verify: rank %d of %d checked %llu transitions\n", farm_.rank(), farm_.size(),
+                   static_cast<unsigned long long>(claimed_));
     std::vector<std::string> others;
     if (farm_.rank() != 0) {
       send_text(mine, 0, kResults);
@@ -386,6 +394,7 @@ class VerifyClaims {
 
   MpiFarm& farm_;
   proofs::VerifyOptions::Distribution d_;
+  std::uint64_t claimed_ = 0;
   // rank 0
   std::size_t position_ = 0;
   std::uint64_t next_free_ = 0;

@@ -419,11 +419,20 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
   std::mutex remote_mutex;
   FarmWork work;
   work.count = tasks.size();
+  // What every process must agree on: these tasks, in this order (FNV-1a
+  // over each task's work item and target CF).
+  std::uint64_t h = 1469598103934665603ull;
+  auto mix = [&](const std::string& text) {
+    for (unsigned char c : text) h = (h ^ c) * 1099511628211ull;
+    h = (h ^ 0xff) * 1099511628211ull;
+  };
+  for (const Task& t : tasks) mix(std::to_string(t.item) + (t.sampling ? " sampling" : " " + to_string(t.to)));
+  work.fingerprint = h;
   work.run = [&](std::size_t k) {
     std::vector<std::vector<double>> sampled;
     TransitionOutcome o = search(tasks[k], &sampled);
     FarmItem item;
-    farm::ByteWriter shared;
+    ByteWriter shared;
     if (tasks[k].sampling) {
       shared.u64(sampled.size());
       for (const auto& q : sampled) shared.doubles(q);
@@ -434,7 +443,7 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
     if (o.path) {
       std::string text;
       append_witness_text(text, *o.path);
-      farm::ByteWriter owner;
+      ByteWriter owner;
       owner.str(zstd_compress(text));
       owner.u64(o.path->samples.size());
       for (const auto& q : o.path->samples) owner.doubles(q);
@@ -453,12 +462,15 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
     (owner ? st_.search : remote_search).merge(transition_stats());
   };
   work.statistics = [&] { return farm::encode_counters(remote_krawczyk, remote_search); };
-  work.absorb = [&](const std::string& bytes) { farm::decode_counters(bytes, st_.krawczyk, st_.search); };
+  work.absorb = [&](const std::string& bytes) {
+    std::lock_guard<std::mutex> lock(stats_mutex_);  // (rank 0's own threads merge theirs meanwhile)
+    farm::decode_counters(bytes, st_.krawczyk, st_.search);
+  };
   std::vector<FarmItem> items = farm.map(work, std::max(1, options_.threads));
   if (items.size() != tasks.size()) throw std::logic_error("work farm: wrong number of results");
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     if (tasks[k].sampling) {
-      farm::ByteReader r(items[k].shared);
+      ByteReader r(items[k].shared, "farm message");
       auto& out = samples[tasks[k].item];
       for (std::uint64_t n = r.u64(); n > 0; --n) out.push_back(r.doubles());
       continue;
@@ -466,7 +478,7 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
     results[k].to = tasks[k].to;
     results[k].outcome = farm::decode_outcome(items[k].shared);
     if (!items[k].owner.empty()) {
-      farm::ByteReader r(items[k].owner);
+      ByteReader r(items[k].owner, "farm message");
       SpooledWitness w;
       w.frame = r.str();
       for (std::uint64_t n = r.u64(); n > 0; --n) w.samples.push_back(r.doubles());
@@ -959,6 +971,8 @@ ContactStateGraph GraphBuilder::finish() {
 }
 
 ContactStateGraph GraphBuilder::run() {
+  if (options_.farm && !options_.compact_witnesses)
+    throw std::logic_error("generate_graph: a work farm needs compact_witnesses (its witnesses arrive as file text)");
   const auto t_seeds = Clock::now();
   // (A seed without a guess is searched for longer than the automatic seeds:
   // each candidate that fails the float check costs microseconds.)

@@ -1,39 +1,8 @@
 #include "farm_codec.h"
 
-#include <cstring>
 #include <stdexcept>
 
 namespace csgen::farm {
-
-void ByteReader::take(void* p, std::size_t n) {
-  if (n > in_.size() - at_) throw std::runtime_error("farm message: truncated");
-  std::memcpy(p, in_.data() + at_, n);
-  at_ += n;
-}
-std::uint64_t ByteReader::u64() {
-  std::uint64_t v;
-  take(&v, sizeof v);
-  return v;
-}
-double ByteReader::f64() {
-  double v;
-  take(&v, sizeof v);
-  return v;
-}
-std::string ByteReader::str() {
-  const std::uint64_t n = u64();
-  if (n > in_.size() - at_) throw std::runtime_error("farm message: truncated");
-  std::string s(in_.substr(at_, n));
-  at_ += n;
-  return s;
-}
-std::vector<double> ByteReader::doubles() {
-  const std::uint64_t n = u64();
-  if (n > (in_.size() - at_) / sizeof(double)) throw std::runtime_error("farm message: truncated");
-  std::vector<double> v(n);
-  if (n) take(v.data(), n * sizeof(double));
-  return v;
-}
 
 namespace {
 
@@ -88,7 +57,7 @@ std::string encode_outcome(const TransitionOutcome& o) {
 }
 
 TransitionOutcome decode_outcome(std::string_view bytes) {
-  ByteReader r(bytes);
+  ByteReader r(bytes, "farm message");
   TransitionOutcome o;
   o.status = TransitionOutcome::Status(r.u64());
   o.reason = r.str();
@@ -140,7 +109,7 @@ std::string encode_counters(const KrawczykStats& k, const TransitionStats& t) {
 }
 
 void decode_counters(std::string_view bytes, KrawczykStats& k, TransitionStats& t) {
-  ByteReader r(bytes);
+  ByteReader r(bytes, "farm message");
   KrawczykStats kk;
   kk.double_tests = r.u64();
   kk.double_passes = r.u64();

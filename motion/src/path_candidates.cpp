@@ -705,7 +705,12 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
     // values there): the departure tracked from that point first, a failure
     // there that is decided (not free, another CF) fails this sign choice
     // without the approach tracked. Undecided or stalled, the tracked
-    // approach's end, a rounding away, may differ: tracked then.
+    // approach's end, a rounding away, may differ: tracked then. (A search
+    // heuristic, not a proof: the tracked approach may end elsewhere, on
+    // another branch, or take other steps. Measured: the paper's, notch,
+    // channel and segment-triangle graphs unchanged; on a 4-link square one
+    // approach jumped branches and its departure would have been missed,
+    // the graph the same all the same. Off: check_ends_before_tracking.)
     if (ctx.options.check_ends_before_tracking && !prep.approach.segments.empty() && !prep.junction.empty()) {
       TrackResult guess = track_segment(ctx.scene, seg, prep.junction, ctx.incidences(seg.holds),
                                         seg.end_cf ? &ctx.incidences(*seg.end_cf) : nullptr);

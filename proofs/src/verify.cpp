@@ -4,8 +4,6 @@
 #include <atomic>
 #include <chrono>
 #include <condition_variable>
-#include <cstdint>
-#include <cstring>
 #include <deque>
 #include <exception>
 #include <functional>
@@ -16,6 +14,7 @@
 #include <thread>
 
 #include "classify.h"
+#include "csgen/kernel/byte_codec.h"
 #include "csgen/kernel/input_error.h"
 #include "csgen/kernel/mpfi_interval.h"
 #include "csgen/kernel/scene_io.h"
@@ -767,6 +766,17 @@ class GraphCheck {
         return out;
       }
       for (const std::string& part : others) import_results(part);
+      // Without --all one process stops at the first failure; the others
+      // went on with their blocks: what lies beyond it is not reported.
+      if (!options_.all) {
+        for (std::size_t i = 0; i < results_.size(); ++i) {
+          if (!results_[i]) continue;
+          summaries_.resize(i + 1);
+          counts_.resize(i + 1);
+          results_.resize(i + 1);
+          break;
+        }
+      }
     }
     // An empty graph certifies nothing: not a verified one. (A validation
     // report's certified items may be none: it has its own claims.)
@@ -813,54 +823,35 @@ class GraphCheck {
   // numbers travel as GMP's base-16 text.
   std::string export_results() {
     std::lock_guard<std::mutex> lock(mutex_);
-    std::string out;
-    auto u64 = [&](std::uint64_t v) { out.append(reinterpret_cast<const char*>(&v), sizeof v); };
-    auto str = [&](const std::string& s) {
-      u64(s.size());
-      out.append(s);
-    };
+    ByteWriter out;
     for (std::size_t i = 0; i < summaries_.size(); ++i) {
       const Summary& s = summaries_[i];
       if (s.item.empty()) continue;  // (not checked here)
-      u64(i);
-      u64(s.read);
-      for (int v : {s.from, s.to, s.reverse_of, s.from_representative, s.to_region}) u64(std::uint64_t(std::int64_t(v)));
-      str(s.kind);
-      str(s.item);
-      u64(s.samples.size());
+      out.u64(i);
+      out.u64(s.read);
+      for (int v : {s.from, s.to, s.reverse_of, s.from_representative, s.to_region}) out.i64(v);
+      out.str(s.kind);
+      out.str(s.item);
+      out.u64(s.samples.size());
       for (const auto& q : s.samples) {
-        u64(q.size());
-        for (const Rational& x : q) str(x.get_str(16));
+        out.u64(q.size());
+        for (const Rational& x : q) out.str(x.get_str(16));
       }
-      u64(counts_[i].segments);
-      u64(counts_[i].pieces);
-      u64(results_[i].has_value());
+      out.u64(counts_[i].segments);
+      out.u64(counts_[i].pieces);
+      out.u64(results_[i].has_value());
       if (results_[i]) {
-        str(results_[i]->item);
-        str(results_[i]->reason);
+        out.str(results_[i]->item);
+        out.str(results_[i]->reason);
       }
     }
-    return out;
+    return out.take();
   }
   void import_results(const std::string& in) {
-    std::size_t at = 0;
-    auto u64 = [&] {
-      if (in.size() - at < 8) throw std::runtime_error("verify --mpi: a truncated result message");
-      std::uint64_t v;
-      std::memcpy(&v, in.data() + at, 8);
-      at += 8;
-      return v;
-    };
-    auto str = [&] {
-      const std::uint64_t n = u64();
-      if (n > in.size() - at) throw std::runtime_error("verify --mpi: a truncated result message");
-      std::string s = in.substr(at, n);
-      at += n;
-      return s;
-    };
+    ByteReader r(in, "verify --mpi result message");
     std::lock_guard<std::mutex> lock(mutex_);
-    while (at < in.size()) {
-      const std::size_t i = std::size_t(u64());
+    while (!r.done()) {
+      const std::size_t i = std::size_t(r.u64());
       if (i >= Limits{}.max_transitions) throw std::runtime_error("verify --mpi: a transition index out of range");
       if (summaries_.size() <= i) {
         summaries_.resize(i + 1);
@@ -868,22 +859,21 @@ class GraphCheck {
         results_.resize(i + 1);
       }
       Summary& s = summaries_[i];
-      s.read = u64() != 0;
-      int* fields[] = {&s.from, &s.to, &s.reverse_of, &s.from_representative, &s.to_region};
-      for (int* f : fields) *f = int(std::int64_t(u64()));
-      s.kind = str();
-      s.item = str();
-      s.samples.assign(std::size_t(u64()), {});
+      s.read = r.u64() != 0;
+      for (int* f : {&s.from, &s.to, &s.reverse_of, &s.from_representative, &s.to_region}) *f = int(r.i64());
+      s.kind = r.str();
+      s.item = r.str();
+      s.samples.assign(std::size_t(r.u64()), {});
       for (auto& q : s.samples) {
-        q.resize(std::size_t(u64()));
-        for (Rational& x : q) x = Rational(str(), 16);
+        q.resize(std::size_t(r.u64()));
+        for (Rational& x : q) x = Rational(r.str(), 16);
       }
-      counts_[i].segments = std::size_t(u64());
-      counts_[i].pieces = std::size_t(u64());
-      if (u64()) {
+      counts_[i].segments = std::size_t(r.u64());
+      counts_[i].pieces = std::size_t(r.u64());
+      if (r.u64()) {
         VerifyFailure f;
-        f.item = str();
-        f.reason = str();
+        f.item = r.str();
+        f.reason = r.str();
         results_[i] = std::move(f);
       } else {
         results_[i].reset();

@@ -29,7 +29,8 @@ Scene scene(const std::string& file) { return read_scene_file(std::string(CSGEN_
 
 // What the thread-processes share: a barrier and the exchange slots.
 struct Hub {
-  explicit Hub(int n) : n(n), parts(std::size_t(n)), counters(std::size_t(n)), votes(std::size_t(n)) {}
+  explicit Hub(int n)
+      : n(n), parts(std::size_t(n)), counters(std::size_t(n)), votes(std::size_t(n)), fingerprints(std::size_t(n)) {}
   const int n;
   std::mutex m;
   std::condition_variable cv;
@@ -38,6 +39,7 @@ struct Hub {
   std::vector<std::vector<std::pair<std::size_t, FarmItem>>> parts;
   std::vector<std::string> counters;
   std::vector<char> votes;
+  std::vector<std::uint64_t> fingerprints;
   void barrier() {
     std::unique_lock<std::mutex> lock(m);
     const long g = generation;
@@ -65,7 +67,11 @@ class ThreadFarm final : public WorkFarm {
     if (work.end_worker) work.end_worker();
     hub_.parts[std::size_t(rank_)] = std::move(mine);
     if (rank_ != 0) hub_.counters[std::size_t(rank_)] = work.statistics();
+    hub_.fingerprints[std::size_t(rank_)] = work.fingerprint;
     hub_.barrier();
+    // (Every process at the same tasks: the BFS is the same everywhere.)
+    if (rank_ == 0)
+      for (std::uint64_t f : hub_.fingerprints) EXPECT_EQ(f, work.fingerprint);
     std::vector<FarmItem> all(work.count);
     for (int r = 0; r < hub_.n; ++r) {
       for (const auto& [k, item] : hub_.parts[std::size_t(r)]) {

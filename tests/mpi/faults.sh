@@ -35,7 +35,7 @@ job=$!
 victim=""
 for _ in $(seq 1 100); do
   sleep 0.1
-  for pid in $(pgrep -f "csgen-mpi generate .*notch_two_links"); do
+  for pid in $(pgrep -f "csgen-mpi generate .*$TMP/g.json"); do
     if tr '\0' '\n' < "/proc/$pid/environ" 2>/dev/null | grep -qx 'OMPI_COMM_WORLD_RANK=1'; then victim=$pid; fi
   done
   [ -n "$victim" ] && break

@@ -28,9 +28,15 @@ for file in good bad; do
   for ranks in 1 2 3; do
     for threads in 1 2; do
       set +e
-      "$MPIRUN" -np $ranks "$CSGEN_MPI" verify "$TMP/$file.json" --mpi --all --json --threads $threads > "$TMP/mpi.out" 2> "$TMP/mpi.err"
+      CSGEN_DEBUG_FARM=1 "$MPIRUN" -np $ranks "$CSGEN_MPI" verify "$TMP/$file.json" --mpi --all --json --threads $threads > "$TMP/mpi.out" 2> "$TMP/mpi.err"
       got=$?
       set -e
+      # (every rank checked some of the transitions: the work was spread)
+      for r in $(seq 0 $((ranks - 1))); do
+        if ! grep -q "^verify: rank $r of $ranks checked [1-9]" "$TMP/mpi.err"; then
+          echo "$file, $ranks ranks x $threads: rank $r checked no transition"; status=1
+        fi
+      done
       # (mpirun's exit code is rank 0's: 0 verified, 1 rejected)
       if [ $got -ne $want ]; then echo "$file, $ranks ranks x $threads: exit $got, plain csgen $want"; status=1; fi
       if python3 - "$TMP/one.out" "$TMP/mpi.out" <<'PY'
@@ -46,4 +52,24 @@ PY
     done
   done
 done
+# Without --all: stopped at the first failure, the report is the one-thread
+# plain run's (the same first failure, the same counts up to it).
+set +e
+"$CSGEN" verify "$TMP/bad.json" --json --threads 1 > "$TMP/one.out"
+want=$?
+for ranks in 2 3; do
+  "$MPIRUN" -np $ranks "$CSGEN_MPI" verify "$TMP/bad.json" --mpi --json > "$TMP/mpi.out" 2> /dev/null
+  got=$?
+  if [ $got -ne $want ] || ! python3 - "$TMP/one.out" "$TMP/mpi.out" <<'PY'
+import json, sys
+a, b = (json.load(open(p)) for p in sys.argv[1:3])
+for r in (a, b):
+    r.pop("seconds")
+sys.exit(0 if a == b else 1)
+PY
+  then echo "bad, $ranks ranks, without --all: another report (exit $got, plain $want)"; cat "$TMP/one.out" "$TMP/mpi.out"; status=1
+  else echo "bad, $ranks ranks, without --all: the same report (exit $got)"
+  fi
+done
+set -e
 exit $status

@@ -163,8 +163,9 @@ struct GenerateOptions {
   std::function<void(const ContactState& from, const ContactFormation& to, const TransitionOutcome&)> on_outcome;
   // Not null: the BFS rounds' hypotheses are spread over the farm's
   // processes (csgen-mpi), each running this generate_graph; rank 0's graph
-  // is the one a single process builds (the others hold no witnesses).
-  // Needs compact_witnesses (the witnesses arrive as their file text).
+  // is the one a single process builds (only rank 0 receives the
+  // hypotheses' witnesses; the reverse passes and region joins run on
+  // every process). Needs compact_witnesses (witnesses arrive as file text).
   WorkFarm* farm = nullptr;
 };
 

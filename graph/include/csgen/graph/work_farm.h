@@ -9,6 +9,7 @@
 // No MPI here: the MPI implementation lives with the csgen-mpi binary.
 
 #include <cstddef>
+#include <cstdint>
 #include <functional>
 #include <string>
 #include <vector>
@@ -23,6 +24,10 @@ struct FarmItem {
 
 struct FarmWork {
   std::size_t count = 0;
+  // The tasks' identity (a hash of what they are, in order): every process
+  // must pass the same, or the processes have left each other's step (an
+  // internal error, not a graph).
+  std::uint64_t fingerprint = 0;
   std::function<FarmItem(std::size_t)> run;   // item k, on any worker thread of any process
   std::function<void()> begin_worker, end_worker;  // around each worker thread's items
   std::function<std::string()> statistics;    // on each process but rank 0, after its items
