@@ -149,7 +149,7 @@ class MpiFarm final : public WorkFarm {
       ++calls_;
       items_ += work.count;
       if (rank_ == 0) serve(work, threads, items);
-      else ask(work, threads, items);
+      else ask(work, threads);
       share(items);
       return items;
     } catch (const std::exception& e) {
@@ -190,42 +190,42 @@ class MpiFarm final : public WorkFarm {
     int finished = 0;
     std::vector<char> done(std::size_t(size_), 0);
     try {
-    while (finished < size_ - 1) {
-      if (local_failed) break;  // (rethrown below: every rank ends at once)
-      int flag = 0;
-      MPI_Status status;
-      MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
-      if (!flag) {
-        std::this_thread::sleep_for(std::chrono::microseconds(100));
-        continue;
+      while (finished < size_ - 1) {
+        if (local_failed) break;  // (rethrown below: every rank ends at once)
+        int flag = 0;
+        MPI_Status status;
+        MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &status);
+        if (!flag) {
+          std::this_thread::sleep_for(std::chrono::microseconds(100));
+          continue;
+        }
+        const int from = status.MPI_SOURCE;
+        const std::string text = receive_text(from, status.MPI_TAG);
+        if (status.MPI_TAG == kCounters) {
+          if (work.absorb) work.absorb(text);
+          ++finished;
+          continue;
+        }
+        ByteReader request(text, "MPI farm request");
+        const std::uint64_t count = request.u64(), fingerprint = request.u64();
+        if (count != n || fingerprint != work.fingerprint)
+          throw std::runtime_error("rank " + std::to_string(from) + " is at other tasks than rank 0 (" + std::to_string(count) +
+                                   " against " + std::to_string(n) + "): the ranks left each other's step");
+        unpack(request.str(), [&](std::size_t k, FarmItem&& item) {
+          if (k >= n) throw std::runtime_error("MPI farm: an item beyond the call's count");
+          shared_in_ += item.shared.size();
+          owner_in_ += item.owner.size();
+          items[k] = std::move(item);
+        });
+        std::uint64_t range[2] = {0, 0};
+        std::size_t b = n, e = n;
+        if (!done[std::size_t(from)]) chunk(b, e);
+        if (b >= e) done[std::size_t(from)] = 1;
+        else ++chunks_;
+        range[0] = b;
+        range[1] = e;
+        MPI_Send(range, 2, MPI_UINT64_T, from, kChunk, MPI_COMM_WORLD);
       }
-      const int from = status.MPI_SOURCE;
-      const std::string text = receive_text(from, status.MPI_TAG);
-      if (status.MPI_TAG == kCounters) {
-        if (work.absorb) work.absorb(text);
-        ++finished;
-        continue;
-      }
-      ByteReader request(text, "MPI farm request");
-      const std::uint64_t count = request.u64(), fingerprint = request.u64();
-      if (count != n || fingerprint != work.fingerprint)
-        throw std::runtime_error("rank " + std::to_string(from) + " is at other tasks than rank 0 (" + std::to_string(count) +
-                                 " against " + std::to_string(n) + "): the ranks left each other's step");
-      unpack(request.str(), [&](std::size_t k, FarmItem&& item) {
-        if (k >= n) throw std::runtime_error("MPI farm: an item beyond the call's count");
-        shared_in_ += item.shared.size();
-        owner_in_ += item.owner.size();
-        items[k] = std::move(item);
-      });
-      std::uint64_t range[2] = {0, 0};
-      std::size_t b = n, e = n;
-      if (!done[std::size_t(from)]) chunk(b, e);
-      if (b >= e) done[std::size_t(from)] = 1;
-      else ++chunks_;
-      range[0] = b;
-      range[1] = e;
-      MPI_Send(range, 2, MPI_UINT64_T, from, kChunk, MPI_COMM_WORLD);
-    }
     } catch (const std::exception& e) {
       fail(e.what());  // (the local threads still run: no unwinding past them)
     }
@@ -234,7 +234,7 @@ class MpiFarm final : public WorkFarm {
   }
 
   // A worker rank: chunks on request until there are none, then its counters.
-  void ask(const FarmWork& work, int threads, std::vector<FarmItem>& items) {
+  void ask(const FarmWork& work, int threads) {
     ByteWriter results;
     for (;;) {
       ByteWriter request;
@@ -256,7 +256,6 @@ class MpiFarm final : public WorkFarm {
               });
     }
     send_text(work.statistics ? work.statistics() : std::string(), 0, kCounters);
-    (void)items;
   }
 
   // Every rank gets every shared part; rank 0 keeps the owner parts.

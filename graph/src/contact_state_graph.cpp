@@ -335,8 +335,7 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
   t.certified = options_.certify && o.status == TransitionOutcome::Status::Valid;
   // A handful of configurations along the path for drawing (the last is
   // the path's end).
-  const std::size_t count = o.samples.size();
-  for (std::size_t k = 0; k < 12 && count > 0; ++k) t.samples.push_back(o.samples[k * (count - 1) / 11]);
+  t.samples = farm::drawing_subset(o.samples);
   if (spooled) {
     t.witness_spooled = spool().append_frame(spooled->frame);
     t.witness_samples = std::move(spooled->samples);
