@@ -1,5 +1,6 @@
 #include "graph_file.h"
 
+#include "model.h"
 #include "reader.h"
 
 #include "csgen/kernel/input_error.h"
@@ -96,6 +97,15 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
     const json& rows = r.array(r.member(sj, "rows", sp), sp + ".rows", r.variables);
     for (std::size_t w = 0; w < rows.size(); ++w) {
       const std::string rp = sp + ".rows[" + std::to_string(w) + "]";
+      // A link's length equation may be given by the link alone
+      // ("link": k, no polynomial): the checker writes it from the scene.
+      if (const json* link = r.optional_member(rows[w], "link")) {
+        const long k = r.integer(*link, rp + ".link", 0, long(scene.chain.links()) - 1);
+        if (r.optional_member(rows[w], "p0") || r.optional_member(rows[w], "p1")) r.fail(rp, "a length row gives its link or its polynomial, not both");
+        Poly length = link_length_equation(scene, int(k));
+        s.rows.push_back({length, length});
+        continue;
+      }
       // A row constant in s may give p0 only (p1 = p0).
       Poly p0 = r.poly(r.member(rows[w], "p0", rp), rp + ".p0");
       const json* p1 = r.optional_member(rows[w], "p1");
@@ -114,7 +124,7 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
       piece.tube.c = r.numbers(r.member(pj, "centre", pp), pp + ".centre", r.variables);
       piece.tube.t = r.numbers(r.member(pj, "tangent", pp), pp + ".tangent", r.variables);
       piece.tube.r = r.numbers(r.member(pj, "radius", pp), pp + ".radius", r.variables);
-      piece.image = r.box(r.member(pj, "image", pp), pp + ".image");
+      if (const json* k = r.optional_member(pj, "image")) piece.image = r.box(*k, pp + ".image");
       if (const json* v = r.optional_member(pj, "velocity")) piece.velocity = r.box(*v, pp + ".velocity");
       if (const json* b = r.optional_member(pj, "precision_bits")) {
         piece.precision_bits = int(r.integer(*b, pp + ".precision_bits", 53, r.limits.max_precision_bits));
@@ -128,8 +138,8 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
   }
   const std::string ep = cp + ".endpoint";
   const json& e = r.member(cert, "endpoint", cp);
-  w.endpoint = r.box(r.member(e, "box", ep), ep + ".box");
   w.endpoint_tightened = r.boolean(r.member(e, "tightened", ep), ep + ".tightened");
+  if (const json* b = w.endpoint_tightened ? &r.member(e, "box", ep) : r.optional_member(e, "box")) w.endpoint = r.box(*b, ep + ".box");
   if (w.endpoint_tightened) w.endpoint_centre = r.numbers(r.member(e, "centre", ep), ep + ".centre", r.variables);
   return w;
 }

@@ -38,7 +38,10 @@ struct FileChange {
 
 struct FilePiece {
   Tube tube;
-  RBox image;
+  // What the generator found for K and q'(s) there: optional claims (files
+  // before 2026-12-22 carry them), checked to hold the checker's own, which
+  // are what the checker goes on with.
+  std::optional<RBox> image;
   std::optional<RBox> velocity;
   int precision_bits = 53;
 };
@@ -57,7 +60,10 @@ struct FileSegment {
 // A witness path as the file gives it: segments and the endpoint's box.
 struct FileWitness {
   std::vector<FileSegment> segments;
-  RBox endpoint;
+  // nullopt: the file gives no endpoint box, which then is where the path
+  // is known to end (the last segment's end box or enclosure); a tightened
+  // endpoint always has one.
+  std::optional<RBox> endpoint;
   bool endpoint_tightened = false;
   std::vector<Rational> endpoint_centre;
 };

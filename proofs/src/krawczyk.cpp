@@ -482,7 +482,7 @@ bool encloses(const RBox& b, const std::vector<Ival>& v) {
 }
 
 ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& rows, const Tube& tube,
-                                      const RBox& stored_image, std::vector<Ival>& image) {
+                                      const RBox* stored_image, std::vector<Ival>& image) {
   const std::size_t n = tube.c.size();
   if (G.size() != n || rows.size() != n || tube.t.size() != n || tube.r.size() != n || !(tube.s_lo < tube.s_hi))
     return ParametricOutcome::Fails;
@@ -491,11 +491,11 @@ ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vect
   bool contracted = false;
   if (parametric_krawczyk_expanded(rows, tube, image)) {
     contracted = true;
-    if (encloses(stored_image, image)) return ParametricOutcome::Passes;
+    if (!stored_image || encloses(*stored_image, image)) return ParametricOutcome::Passes;
   }
   if (parametric_krawczyk_whole_box(G, rows, tube, image)) {
     contracted = true;
-    if (encloses(stored_image, image)) return ParametricOutcome::Passes;
+    if (!stored_image || encloses(*stored_image, image)) return ParametricOutcome::Passes;
   }
   return contracted ? ParametricOutcome::NotInStoredImage : ParametricOutcome::Fails;
 }
@@ -590,6 +590,15 @@ RBox enclosure_at(const Tube& tb, const RBox& k, const Rational& s) {
     const Rational line = tb.c[i] + sig * tb.t[i];
     b.lo.push_back(line + k.lo[i]);
     b.hi.push_back(line + k.hi[i]);
+  }
+  return b;
+}
+
+RBox outward_box(const std::vector<Ival>& v) {
+  RBox b;
+  for (const Ival& x : v) {
+    b.lo.push_back(Rational(x.lower()));
+    b.hi.push_back(Rational(x.upper()));
   }
   return b;
 }

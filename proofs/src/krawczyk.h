@@ -66,13 +66,14 @@ bool encloses(const RBox& b, const std::vector<Ival>& v);
 
 // Passes: for every s in the tube's interval, G(., s) has exactly one zero
 // q(s) with q(s) - x~(s) in [-r, r], and q(s) - x~(s) lies in K (`image`),
-// which lies in the stored image. Two forms of the test are tried, each
+// which lies in the stored image when the file gives one (nullptr: none; a
+// claim, not needed: the checker goes on with its own K). Two forms of the test are tried, each
 // sound: G_q expanded in powers of sigma about the point (c, t) (what
 // csgen writes since 2026-12-20), then G_q over the tube's whole box (the
 // earlier form; its K is wider, and files made with it must still verify).
 enum class ParametricOutcome { Passes, Fails, NotInStoredImage };
 ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& compiled,
-                                      const Tube& tube, const RBox& stored_image, std::vector<Ival>& image);
+                                      const Tube& tube, const RBox* stored_image, std::vector<Ival>& image);
 
 // An enclosure of q'(s) = -G_q^-1 G_s over the tube's hull and s-interval
 // (preconditioned, like the parametric test, by the float inverse of G_q at
@@ -88,5 +89,7 @@ RBox tube_hull(const Tube& tube, const Rational& a, const Rational& b);
 // c + (s - s_mid) t + K (exact, K's bounds given exactly).
 RBox enclosure_at(const Tube& tube, const RBox& k, const Rational& s);
 bool inside(const RBox& inner, const RBox& outer);
+// The intervals' box, each bound rounded outwards to a double (exact rationals).
+RBox outward_box(const std::vector<Ival>& v);
 
 }  // namespace csgen::proofs

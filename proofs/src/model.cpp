@@ -160,12 +160,15 @@ std::optional<int> Catalogue::a_vertex_at(const ExactPoint& p) const {
   return it->second;
 }
 
+Poly link_length_equation(const Scene& scene, int k) {
+  Poly dx = x_of(k + 1) - x_of(k), dy = y_of(k + 1) - y_of(k);
+  return dx * dx + dy * dy - c(scene.chain.length_squared(std::size_t(k)));
+}
+
 std::vector<Fact> Catalogue::lengths() const {
   std::vector<Fact> out;
-  for (int k = 0; k < int(scene_->chain.links()); ++k) {
-    Poly dx = x_of(k + 1) - x_of(k), dy = y_of(k + 1) - y_of(k);
-    out.push_back({Fact::Kind::Length, k, 0, 0, Rational(0), dx * dx + dy * dy - c(scene_->chain.length_squared(std::size_t(k)))});
-  }
+  for (int k = 0; k < int(scene_->chain.links()); ++k)
+    out.push_back({Fact::Kind::Length, k, 0, 0, Rational(0), link_length_equation(*scene_, k)});
   return out;
 }
 

@@ -51,6 +51,9 @@ struct Fact {
   Poly poly;         // the equation, as the checker writes it
 };
 
+// |p(k+1) - p(k)|^2 - l_k^2, link k's length equation as the checker writes it.
+Poly link_length_equation(const Scene& scene, int k);
+
 // Every equation of a scene the checker can recognise.
 class Catalogue {
  public:

@@ -440,30 +440,32 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
       // (The checker works at 127 bits; a piece the generator proved at more
       // bits may fail here: a false alarm, never a false acceptance.)
       std::vector<Ival> K;
-      switch (parametric_krawczyk(seg.rows, compiled, piece.tube, piece.image, K)) {
+      switch (parametric_krawczyk(seg.rows, compiled, piece.tube, piece.image ? &*piece.image : nullptr, K)) {
         case ParametricOutcome::Passes: break;
         case ParametricOutcome::Fails: fail(pw + ": the parametric Krawczyk test fails");
         case ParametricOutcome::NotInStoredImage: fail(pw + ": the stored enclosure does not hold K");
       }
+      // Where q(s) - x~(s) lies: the checker's own K (inside the stored
+      // image, when the file gives one).
+      const RBox image = outward_box(K);
       if (p == 0) {
-        if (!chains(start, piece.tube, piece.image)) fail(pw + ": does not chain with where the path is at s = 0");
+        if (!chains(start, piece.tube, image)) fail(pw + ": does not chain with where the path is at s = 0");
       } else if (!inside(previous_enclosure, tube_at(piece.tube, piece.tube.s_lo)) &&
-                 !inside(enclosure_at(piece.tube, piece.image, piece.tube.s_lo), tube_at(previous_tube, piece.tube.s_lo))) {
+                 !inside(enclosure_at(piece.tube, image, piece.tube.s_lo), tube_at(previous_tube, piece.tube.s_lo))) {
         // Either the previous piece's zero at the shared s lies in this
         // tube, or this piece's lies in the previous tube's slice there,
         // which holds exactly one zero of G(., s) (its Krawczyk test passed):
         // either way the two are one zero.
         fail(pw + ": does not chain with the previous piece");
       }
-      previous_enclosure = enclosure_at(piece.tube, piece.image, piece.tube.s_hi);
+      previous_enclosure = enclosure_at(piece.tube, image, piece.tube.s_hi);
       previous_tube = piece.tube;
       const bool at_change = seg.end_cf && ((seg.end_side > 0 && piece.tube.s_hi == 1) || (seg.end_side < 0 && piece.tube.s_lo == 0));
       std::optional<MeanValueEnd<Ival>> mv;
       if (at_change) {
-        if (!piece.velocity) fail(pw + ": no derivative enclosure next to the changing end");
         std::optional<std::vector<Ival>> v = velocity_enclosure(seg.rows, compiled, piece.tube);
         if (!v) fail(pw + ": no enclosure of q'(s) proven");
-        if (!encloses(*piece.velocity, *v)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
+        if (piece.velocity && !encloses(*piece.velocity, *v)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
         mv.emplace();
         mv->end = &*end;
         mv->side = seg.end_side;
@@ -471,7 +473,7 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
         // starts exactly there (segment 0's G(., 0) vanishes at it, checked
         // above, and its tube at s = 0 holds it, checked below).
         if (k == 0 && from.exact && seg.end_side < 0) mv->exact = &from.vertices;
-        const std::vector<Ival> vel = hull_of(*piece.velocity);
+        const std::vector<Ival>& vel = *v;  // (the checker's own, inside the stored one when given)
         for (std::size_t j = 0; 2 * j + 1 < vel.size(); ++j) mv->chain_velocity.push_back({vel[2 * j], vel[2 * j + 1]});
       }
       require_classified(classify_tube(scene, holds, seg.holds, piece.tube, piece.tube.s_lo, piece.tube.s_hi, mv ? &*mv : nullptr, 3),
@@ -498,18 +500,20 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
 void check_endpoint(const Scene& scene, const Catalogue& cat, const FileWitness& w, const Start& end, const std::set<Pc>& cf) {
   const FileSegment& last = w.segments.back();
   const std::vector<Poly> end_rows = side(last, true);
+  // (A file without an endpoint box: where the path is known to end.)
+  const RBox& endpoint = w.endpoint ? *w.endpoint : end.box;
   if (w.endpoint_tightened) {
-    if (!inside(w.endpoint, tube_at(last.pieces.back().tube, Rational(1))) || !point_krawczyk(end_rows, w.endpoint, w.endpoint_centre)) {
+    if (!inside(endpoint, tube_at(last.pieces.back().tube, Rational(1))) || !point_krawczyk(end_rows, endpoint, w.endpoint_centre)) {
       fail("the endpoint box is not a Krawczyk box of G(., 1) inside the last tube");
     }
-  } else if (!inside(end.box, w.endpoint)) {
+  } else if (!inside(end.box, endpoint)) {
     fail("the endpoint box does not hold the path's end");
   }
   // (With the endpoint box's strict facts: changes implied at the end by
   // others, DESIGN §5's dependent rows, follow from them.)
-  const Incidences end_inc = closure_of(scene, cat, end_rows, &w.endpoint);
+  const Incidences end_inc = closure_of(scene, cat, end_rows, &endpoint);
   require_cf_equations(scene, cat, cf, end_rows, end_inc, "G(., 1)");
-  require_classified(classify_configuration<Ival>(scene, end_inc, hull_of(w.endpoint)), cf, "the endpoint");
+  require_classified(classify_configuration<Ival>(scene, end_inc, hull_of(endpoint)), cf, "the endpoint");
 }
 
 
