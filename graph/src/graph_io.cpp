@@ -21,19 +21,6 @@ namespace {
 
 using json = nlohmann::json;
 
-json exact_vector(const std::vector<Rational>& v) {
-  json a = json::array();
-  for (const auto& x : v) a.push_back(to_exact_string(x));
-  return a;
-}
-
-json box_json(const Box& b) {
-  json a = json::array();
-  for (std::size_t i = 0; i < b.size(); ++i) a.push_back({to_exact_string(b.lo[i]), to_exact_string(b.hi[i])});
-  return a;
-}
-
-
 json cf_json(const ContactFormation& cf) {
   json a = json::array();
   for (const auto& pc : cf) a.push_back(to_string(pc));
@@ -92,24 +79,13 @@ void append_numbers(std::string& out, const std::vector<double>& v) {
   out += ']';
 }
 
-void append_box(std::string& out, const DoubleBox& b) {
-  out += '[';
-  for (std::size_t i = 0; i < b.size(); ++i) {
-    if (i) out += ',';
-    out += "[\"";
-    append_exact_string(out, b.lo[i]);
-    out += "\",\"";
-    append_exact_string(out, b.hi[i]);
-    out += "\"]";
-  }
-  out += ']';
-}
-
-// A piece: the tube, its Krawczyk image (where q(s) - x~(s) lies; chaining
-// uses it) and, next to a changing end, the enclosure of q'(s). The checker
-// recomputes the preconditioner (the float inverse of G_q at the centre) and
-// checks that its own K and q' lie in these. Written by hand: the pieces are
-// most of a graph file, and a JSON tree of them costs more than the search.
+// A piece: its s-interval and its tube (centre line and radius). Its
+// Krawczyk image (where q(s) - x~(s) lies) and, next to a changing end, its
+// enclosure of q'(s) are not written: the checker computes both itself (with
+// its own preconditioner, the float inverse of G_q at the centre) and goes
+// on with its own; they were 20 % of a file (3.6 KB a transition on the
+// paper's example). Written by hand: the pieces are most of a graph file,
+// and a JSON tree of them costs more than the search.
 void append_piece(std::string& out, const CertifiedPiece& p) {
   out += "{\"s\":[\"";
   append_exact_string(out, p.tube.s_lo);
@@ -121,12 +97,6 @@ void append_piece(std::string& out, const CertifiedPiece& p) {
   append_numbers(out, p.tube.tangent);
   out += ",\"radius\":";
   append_numbers(out, p.tube.radius);
-  out += ",\"image\":";
-  append_box(out, p.image);
-  if (p.velocity) {
-    out += ",\"velocity\":";
-    append_box(out, *p.velocity);
-  }
   if (p.precision_bits > 53) out += ",\"precision_bits\":" + std::to_string(p.precision_bits);
   out += '}';
 }
@@ -196,6 +166,20 @@ void append_polynomial(std::string& out, const QuadraticPolynomial& p) {
   });
 }
 
+// A link's length equation (ConstraintSystem's "length ek" rows) is given
+// by its link alone, which the checker writes out from the scene: three
+// rows of every segment, 7 % of a graph file written out. -1: another row.
+int length_row_link(const PathRow& r) {
+  static constexpr std::string_view kPrefix = "length e";
+  if (r.label.size() <= kPrefix.size() || r.label.compare(0, kPrefix.size(), kPrefix) != 0 || !(r.p1 == r.p0)) return -1;
+  int k = 0;
+  for (std::size_t i = kPrefix.size(); i < r.label.size(); ++i) {
+    if (r.label[i] < '0' || r.label[i] > '9') return -1;
+    k = 10 * k + (r.label[i] - '0');
+  }
+  return k;
+}
+
 // A segment's object without its closing brace (the pieces follow).
 void append_segment_head(std::string& out, const CertifiedSegment& cs) {
   const PathSegment& seg = cs.segment;
@@ -219,6 +203,10 @@ void append_segment_head(std::string& out, const CertifiedSegment& cs) {
   append_list(out, seg.rows, [&](const auto& r) {
     out += "{\"label\":";
     append_string(out, r.label);
+    if (const int link = length_row_link(r); link >= 0) {
+      out += ",\"link\":" + std::to_string(link) + '}';
+      return;
+    }
     out += ",\"p0\":";
     append_polynomial(out, r.p0);
     if (!(r.p1 == r.p0)) {  // (a row constant in s has p0 only: most rows are)
@@ -229,14 +217,25 @@ void append_segment_head(std::string& out, const CertifiedSegment& cs) {
   });
 }
 
+// The endpoint; its box is left out when it is the last segment's end box
+// (a passed point Krawczyk box of G(., 1): where the checker knows the path
+// ends), as it nearly always is.
 void append_endpoint(std::string& out, const WitnessPath& path) {
-  out += "{\"box\":";
-  append_exact_box(out, path.endpoint);
-  if (path.endpoint_tightened) {
-    out += ",\"centre\":";
-    append_exact_list(out, path.endpoint_centre);
+  const CertifiedSegment& last = path.segments.back();
+  const bool at_end_box = !path.endpoint_tightened && last.end_tightened && path.endpoint.lo == last.end_box.lo &&
+                          path.endpoint.hi == last.end_box.hi;
+  out += '{';
+  if (!at_end_box) {
+    out += "\"box\":";
+    append_exact_box(out, path.endpoint);
+    out += ',';
   }
-  out += path.endpoint_tightened ? ",\"tightened\":true}" : ",\"tightened\":false}";
+  if (path.endpoint_tightened) {
+    out += "\"centre\":";
+    append_exact_list(out, path.endpoint_centre);
+    out += ',';
+  }
+  out += path.endpoint_tightened ? "\"tightened\":true}" : "\"tightened\":false}";
 }
 
 // The witness as JSON text: each segment's object with "pieces" appended.

@@ -325,6 +325,44 @@ Rational rational_from_double(double d) {
   return r;
 }
 
+namespace {
+Rational power_of_ten(int e) {
+  mpz_class p;
+  mpz_ui_pow_ui(p.get_mpz_t(), 10, static_cast<unsigned long>(e < 0 ? -e : e));
+  return e < 0 ? Rational(mpz_class(1), p) : Rational(p);
+}
+}  // namespace
+
+Rational nearest_decimal(double v, int places) {
+  if (!std::isfinite(v) || places < 0) throw std::invalid_argument("nearest_decimal: not a finite number or negative places");
+  const Rational scaled = rational_from_double(std::fabs(v)) * power_of_ten(places);
+  // floor(scaled + 1/2) = floor((2 num + den) / (2 den))
+  mpz_class n = 2 * scaled.get_num() + scaled.get_den(), d = 2 * scaled.get_den();
+  mpz_fdiv_q(n.get_mpz_t(), n.get_mpz_t(), d.get_mpz_t());
+  Rational out(n);
+  out /= power_of_ten(places);
+  return v < 0 ? Rational(-out) : out;
+}
+
+Rational one_digit_decimal_at_least(double r, int* exponent) {
+  if (!(r > 0) || !std::isfinite(r)) throw std::invalid_argument("one_digit_decimal_at_least: not a positive finite number");
+  int e = static_cast<int>(std::floor(std::log10(r)));
+  const Rational exact = rational_from_double(r);
+  // log10 may be off by one near a power of ten: fix e so that 10^e <= r < 10^(e+1).
+  while (power_of_ten(e) > exact) --e;
+  while (power_of_ten(e + 1) <= exact) ++e;
+  Rational unit = power_of_ten(e);
+  mpz_class d = exact.get_num() * unit.get_den(), q = exact.get_den() * unit.get_num();
+  mpz_cdiv_q(d.get_mpz_t(), d.get_mpz_t(), q.get_mpz_t());  // ceil(r / 10^e), in 1..10
+  if (d == 10) {
+    d = 1;
+    ++e;
+    unit = power_of_ten(e);
+  }
+  if (exponent) *exponent = e;
+  return Rational(d) * unit;
+}
+
 bool is_rational_square(const Rational& q, Rational* root) {
   if (sgn(q) < 0) return false;
   if (!mpz_perfect_square_p(q.get_num_mpz_t()) || !mpz_perfect_square_p(q.get_den_mpz_t())) return false;

@@ -45,6 +45,21 @@ Box Box::around(const std::vector<double>& centre, const std::vector<double>& ra
   return b;
 }
 
+Box Box::short_around(const std::vector<double>& centre, double radius, std::vector<Rational>* exact_centre) {
+  int e = 0;
+  const Rational r = one_digit_decimal_at_least(radius, &e);
+  const int places = std::max(0, 3 - e);  // grid 10^(e - 3) <= r / 1000
+  Box b;
+  if (exact_centre) exact_centre->clear();
+  for (double v : centre) {
+    const Rational c = nearest_decimal(v, places);
+    b.lo.push_back(c - r);
+    b.hi.push_back(c + r);
+    if (exact_centre) exact_centre->push_back(c);
+  }
+  return b;
+}
+
 void KrawczykStats::merge(const KrawczykStats& o) {
   double_tests += o.double_tests;
   double_passes += o.double_passes;

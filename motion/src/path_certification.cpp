@@ -256,9 +256,9 @@ bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<
   if (!Y) return false;
   const Box tube1 = tube_at_exact(last, Rational(1));
   std::vector<Rational> c;
-  for (double v : p.q) c.push_back(exact(v));
   for (double rel : relative_radii) {
-    Box small = Box::around(p.q, std::vector<double>(p.q.size(), rel * scale));
+    // (Short decimals: half of a witness's end boxes' characters.)
+    Box small = Box::short_around(p.q, rel * scale, &c);
     if (box_inside(small, tube1) && krawczyk_test_double(g1, small, c, *Y).passed && accept(small)) {
       box = std::move(small);
       centre = c;

@@ -328,7 +328,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   // approach, change and departure segments, tightened ends among them).
   GenerateOptions o;
   const ContactStateGraph g = generate_graph(scene("channel.json"), o);
-  std::size_t checked = 0, tightened = 0, moving_rows = 0;
+  std::size_t checked = 0, tightened = 0, moving_rows = 0, length_rows = 0, endpoint_boxes = 0;
   auto cf_strings = [](const ContactFormation& cf) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& pc : cf) a.push_back(to_string(pc));
@@ -346,6 +346,15 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
       ASSERT_EQ(sj.at("rows").size(), cs.segment.rows.size());
       for (std::size_t r = 0; r < cs.segment.rows.size(); ++r) {
         EXPECT_EQ(sj["rows"][r].at("label"), cs.segment.rows[r].label);
+        // Link k's length row ("length ek", constant in s) is given by its
+        // link; the checker writes the polynomial from the scene.
+        const std::string& label = cs.segment.rows[r].label;
+        if (label.rfind("length e", 0) == 0) {
+          EXPECT_EQ(sj["rows"][r].at("link"), std::stoi(label.substr(8)));
+          EXPECT_FALSE(sj["rows"][r].contains("p0"));
+          ++length_rows;
+          continue;
+        }
         EXPECT_EQ(sj["rows"][r].at("p0"), polynomial_to_json(cs.segment.rows[r].p0));
         // A row constant in s gives p0 only (the checker reads p1 = p0).
         const bool moving = !(cs.segment.rows[r].p1 == cs.segment.rows[r].p0);
@@ -364,10 +373,21 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
       tightened += cs.end_tightened;
     }
     EXPECT_EQ(w.at("endpoint").at("tightened"), t.witness->endpoint_tightened);
+    // The endpoint's box is left out where it is the last segment's end box.
+    const CertifiedSegment& last = t.witness->segments.back();
+    const bool same_box = last.end_tightened && t.witness->endpoint.lo == last.end_box.lo && t.witness->endpoint.hi == last.end_box.hi;
+    EXPECT_EQ(w["endpoint"].contains("box"), t.witness->endpoint_tightened || !same_box);
+    endpoint_boxes += w["endpoint"].contains("box");
     ++checked;
   }
   EXPECT_GT(checked, 100u);
   EXPECT_GT(tightened, 0u);
+  EXPECT_EQ(length_rows, [&] {  // the channel's chain is one link: one length row a segment
+    std::size_t segments = 0;
+    for (const auto& t : g.transitions) segments += t.witness ? t.witness->segments.size() : 0;
+    return segments;
+  }());
+  std::printf("%zu witnesses, %zu give an endpoint box\n", checked, endpoint_boxes);
   EXPECT_GT(moving_rows, checked);  // every segment has a moving row (its progress), most have one
 }
 

@@ -155,5 +155,42 @@ TEST(ExactDecimal, ShortAndLongTextsReadTheSame) {
   EXPECT_EQ(error_of("1.2.3"), "unexpected character '.'");
 }
 
+// Short decimals for certificate boxes (DESIGN §3: any rational near the
+// float is as good a centre; short ones keep files small).
+TEST(ShortDecimal, NearestDecimalRoundsTheDoublesExactValue) {
+  // 3.358926187036559 to 12 places: the 13th digit is 5 followed by 59
+  // (the double is 3.35892618703655899...), so it rounds up to ...037.
+  EXPECT_EQ(to_exact_string(nearest_decimal(3.358926187036559, 12)), "3.358926187037");
+  EXPECT_EQ(to_exact_string(nearest_decimal(-3.358926187036559, 12)), "-3.358926187037");  // symmetric
+  // 0.125 is exact in binary: a tie at 2 places, away from zero.
+  EXPECT_EQ(nearest_decimal(0.125, 2), ratio(13, 100));
+  EXPECT_EQ(nearest_decimal(-0.125, 2), ratio(-13, 100));
+  // 0.1 is 0.1000000000000000055...: at 1 place exactly 1/10, at 0 places 0.
+  EXPECT_EQ(nearest_decimal(0.1, 1), ratio(1, 10));
+  EXPECT_EQ(nearest_decimal(0.1, 0), Rational(0));
+  EXPECT_EQ(nearest_decimal(2.5, 0), Rational(3));
+  EXPECT_THROW(nearest_decimal(1.0, -1), std::invalid_argument);
+}
+
+TEST(ShortDecimal, OneDigitAtLeastTheRadius) {
+  int e = 0;
+  // 9.59e-10 lies in [9e-10, 1e-9]: ceil(9.59) = 10 carries to 1e-9.
+  EXPECT_EQ(one_digit_decimal_at_least(9.59e-10, &e), Rational(mpz_class(1), mpz_class("1000000000")));
+  EXPECT_EQ(e, -9);
+  // 2.1e-7: ceil(2.1) = 3.
+  EXPECT_EQ(one_digit_decimal_at_least(2.1e-7, &e), Rational(mpz_class(3), mpz_class("10000000")));
+  EXPECT_EQ(e, -7);
+  // 1e-3 as a double is 0.001000000000000000020816...: just above 1e-3, so 2e-3.
+  EXPECT_EQ(one_digit_decimal_at_least(1e-3, &e), ratio(2, 1000));
+  // 0.5 is exact: 5e-1.
+  EXPECT_EQ(one_digit_decimal_at_least(0.5, &e), ratio(1, 2));
+  EXPECT_EQ(e, -1);
+  EXPECT_EQ(one_digit_decimal_at_least(40.0, &e), Rational(40));
+  EXPECT_EQ(e, 1);
+  // Never below the radius (exactly), over many magnitudes.
+  for (double r = 3.7e-15; r < 1e6; r *= 7.3) EXPECT_GE(one_digit_decimal_at_least(r, nullptr), rational_from_double(r)) << r;
+  EXPECT_THROW(one_digit_decimal_at_least(0.0, nullptr), std::invalid_argument);
+}
+
 }  // namespace
 }  // namespace csgen

@@ -68,6 +68,50 @@ TEST(Verify, AcceptsTheGeneratedGraphs) {
   }
 }
 
+// Files written before 2026-12-22 gave each piece's Krawczyk image and,
+// next to a changing end, its q'(s) enclosure; the checker now computes
+// both and reads those as claims, which must hold its own. The generator's
+// own (outward-rounded double intervals of the same K and q') hold them:
+// written back into a file, it still verifies, and so every claim was
+// checked and held. (A claim that does not hold is refuted: the mutants.)
+TEST(Verify, AcceptsTheGeneratorsImagesAsClaims) {
+  GenerateOptions o;
+  o.threads = 2;
+  const ContactStateGraph g = generate_graph(read_scene_file(std::string(CSGEN_SOURCE_DIR) + "/scenes/segment_triangle.json"), o);
+  json file = json::parse(graph_file_text(g));
+  auto box = [](const DoubleBox& b) {
+    json out = json::array();
+    for (std::size_t i = 0; i < b.size(); ++i) out.push_back({to_exact_string(b.lo[i]), to_exact_string(b.hi[i])});
+    return out;
+  };
+  std::size_t images = 0, velocities = 0;
+  for (json& t : file["transitions"]) {
+    const Transition& mine = g.transitions.at(t["id"].get<std::size_t>());
+    if (!mine.witness) continue;
+    for (std::size_t k = 0; k < mine.witness->segments.size(); ++k) {
+      const auto& pieces = mine.witness->segments[k].pieces;
+      json& written = t["certificate"]["segments"][k]["pieces"];
+      ASSERT_EQ(written.size(), pieces.size());
+      for (std::size_t p = 0; p < pieces.size(); ++p) {
+        EXPECT_FALSE(written[p].contains("image"));
+        written[p]["image"] = box(pieces[p].image);
+        ++images;
+        if (pieces[p].velocity) {
+          written[p]["velocity"] = box(*pieces[p].velocity);
+          ++velocities;
+        }
+      }
+    }
+  }
+  EXPECT_GT(images, 100u);
+  EXPECT_GT(velocities, 10u);
+  const std::string path = temp_path("claims");
+  write(path, file.dump());
+  const proofs::VerifyReport r = verify(path, true);
+  EXPECT_TRUE(r.ok) << (r.failures.empty() ? "" : r.failures[0].item + ": " + r.failures[0].reason);
+  std::remove(path.c_str());
+}
+
 TEST(Verify, AcceptsJointsSlidingOffACorner) {
   // The paper's scene seeded at DESIGN §4's {e1-e0, e1-e1, v1-v2}: links 0
   // and 1 lie on e1, the joint v2 at A's corner v1. Departures from there
@@ -342,25 +386,15 @@ json& transition_with_pieces(json& g, std::size_t& segment) {
 Rational num(const json& v) { return parse_exact_number(v.get<std::string>()).value.value(); }
 std::string str(const Rational& q) { return to_exact_string(q); }
 
-// A piece whose tube does not hold the previous piece's enclosure at the
-// shared s: it chains the other way (its own enclosure lies in the
-// previous tube, whose slice there holds one zero). The generator makes
-// such pieces where swallowing a fat enclosure would make the tube too fat.
-std::pair<json*, json*> piece_chained_into_previous_tube(json& g) {
+// The first piece next to a changing end (where the mean value form needs
+// an enclosure of q'(s)).
+json& piece_at_changing_end(json& g) {
   for (auto& t : g["transitions"])
-    for (auto& seg : t["certificate"]["segments"])
-      for (std::size_t p = 1; p < seg["pieces"].size(); ++p) {
-        json &a = seg["pieces"][p - 1], &b = seg["pieces"][p];
-        const Rational s = num(b["s"][0]);
-        const Rational mid_a = (num(a["s"][0]) + num(a["s"][1])) / 2, mid_b = (s + num(b["s"][1])) / 2;
-        for (std::size_t i = 0; i < b["centre"].size(); ++i) {
-          const Rational line_a = num(a["centre"][i]) + (s - mid_a) * num(a["tangent"][i]);
-          const Rational line_b = num(b["centre"][i]) + (s - mid_b) * num(b["tangent"][i]);
-          const Rational r = num(b["radius"][i]);
-          if (line_a + num(a["image"][i][0]) < line_b - r || line_a + num(a["image"][i][1]) > line_b + r) return {&a, &b};
-        }
-      }
-  throw std::runtime_error("no piece chained into the previous tube");
+    for (auto& seg : t["certificate"]["segments"]) {
+      if (!seg.contains("end_cf")) continue;
+      return seg["end_side"] == "s=1" ? seg["pieces"].back() : seg["pieces"].front();
+    }
+  throw std::runtime_error("no segment with a changing end");
 }
 
 std::vector<Mutation> mutations(const json& original) {
@@ -432,15 +466,50 @@ std::vector<Mutation> mutations(const json& original) {
                  for (std::size_t i = 0; i < p["centre"].size(); ++i) p["centre"][i] = str(num(p["centre"][i]) + 10 * num(p["radius"][i]));
                },
                "transition ", ""});
-  m.push_back({"widen the enclosure of a piece that chains into the previous tube beyond that tube",
+  // A piece's Krawczyk image and q'(s) enclosure are not written since
+  // 2026-12-22 (the checker computes its own); a file that gives them
+  // claims them, and a claim that does not hold the checker's is refuted.
+  // (K lies strictly inside (-r, r) and is not a point: [0, 0] misses it.)
+  m.push_back({"claim a Krawczyk image that does not hold K",
                [](json& g) {
-                 auto [previous, piece] = piece_chained_into_previous_tube(g);
-                 for (std::size_t i = 0; i < piece->at("image").size(); ++i) {
-                   const Rational w = 2 * (num(previous->at("radius")[i]) + num(piece->at("radius")[i]));
-                   (*piece)["image"][i] = json::array({str(-w), str(w)});
+                 std::size_t k = 0;
+                 json& p = transition_with_pieces(g, k)["certificate"]["segments"][k]["pieces"][1];
+                 p["image"] = json::array();
+                 for (std::size_t i = 0; i < p["centre"].size(); ++i) p["image"].push_back({"0", "0"});
+               },
+               "transition ", "stored enclosure does not hold K"});
+  // A file may leave an endpoint's box out (then it is the last segment's
+  // end box); one it gives must hold the path's end. Moved by 10 of its
+  // widths from that end box, it holds none of it.
+  m.push_back({"give an endpoint box away from the path's end",
+               [](json& g) {
+                 for (auto& t : g["transitions"]) {
+                   json& w = t["certificate"];
+                   if (!w.contains("segments") || w["endpoint"].contains("box")) continue;
+                   json box = w["segments"].back()["end_box"];
+                   for (auto& iv : box) {
+                     const Rational width = num(iv[1]) - num(iv[0]);
+                     iv = {str(num(iv[0]) + 10 * width), str(num(iv[1]) + 10 * width)};
+                   }
+                   w["endpoint"]["box"] = box;
+                   return;
                  }
                },
-               "transition ", "does not chain with the previous piece"});
+               "transition ", "does not hold the path's end"});
+  // A length row is given by its link; put another equation (x0 = 0) in
+  // its place and the path's system no longer fixes the link's length.
+  m.push_back({"replace a length row by another equation",
+               [](json& g) {
+                 std::size_t k = 0;
+                 json& rows = transition_with_pieces(g, k)["certificate"]["segments"][k]["rows"];
+                 for (auto& r : rows)
+                   if (r.contains("link")) {
+                     r.erase("link");
+                     r["p0"] = json::array({json::array({"1", "x0"})});  // x0 = 0 in its place
+                     return;
+                   }
+               },
+               "transition ", ""});
   m.push_back({"swap an edge's from and to",
                [](json& g) {
                  json& t = g["transitions"][0];
@@ -458,17 +527,15 @@ std::vector<Mutation> mutations(const json& original) {
                    }
                },
                "transition ", "kind"});
-  m.push_back({"drop a derivative enclosure",
+  // (q'(s) is not zero next to a changing end: the mean value form needs a
+  // sign of d/ds there, so [0, 0] in every coordinate cannot hold it.)
+  m.push_back({"claim a derivative enclosure that does not hold q'(s)",
                [](json& g) {
-                 for (auto& t : g["transitions"])
-                   for (auto& s : t["certificate"]["segments"])
-                     for (auto& p : s["pieces"])
-                       if (p.contains("velocity")) {
-                         p.erase("velocity");
-                         return;
-                       }
+                 json& p = piece_at_changing_end(g);
+                 p["velocity"] = json::array();
+                 for (std::size_t i = 0; i < p["centre"].size(); ++i) p["velocity"].push_back({"0", "0"});
                },
-               "transition ", "derivative enclosure"});
+               "transition ", "derivative enclosure does not hold"});
   m.push_back({"claim an edge between non-neighbours",
                [](json& g) {
                  // An edge from a state to one whose CF shares no element with it.
@@ -882,9 +949,24 @@ TEST(Verify, HostileFilesAreInputErrors) {
     expect_input_error(g.dump(), "precision_bits");
   }
   {
+    // (Row 0 is the one link's length row, given by its link alone.)
     json g = original;
-    g["transitions"][0]["certificate"]["segments"][0]["rows"][0]["p0"][0] = json::array({"1", "x9"});
+    json& rows = g["transitions"][0]["certificate"]["segments"][0]["rows"];
+    ASSERT_TRUE(rows[0].contains("link") && !rows[0].contains("p0"));
+    rows[1]["p0"][0] = json::array({"1", "x9"});
     expect_input_error(g.dump(), "not a coordinate of the chain");
+  }
+  {
+    // The segment-triangle chain has one link: link 1 does not exist.
+    json g = original;
+    g["transitions"][0]["certificate"]["segments"][0]["rows"][0]["link"] = 1;
+    expect_input_error(g.dump(), "rows[0].link: value 1 out of range [0, 0]");
+  }
+  {
+    json g = original;
+    json& row = g["transitions"][0]["certificate"]["segments"][0]["rows"][0];
+    row["p0"] = json::array({json::array({"1"})});
+    expect_input_error(g.dump(), "rows[0]: a length row gives its link or its polynomial, not both");
   }
   {
     std::string deep(100000, '[');

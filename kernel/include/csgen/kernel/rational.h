@@ -57,6 +57,17 @@ double to_double(const Rational& q);
 // Exact rational value of a finite double (every double is a dyadic rational).
 Rational rational_from_double(double d);
 
+// Short decimals for certificates: a box or a centre may be any rational
+// near where a float points, and a decimal of a few digits is shorter than
+// a double's exact value (3.358926187037 against 7563629360767173/2251799813685248).
+//
+// The decimal with `places` digits after the point nearest to v (ties away
+// from zero; places >= 0).
+Rational nearest_decimal(double v, int places);
+// One significant digit, at least r > 0: d * 10^e with d in 1..9 (9.59e-10
+// gives 1e-9, 2.1e-7 gives 3e-7); *exponent receives e.
+Rational one_digit_decimal_at_least(double r, int* exponent);
+
 // True when q is the square of a rational; then *root receives the root >= 0.
 bool is_rational_square(const Rational& q, Rational* root = nullptr);
 

@@ -30,6 +30,11 @@ struct Box {
   bool contains_in_interior(const Box& inner) const;
   // [c - r, c + r] rounded outward to doubles (exact rational endpoints).
   static Box around(const std::vector<double>& centre, const std::vector<double>& radius);
+  // [c - r, c + r] in short decimals: r one significant digit, at least
+  // `radius`; c (into *exact_centre) the decimal nearest `centre` on a grid
+  // r / 1000 or finer. A certificate's box written in a third of the
+  // characters of a double's exact value.
+  static Box short_around(const std::vector<double>& centre, double radius, std::vector<Rational>* exact_centre);
 };
 
 // A box with double bounds, each exactly the rational it is (the hot loops'
