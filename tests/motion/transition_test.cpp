@@ -5,6 +5,8 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
+#include <cstdlib>
 #include <set>
 
 #include "csgen/testing/construct.h"
@@ -95,6 +97,39 @@ TEST(Transitions, ThePapersFigure8Transition) {
   // The endpoint: p0 exactly at A's v0 (the endpoint box holds v0's coordinates).
   EXPECT_TRUE(t.path->endpoint.lo[0] <= s.polygon.vertex(0).x && s.polygon.vertex(0).x <= t.path->endpoint.hi[0]);
   EXPECT_TRUE(t.path->endpoint.lo[1] <= s.polygon.vertex(0).y && s.polygon.vertex(0).y <= t.path->endpoint.hi[1]);
+}
+
+// The drawing samples of a witness: spread over its pieces, each within a
+// twentieth of its tube's radius of the piece's centre line (inside the
+// tube: what verify checks), with short decimal text: a coordinate rounded
+// on a grid 10^-p of at most a tenth of the radius has at most p places,
+// and its shortest round-trip text is that decimal (at most 15 significant
+// digits).
+TEST(Transitions, DrawingSamplesLieInTheirTubesAndAreShort) {
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  State st = certified(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{v0-v0, v1-e1, v2-e2}"));
+  ASSERT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
+  std::vector<const Tube*> tubes;
+  for (const auto& seg : t.path->segments)
+    for (const auto& piece : seg.pieces) tubes.push_back(&piece.tube);
+  const std::vector<std::vector<double>> samples = drawing_samples(*t.path, 12);
+  ASSERT_EQ(samples.size(), 12u);
+  for (std::size_t k = 0; k < samples.size(); ++k) {
+    // Sample k sits at x = P k / 11 pieces along: piece floor(x) (the last for k = 11).
+    const double x = double(tubes.size()) * double(k) / 11.0;
+    const Tube& tube = *tubes[std::min(tubes.size() - 1, std::size_t(x))];
+    const double sk = tube.s_lo + (x - std::floor(std::min(x, double(tubes.size() - 1)))) * (tube.s_hi - tube.s_lo);
+    for (std::size_t v = 0; v < samples[k].size(); ++v) {
+      const double line = tube.centre[v] + (sk - tube.s_mid()) * tube.tangent[v];
+      EXPECT_LE(std::fabs(samples[k][v] - line), tube.radius[v] / 20 * (1 + 1e-9) + 1e-15) << "sample " << k << ", coordinate " << v;
+      char text[32];
+      std::snprintf(text, sizeof text, "%.15g", samples[k][v]);
+      EXPECT_EQ(std::strtod(text, nullptr), samples[k][v]) << text << ": not a decimal of at most 15 digits";
+    }
+  }
 }
 
 TEST(Transitions, RemovingAContactFromThePapersSeed) {
