@@ -67,13 +67,18 @@ std::string xml_escape(const std::string& s) {
 
 namespace {
 
-// Exact numbers are digits, signs, '.', '/' and 'e': nothing to escape.
-void append_numbers(std::string& out, const std::vector<double>& v) {
+// A tube's centre, tangent or radius: each the decimal its double stands
+// for, or the double itself (Tube's places; none for the radius).
+void append_line_numbers(std::string& out, const std::vector<double>& v, const std::vector<signed char>& places) {
   out += '[';
   for (std::size_t i = 0; i < v.size(); ++i) {
     if (i) out += ',';
     out += '"';
-    append_exact_string(out, v[i]);
+    if (const int p = places_of(places, i); p >= 0) {
+      append_decimal(out, v[i], p);
+    } else {
+      append_exact_string(out, v[i]);
+    }
     out += '"';
   }
   out += ']';
@@ -92,11 +97,11 @@ void append_piece(std::string& out, const CertifiedPiece& p) {
   out += "\",\"";
   append_exact_string(out, p.tube.s_hi);
   out += "\"],\"centre\":";
-  append_numbers(out, p.tube.centre);
+  append_line_numbers(out, p.tube.centre, p.tube.centre_places);
   out += ",\"tangent\":";
-  append_numbers(out, p.tube.tangent);
+  append_line_numbers(out, p.tube.tangent, p.tube.tangent_places);
   out += ",\"radius\":";
-  append_numbers(out, p.tube.radius);
+  append_line_numbers(out, p.tube.radius, {});
   if (p.precision_bits > 53) out += ",\"precision_bits\":" + std::to_string(p.precision_bits);
   out += '}';
 }
@@ -180,20 +185,43 @@ int length_row_link(const PathRow& r) {
   return k;
 }
 
+// r when the box is [c - r, c + r] in every coordinate, r > 0.
+std::optional<Rational> uniform_radius(const Box& b, const std::vector<Rational>& c) {
+  if (c.empty() || c.size() != b.size()) return std::nullopt;
+  const Rational r = b.hi[0] - c[0];
+  if (!(r > 0)) return std::nullopt;
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (b.hi[i] - c[i] != r || c[i] - b.lo[i] != r) return std::nullopt;
+  return r;
+}
+
 // A segment's object without its closing brace (the pieces follow).
 void append_segment_head(std::string& out, const CertifiedSegment& cs) {
   const PathSegment& seg = cs.segment;
-  out += "{\"end_box\":";
-  append_exact_box(out, cs.end_box);
-  if (cs.end_tightened) {
-    out += ",\"end_centre\":";
-    append_exact_list(out, cs.end_centre);
+  // A tightened end's box centre +- r (Box::short_around's) as its centre
+  // and r: 7 % of a file less, written out as a box.
+  const std::optional<Rational> radius = cs.end_tightened ? uniform_radius(cs.end_box, cs.end_centre) : std::nullopt;
+  out += '{';
+  if (!radius) {
+    out += "\"end_box\":";
+    append_exact_box(out, cs.end_box);
+    out += ',';
   }
+  if (cs.end_tightened) {
+    out += "\"end_centre\":";
+    append_exact_list(out, cs.end_centre);
+    out += ',';
+  }
+  out.pop_back();  // (the last comma)
   if (seg.end_cf) {
     out += ",\"end_cf\":";
     append_cf(out, *seg.end_cf);
-    out += seg.end_side > 0 ? ",\"end_side\":\"s=1\"" : ",\"end_side\":\"s=0\"";
   }
+  if (radius) {
+    out += ",\"end_radius\":";
+    append_string(out, to_exact_string(*radius));
+  }
+  if (seg.end_cf) out += seg.end_side > 0 ? ",\"end_side\":\"s=1\"" : ",\"end_side\":\"s=0\"";
   out += cs.end_tightened ? ",\"end_tightened\":true" : ",\"end_tightened\":false";
   out += ",\"holds\":";
   append_cf(out, seg.holds);

@@ -363,6 +363,62 @@ Rational one_digit_decimal_at_least(double r, int* exponent) {
   return Rational(d) * unit;
 }
 
+namespace {
+constexpr double kPowersOfTen[] = {1e0,  1e1,  1e2,  1e3,  1e4,  1e5,  1e6,  1e7,  1e8,  1e9,  1e10, 1e11,
+                                   1e12, 1e13, 1e14, 1e15, 1e16, 1e17, 1e18, 1e19, 1e20, 1e21, 1e22};  // exact doubles
+constexpr double kTwoTo50 = 1125899906842624.0;
+
+// M = round(d 10^p): d is within an ulp of M / 10^p and |M| < 2^50, so the
+// product is within far less than 1/2 of M in any rounding mode.
+std::int64_t decimal_digits(double d, int places) {
+  if (places < 0 || places > 22) throw std::invalid_argument("a decimal's places must be in 0..22");
+  return static_cast<std::int64_t>(std::llround(d * kPowersOfTen[places]));
+}
+}  // namespace
+
+std::optional<double> round_to_decimal(double x, int places) {
+  if (places < 0 || places > 22 || !std::isfinite(x)) return std::nullopt;
+  const double m = std::nearbyint(x * kPowersOfTen[places]);
+  if (!(std::fabs(m) < kTwoTo50)) return std::nullopt;
+  return m / kPowersOfTen[places];  // within an ulp of m / 10^p in any rounding mode
+}
+
+Rational decimal_value(double d, int places) {
+  Rational out(mpz_class(static_cast<long>(decimal_digits(d, places))));
+  out /= power_of_ten(places);
+  return out;
+}
+
+void decimal_bounds(double d, int places, double& lo, double& hi) {
+  const double m = static_cast<double>(decimal_digits(d, places));  // exact: |M| < 2^50
+  // sign(d 10^p - M) = sign(d - D), exactly: the fma rounds once, and a
+  // nonzero d 10^p - M (a multiple of d's ulp times 10^p, never tiny) keeps its sign.
+  const double e = std::fma(d, kPowersOfTen[places], -m);
+  lo = e > 0 ? std::nextafter(d, -INFINITY) : d;
+  hi = e < 0 ? std::nextafter(d, INFINITY) : d;
+}
+
+void append_decimal(std::string& out, double d, int places) {
+  const std::int64_t m = decimal_digits(d, places);
+  if (m < 0) out += '-';
+  std::string digits = std::to_string(m < 0 ? -m : m);
+  // Scientific when shorter ("3.1e-7" for 0.00000031): the significant
+  // digits, their first before the point, and the exponent.
+  std::string significant = digits;
+  int exponent = int(digits.size()) - 1 - places;
+  while (significant.size() > 1 && significant.back() == '0') significant.pop_back();
+  std::string scientific = significant.substr(0, 1);
+  if (significant.size() > 1) scientific += '.' + significant.substr(1);
+  scientific += 'e' + std::to_string(exponent);
+  // Fixed: the integer part, and the fraction without its trailing zeros.
+  if (digits.size() <= std::size_t(places)) digits.insert(0, std::size_t(places) + 1 - digits.size(), '0');
+  std::string fixed = digits.substr(0, digits.size() - std::size_t(places));
+  std::string frac = digits.substr(digits.size() - std::size_t(places));
+  while (!frac.empty() && frac.back() == '0') frac.pop_back();
+  if (!frac.empty()) fixed += '.' + frac;
+  out += m != 0 && scientific.size() < fixed.size() ? scientific : fixed;
+}
+
 bool is_rational_square(const Rational& q, Rational* root) {
   if (sgn(q) < 0) return false;
   if (!mpz_perfect_square_p(q.get_num_mpz_t()) || !mpz_perfect_square_p(q.get_den_mpz_t())) return false;

@@ -1,6 +1,7 @@
 #include "csgen/motion/parametric_krawczyk.h"
 
 #include <cmath>
+#include <type_traits>
 
 #include "csgen/kernel/interval.h"
 #include "csgen/kernel/mpfi_interval.h"
@@ -26,6 +27,20 @@ struct Ops<MpfiInterval> {
   static double lo(const MpfiInterval& v) { return v.lower(); }
   static double hi(const MpfiInterval& v) { return v.upper(); }
 };
+
+// A centre-line number as NT: the double, or an enclosure of the decimal
+// it stands for (MPFI: the decimal itself, rounded outwards at `bits`).
+template <class NT>
+NT line_number(const std::vector<double>& v, const std::vector<signed char>& places, std::size_t i, int bits) {
+  if (places_of(places, i) < 0) return Ops<NT>::make(v[i], bits);
+  if constexpr (std::is_same_v<NT, MpfiInterval>) {
+    return MpfiInterval(line_number_exact(v, places, i), bits);
+  } else {
+    double lo = 0, hi = 0;
+    line_number_bounds(v, places, i, lo, hi);
+    return Ops<NT>::hull(lo, hi, bits);
+  }
+}
 
 // p(c + sigma t) = alpha + beta sigma + gamma sigma^2 at the point (c, t).
 template <class NT>
@@ -80,8 +95,8 @@ ParametricResult parametric_core(const PathSegment& seg, const Tube& tube, const
   const NT one(1);
   std::vector<NT> c, t, R, Y;
   for (std::size_t i = 0; i < n; ++i) {
-    c.push_back(Ops<NT>::make(tube.centre[i], bits));
-    t.push_back(Ops<NT>::make(tube.tangent[i], bits));
+    c.push_back(line_number<NT>(tube.centre, tube.centre_places, i, bits));
+    t.push_back(line_number<NT>(tube.tangent, tube.tangent_places, i, bits));
     R.push_back(Ops<NT>::hull(-tube.radius[i], tube.radius[i], bits));
   }
   for (double y : Yd) Y.push_back(Ops<NT>::make(y, bits));
@@ -144,6 +159,21 @@ ParametricResult parametric_core(const PathSegment& seg, const Tube& tube, const
 
 }  // namespace
 
+Rational line_number_exact(const std::vector<double>& v, const std::vector<signed char>& places, std::size_t i) {
+  const int p = places_of(places, i);
+  return p < 0 ? rational_from_double(v[i]) : decimal_value(v[i], p);
+}
+
+void line_number_bounds(const std::vector<double>& v, const std::vector<signed char>& places, std::size_t i, double& lo,
+                        double& hi) {
+  const int p = places_of(places, i);
+  if (p < 0) {
+    lo = hi = v[i];
+    return;
+  }
+  decimal_bounds(v[i], p, lo, hi);
+}
+
 std::optional<std::vector<double>> tube_preconditioner(const PathSegment& seg, const Tube& tube) {
   return float_inverse(jacobian_q(seg, tube.centre, tube.s_mid()), seg.size());
 }
@@ -174,7 +204,8 @@ DoubleBox affine(const Tube& tb, double slo, double shi, const std::vector<doubl
   DoubleBox b;
   const Interval sig = Interval(slo, shi) - Interval(tb.s_mid());
   for (std::size_t i = 0; i < tb.size(); ++i) {
-    Interval v = Interval(tb.centre[i]) + sig * Interval(tb.tangent[i]) + Interval(lo[i], hi[i]);
+    Interval v = line_number<Interval>(tb.centre, tb.centre_places, i, 53) + sig * line_number<Interval>(tb.tangent, tb.tangent_places, i, 53) +
+                 Interval(lo[i], hi[i]);
     b.lo.push_back(v.inf());
     b.hi.push_back(v.sup());
   }
@@ -196,7 +227,7 @@ Box tube_at_exact(const Tube& tb, const Rational& s) {
   Box b;
   const Rational sig = s - rational_from_double(tb.s_mid());
   for (std::size_t i = 0; i < tb.size(); ++i) {
-    const Rational line = rational_from_double(tb.centre[i]) + sig * rational_from_double(tb.tangent[i]);
+    const Rational line = line_number_exact(tb.centre, tb.centre_places, i) + sig * line_number_exact(tb.tangent, tb.tangent_places, i);
     const Rational r = rational_from_double(tb.radius[i]);
     b.lo.push_back(line - r);
     b.hi.push_back(line + r);
@@ -211,7 +242,7 @@ bool inside_tube_at(const DoubleBox& inner, const Tube& tb, double s) {
   RoundingGuard guard;
   const Interval sig = Interval(s) - Interval(tb.s_mid());
   for (std::size_t i = 0; i < tb.size(); ++i) {
-    const Interval line = Interval(tb.centre[i]) + sig * Interval(tb.tangent[i]);
+    const Interval line = line_number<Interval>(tb.centre, tb.centre_places, i, 53) + sig * line_number<Interval>(tb.tangent, tb.tangent_places, i, 53);
     const Interval lo = line - Interval(tb.radius[i]), hi = line + Interval(tb.radius[i]);
     if (!(inner.lo[i] >= lo.sup() && inner.hi[i] <= hi.inf())) return false;
   }

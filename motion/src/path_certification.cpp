@@ -163,7 +163,9 @@ bool box_inside(const DoubleBox& inner, const DoubleBox& outer) {
   return true;
 }
 
-// A radius rounded up to three significant bits.
+// A radius rounded up to three significant bits. (Kept binary: radii
+// rounded to two significant decimal digits, up or to nearest, were 30 %
+// shorter in the file but cost 1.6-4 % more pieces on the paper's example.)
 double short_radius(double r) { return short_outward(r, +1, 3); }
 
 // The classification of a piece's part, s in [a, b]: over its hull, and
@@ -221,6 +223,16 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
 
 // x rounded to the nearest multiple of 2^k.
 double round_to_grid(double x, int k) { return std::ldexp(std::nearbyint(std::ldexp(x, -k)), k); }
+
+// The fewest decimal places p whose grid 10^-p is at most `grid` (> 0);
+// -1 when that needs more than 22 (round_to_decimal then declines).
+int decimal_places_for_grid(double grid) {
+  if (!(grid > 0) || !std::isfinite(grid)) return -1;
+  double step = 1;
+  for (int p = 0; p <= 22; ++p, step /= 10)
+    if (step <= grid) return p;
+  return -1;
+}
 
 // The parametric test in double intervals, then (close to giving up on a
 // piece) in MPFI of rising precision.
@@ -312,15 +324,24 @@ bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, con
     return need;
   };
   bool too_fat = false;
+  tube.centre_places.reserve(qa.size());
+  tube.tangent_places.reserve(qa.size());
   for (std::size_t i = 0; i < qa.size(); ++i) {
     double c = 0.5 * (qa[i] + qb[i]);
     double t = (qb[i] - qa[i]) / (s_b - s_a);
-    // Round the centre line to a grid 2^-12 of the tube's radius: it moves
-    // by a negligible fraction of the tube, and the certificate's numbers
-    // get short.
+    // Round the centre line to a decimal grid of at most a thousandth of
+    // the tube's radius: it moves by a negligible fraction of the tube, and
+    // the certificate's numbers get short ("3.3589261870", where a double
+    // on a binary grid took "14426478123/4294967296"). Where no short
+    // decimal fits (a huge coordinate, a tiny tube), a binary grid 2^-12
+    // of the radius as before.
     const double rough = radius_needed(i, c, t);
-    c = round_to_grid(c, std::ilogb(rough) - 12);
-    t = round_to_grid(t, std::ilogb(rough / (s_b - s_a)) - 12);
+    const int pc = decimal_places_for_grid(rough / 1000), pt = decimal_places_for_grid(rough / (s_b - s_a) / 1000);
+    const std::optional<double> cd = round_to_decimal(c, pc), td = round_to_decimal(t, pt);
+    c = cd ? *cd : round_to_grid(c, std::ilogb(rough) - 12);
+    t = td ? *td : round_to_grid(t, std::ilogb(rough / (s_b - s_a)) - 12);
+    tube.centre_places.push_back(static_cast<signed char>(cd ? pc : -1));
+    tube.tangent_places.push_back(static_cast<signed char>(td ? pt : -1));
     tube.centre.push_back(c);
     tube.tangent.push_back(t);
     tube.radius.push_back(short_radius(radius_needed(i, c, t)));

@@ -131,9 +131,20 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
       }
       s.pieces.push_back(std::move(piece));
     }
-    s.end_box = r.box(r.member(sj, "end_box", sp), sp + ".end_box");
     s.end_tightened = r.boolean(r.member(sj, "end_tightened", sp), sp + ".end_tightened");
     if (s.end_tightened) s.end_centre = r.numbers(r.member(sj, "end_centre", sp), sp + ".end_centre", r.variables);
+    // A tightened end's box may be given as its centre +- "end_radius".
+    if (const json* radius = s.end_tightened ? r.optional_member(sj, "end_radius") : nullptr) {
+      if (r.optional_member(sj, "end_box")) r.fail(sp, "gives both end_box and end_radius");
+      const Rational e = r.number(*radius, sp + ".end_radius");
+      if (!(e > 0)) r.fail(sp + ".end_radius", "not positive");
+      for (const Rational& c : s.end_centre) {
+        s.end_box.lo.push_back(c - e);
+        s.end_box.hi.push_back(c + e);
+      }
+    } else {
+      s.end_box = r.box(r.member(sj, "end_box", sp), sp + ".end_box");
+    }
     w.segments.push_back(std::move(s));
   }
   const std::string ep = cp + ".endpoint";

@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "csgen/kernel/rational.h"
 #include "csgen/graph/contact_state_graph.h"
 #include "csgen/graph/graph_io.h"
 #include "csgen/motion/certificate_json.h"
@@ -328,7 +329,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   // approach, change and departure segments, tightened ends among them).
   GenerateOptions o;
   const ContactStateGraph g = generate_graph(scene("channel.json"), o);
-  std::size_t checked = 0, tightened = 0, moving_rows = 0, length_rows = 0, endpoint_boxes = 0;
+  std::size_t checked = 0, tightened = 0, moving_rows = 0, length_rows = 0, endpoint_boxes = 0, radius_ends = 0;
   auto cf_strings = [](const ContactFormation& cf) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& pc : cf) a.push_back(to_string(pc));
@@ -366,8 +367,20 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
       EXPECT_EQ(sj.at("kind"), to_string(cs.segment.kind));
       EXPECT_EQ(sj.contains("end_cf"), cs.segment.end_cf.has_value());
       if (cs.segment.end_cf) EXPECT_EQ(sj["end_cf"], cf_strings(*cs.segment.end_cf));
-      ASSERT_EQ(sj.at("end_box").size(), cs.end_box.size());
-      EXPECT_EQ(sj["end_box"][0][1], to_exact_string(cs.end_box.hi[0]));
+      // A tightened end's box c +- r is given as end_centre and end_radius.
+      if (sj.contains("end_radius")) {
+        EXPECT_FALSE(sj.contains("end_box"));
+        const Rational r = *parse_exact_number(sj["end_radius"].get<std::string>()).value;
+        for (std::size_t i = 0; i < cs.end_box.size(); ++i) {
+          const Rational c = *parse_exact_number(sj["end_centre"][i].get<std::string>()).value;
+          EXPECT_EQ(c - r, cs.end_box.lo[i]);
+          EXPECT_EQ(c + r, cs.end_box.hi[i]);
+        }
+        ++radius_ends;
+      } else {
+        ASSERT_EQ(sj.at("end_box").size(), cs.end_box.size());
+        EXPECT_EQ(sj["end_box"][0][1], to_exact_string(cs.end_box.hi[0]));
+      }
       EXPECT_EQ(sj.at("end_tightened"), cs.end_tightened);
       EXPECT_EQ(sj.at("pieces").size(), cs.pieces.size());
       tightened += cs.end_tightened;
@@ -382,6 +395,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   }
   EXPECT_GT(checked, 100u);
   EXPECT_GT(tightened, 0u);
+  EXPECT_GT(radius_ends, 0u);
   EXPECT_EQ(length_rows, [&] {  // the channel's chain is one link: one length row a segment
     std::size_t segments = 0;
     for (const auto& t : g.transitions) segments += t.witness ? t.witness->segments.size() : 0;

@@ -4,6 +4,10 @@
 #include <cmath>
 #include <cstdint>
 #include <cstring>
+#include <optional>
+#include <string>
+#include <tuple>
+#include <vector>
 
 #include "csgen/kernel/rational.h"
 
@@ -190,6 +194,54 @@ TEST(ShortDecimal, OneDigitAtLeastTheRadius) {
   // Never below the radius (exactly), over many magnitudes.
   for (double r = 3.7e-15; r < 1e6; r *= 7.3) EXPECT_GE(one_digit_decimal_at_least(r, nullptr), rational_from_double(r)) << r;
   EXPECT_THROW(one_digit_decimal_at_least(0.0, nullptr), std::invalid_argument);
+}
+
+// Doubles standing for short decimals (a certified tube's centre line).
+TEST(ShortDecimal, DoublesStandForTheDecimalsTheyRoundTo) {
+  // 3.358926187036559 to 10 places: 3.3589261870|36... rounds down to
+  // 3.358926187 (the zero dropped from the text).
+  const std::optional<double> d = round_to_decimal(3.358926187036559, 10);
+  ASSERT_TRUE(d.has_value());
+  EXPECT_EQ(decimal_value(*d, 10), *parse_exact_number("3.358926187").value);
+  std::string text;
+  append_decimal(text, *d, 10);
+  EXPECT_EQ(text, "3.358926187");
+  // Small numbers take the exponent form where it is shorter: 3.1e-7 (6
+  // characters against 0.00000031), -1.25e-5; others stay fixed.
+  for (const auto& [x, places, expected] : std::vector<std::tuple<double, int, std::string>>{
+           {3.1e-7, 8, "3.1e-7"}, {-1.25e-5, 7, "-1.25e-5"}, {1200.0, 0, "1200"}, {0.5, 3, "0.5"}, {0.0, 5, "0"},
+           {-2.0, 4, "-2"}, {12.345, 3, "12.345"}}) {
+    text.clear();
+    append_decimal(text, *round_to_decimal(x, places), places);
+    EXPECT_EQ(text, expected) << x;
+    EXPECT_EQ(*parse_exact_number(text).value, decimal_value(*round_to_decimal(x, places), places)) << text;
+  }
+  // Out of reach: more than 22 places, or M = 10^17 > 2^50.
+  EXPECT_FALSE(round_to_decimal(1.0, 23).has_value());
+  EXPECT_FALSE(round_to_decimal(1.0, 17).has_value());
+  EXPECT_FALSE(round_to_decimal(std::nan(""), 3).has_value());
+}
+
+RC_GTEST_PROP(ShortDecimal, TheBoundsHoldTheDecimalExactly, ()) {
+  // A coordinate of a scene's size, a grid from 10^0 to 10^-14: the double
+  // stands for M / 10^p, and [lo, hi] (at most one ulp wide) holds it.
+  const double x = std::ldexp(double(*rc::gen::inRange<std::int64_t>(-(std::int64_t(1) << 40), std::int64_t(1) << 40)),
+                              *rc::gen::inRange(-40, -30));
+  const int places = *rc::gen::inRange(0, 15);
+  const std::optional<double> d = round_to_decimal(x, places);
+  RC_PRE(d.has_value());
+  const Rational exact = decimal_value(*d, places);
+  double lo = 0, hi = 0;
+  decimal_bounds(*d, places, lo, hi);
+  RC_ASSERT(rational_from_double(lo) <= exact);
+  RC_ASSERT(exact <= rational_from_double(hi));
+  RC_ASSERT(hi <= std::nextafter(lo, INFINITY) || lo == hi);
+  // and it is the decimal nearest x on that grid: within half a step, and
+  // the rounding of x 10^p (a relative 2^-53) more.
+  mpz_class ten_p;
+  mpz_ui_pow_ui(ten_p.get_mpz_t(), 10, static_cast<unsigned long>(places));
+  const Rational step(mpz_class(1), ten_p);
+  RC_ASSERT(abs(exact - rational_from_double(x)) <= step / 2 + abs(rational_from_double(std::ldexp(x, -52))));
 }
 
 }  // namespace

@@ -79,6 +79,40 @@ TEST(ParametricKrawczyk, ProvesAQuarterOfTheArcInOnePieceAndEnclosesTheKnownZero
   }
 }
 
+// A centre line given as short decimals (what graph files write): the
+// tube stands for the decimals, not for the doubles nearest them. The
+// quarter arc's secant, from (1, 0) to (0.970143, 0.242536) over s in
+// [0, 1/4], rounded to 3 places: c = (0.985, 0.121) (from 0.985071,
+// 0.121268) and t = (-0.119, 0.970) (from -0.119428, 0.970143), moves the
+// line by at most 3e-4 per coordinate and the tangent term by 4.3e-4 |s -
+// 1/8| <= 5.4e-5: inside the tube's half-widths (0.02, 0.01) with room, so
+// the test still passes; and the exact tube at s_mid is the decimal c +- r.
+TEST(ParametricKrawczyk, ATubeOfShortDecimalsStandsForTheDecimals) {
+  const PathSegment seg = circle_segment();
+  Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
+  for (int i = 0; i < 2; ++i) {
+    tube.centre[std::size_t(i)] = *round_to_decimal(tube.centre[std::size_t(i)], 3);
+    tube.tangent[std::size_t(i)] = *round_to_decimal(tube.tangent[std::size_t(i)], 3);
+  }
+  tube.centre_places = {3, 3};
+  tube.tangent_places = {3, 3};
+  EXPECT_EQ(line_number_exact(tube.centre, tube.centre_places, 0), ratio(985, 1000));
+  EXPECT_EQ(line_number_exact(tube.centre, tube.centre_places, 1), ratio(121, 1000));
+  EXPECT_EQ(line_number_exact(tube.tangent, tube.tangent_places, 0), ratio(-119, 1000));
+  EXPECT_EQ(line_number_exact(tube.tangent, tube.tangent_places, 1), ratio(970, 1000));
+  // 0.985 is no double: the double stands for it, and the box is exact.
+  EXPECT_NE(rational_from_double(tube.centre[0]), ratio(985, 1000));
+  const Box at_mid = tube_at_exact(tube, Rational(1, 8));
+  EXPECT_EQ(at_mid.lo[0], ratio(985, 1000) - rational_from_double(0.02));
+  EXPECT_EQ(at_mid.hi[1], ratio(121, 1000) + rational_from_double(0.01));
+  const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+  ASSERT_TRUE(Y.has_value());
+  const ParametricResult r = parametric_krawczyk(seg, tube, *Y);
+  EXPECT_TRUE(r.passed) << "contraction " << r.contraction;
+  // The MPFI form reads the decimals exactly and passes as well.
+  EXPECT_TRUE(parametric_krawczyk(seg, tube, *Y, 113).passed);
+}
+
 TEST(ParametricKrawczyk, ItsImageHoldsTheNewtonMapOfEveryPointOfTheTube) {
   // By the mean value theorem x - x~ - Y G(x, s) = -Y G(x~, s) + (I - Y J)(x - x~)
   // with J a Jacobian at some point between x~ and x: whatever the test

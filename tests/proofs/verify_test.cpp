@@ -480,17 +480,18 @@ std::vector<Mutation> mutations(const json& original) {
                "transition ", "stored enclosure does not hold K"});
   // A file may leave an endpoint's box out (then it is the last segment's
   // end box); one it gives must hold the path's end. Moved by 10 of its
-  // widths from that end box, it holds none of it.
+  // widths (2 r) from that end box, it holds none of it.
   m.push_back({"give an endpoint box away from the path's end",
                [](json& g) {
                  for (auto& t : g["transitions"]) {
                    json& w = t["certificate"];
                    if (!w.contains("segments") || w["endpoint"].contains("box")) continue;
-                   json box = w["segments"].back()["end_box"];
-                   for (auto& iv : box) {
-                     const Rational width = num(iv[1]) - num(iv[0]);
-                     iv = {str(num(iv[0]) + 10 * width), str(num(iv[1]) + 10 * width)};
-                   }
+                   // (The last end box, given as its centre +- end_radius.)
+                   const json& last = w["segments"].back();
+                   if (!last.contains("end_radius")) continue;
+                   const Rational r = num(last["end_radius"]);
+                   json box = json::array();
+                   for (const auto& c : last["end_centre"]) box.push_back({str(num(c) + 19 * r), str(num(c) + 21 * r)});
                    w["endpoint"]["box"] = box;
                    return;
                  }
@@ -955,6 +956,17 @@ TEST(Verify, HostileFilesAreInputErrors) {
     ASSERT_TRUE(rows[0].contains("link") && !rows[0].contains("p0"));
     rows[1]["p0"][0] = json::array({"1", "x9"});
     expect_input_error(g.dump(), "not a coordinate of the chain");
+  }
+  {
+    // A tightened end's box is its box or its centre +- radius, not both.
+    json g = original;
+    json& seg = g["transitions"][0]["certificate"]["segments"][0];
+    ASSERT_TRUE(seg.contains("end_radius"));
+    seg["end_box"] = json::array();
+    expect_input_error(g.dump(), "segments[0]: gives both end_box and end_radius");
+    seg.erase("end_box");
+    seg["end_radius"] = "0";
+    expect_input_error(g.dump(), "segments[0].end_radius: not positive");
   }
   {
     // The segment-triangle chain has one link: link 1 does not exist.

@@ -68,6 +68,21 @@ Rational nearest_decimal(double v, int places);
 // gives 1e-9, 2.1e-7 gives 3e-7); *exponent receives e.
 Rational one_digit_decimal_at_least(double r, int* exponent);
 
+// Doubles standing for short decimals. A double d with `places` p in 0..22
+// stands for the decimal D = M / 10^p, M = round(d 10^p), |M| < 2^50, d
+// being within an ulp of D (as the double from round_to_decimal is): the
+// decimal is the exact value (what a certificate writes and proves), the
+// double its float stand-in. D is then recovered from (d, p) exactly.
+//
+// The double nearest x's decimal with `places` places; nullopt when places
+// is outside 0..22 or |M| would reach 2^50 (then no short decimal helps).
+std::optional<double> round_to_decimal(double x, int places);
+// D itself, and a double enclosure [lo, hi] of it (d and a neighbour).
+Rational decimal_value(double d, int places);
+void decimal_bounds(double d, int places, double& lo, double& hi);
+// D as text: "-3.3589261870" with trailing zeros dropped ("0.5", "12").
+void append_decimal(std::string& out, double d, int places);
+
 // True when q is the square of a rational; then *root receives the root >= 0.
 bool is_rational_square(const Rational& q, Rational* root = nullptr);
 

@@ -14,7 +14,9 @@
 // dependency.
 //
 // Every number of a tube is a double and stands for exactly the rational it
-// is: the certificate's values are these doubles, written exactly. Bounds
+// is, or (a centre or tangent coordinate with its places given) for the
+// short decimal it is the double nearest to: the certificate's values are
+// these rationals, written exactly. Bounds
 // computed from a tube are rounded outwards (or inwards where a containment
 // must be proven). The preconditioner Y is not part of a tube: any Y makes
 // the test sound, and generator and checker each take the float inverse of
@@ -31,9 +33,23 @@ namespace csgen {
 struct Tube {
   double s_lo = 0, s_hi = 0;  // dyadic rationals in [0, 1]
   std::vector<double> centre, tangent, radius;
+  // Where not empty, centre[i] (tangent[i]) stands for the decimal with
+  // centre_places[i] places it is the double nearest to (kernel's
+  // round_to_decimal), which is then its exact value: "3.3589261870"
+  // written instead of "14426478123/4294967296". -1, or empty: the double
+  // itself.
+  std::vector<signed char> centre_places, tangent_places;
   double s_mid() const { return 0.5 * (s_lo + s_hi); }  // exact: halving a dyadic in [0, 1]
   std::size_t size() const { return centre.size(); }
 };
+
+// A centre-line number's places (-1: the double itself).
+inline int places_of(const std::vector<signed char>& places, std::size_t i) { return places.empty() ? -1 : places[i]; }
+// The exact value of centre[i] / tangent[i] (`v` one of them, `places`
+// its places), and a double enclosure of it.
+Rational line_number_exact(const std::vector<double>& v, const std::vector<signed char>& places, std::size_t i);
+void line_number_bounds(const std::vector<double>& v, const std::vector<signed char>& places, std::size_t i, double& lo,
+                        double& hi);
 
 struct ParametricResult {
   bool passed = false;
