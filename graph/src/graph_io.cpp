@@ -172,8 +172,9 @@ void append_polynomial(std::string& out, const QuadraticPolynomial& p) {
 }
 
 // A link's length equation (ConstraintSystem's "length ek" rows) is given
-// by its link alone, which the checker writes out from the scene: three
-// rows of every segment, 7 % of a graph file written out. -1: another row.
+// by its link alone, {"link": k}, which the checker writes out from the
+// scene: three rows of every segment, 7 % of a graph file written out.
+// -1: another row.
 int length_row_link(const PathRow& r) {
   static constexpr std::string_view kPrefix = "length e";
   if (r.label.size() <= kPrefix.size() || r.label.compare(0, kPrefix.size(), kPrefix) != 0 || !(r.p1 == r.p0)) return -1;
@@ -229,12 +230,12 @@ void append_segment_head(std::string& out, const CertifiedSegment& cs) {
   append_string(out, to_string(seg.kind));
   out += ",\"rows\":";
   append_list(out, seg.rows, [&](const auto& r) {
-    out += "{\"label\":";
-    append_string(out, r.label);
-    if (const int link = length_row_link(r); link >= 0) {
-      out += ",\"link\":" + std::to_string(link) + '}';
+    if (const int link = length_row_link(r); link >= 0) {  // (its label would only repeat the link)
+      out += "{\"link\":" + std::to_string(link) + '}';
       return;
     }
+    out += "{\"label\":";
+    append_string(out, r.label);
     out += ",\"p0\":";
     append_polynomial(out, r.p0);
     if (!(r.p1 == r.p0)) {  // (a row constant in s has p0 only: most rows are)

@@ -66,13 +66,9 @@ nlohmann::json state_certificate_to_json(const StateCertificate& cert, const Con
   }
   j["box"] = box;
   j["centre"] = exact_vector(cert.centre);
-  nlohmann::json Y = nlohmann::json::array();
-  for (std::size_t r = 0; r < cert.preconditioner.n; ++r) {
-    std::vector<Rational> row(cert.preconditioner.a.begin() + long(r * cert.preconditioner.n),
-                              cert.preconditioner.a.begin() + long((r + 1) * cert.preconditioner.n));
-    Y.push_back(exact_vector(row));
-  }
-  j["preconditioner"] = Y;
+  // The preconditioner is not written (files before 2026-12-22 have it):
+  // any preconditioner makes the test sound, and the checker takes its own,
+  // the float inverse of the Jacobian at the centre (as for the pieces).
   j["precision_bits"] = cert.precision_bits;
   j["predicates"] = {{"from_equations", cert.predicates.from_equations},
                      {"interval", cert.predicates.interval},

@@ -216,7 +216,7 @@ std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::s
     std::vector<double> q = tube.centre;
     for (std::size_t v = 0; v < q.size(); ++v) {
       q[v] += (s - tube.s_mid()) * tube.tangent[v];
-      q[v] = short_decimal_within(q[v], tube.radius[v] / 20);
+      q[v] = short_decimal_within(q[v], tube.radius[v] / 4);
     }
     out.push_back(std::move(q));
   }

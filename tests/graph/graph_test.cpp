@@ -346,16 +346,15 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
       const nlohmann::json& sj = w["segments"][k];
       ASSERT_EQ(sj.at("rows").size(), cs.segment.rows.size());
       for (std::size_t r = 0; r < cs.segment.rows.size(); ++r) {
-        EXPECT_EQ(sj["rows"][r].at("label"), cs.segment.rows[r].label);
         // Link k's length row ("length ek", constant in s) is given by its
-        // link; the checker writes the polynomial from the scene.
+        // link alone; the checker writes the polynomial from the scene.
         const std::string& label = cs.segment.rows[r].label;
         if (label.rfind("length e", 0) == 0) {
-          EXPECT_EQ(sj["rows"][r].at("link"), std::stoi(label.substr(8)));
-          EXPECT_FALSE(sj["rows"][r].contains("p0"));
+          EXPECT_EQ(sj["rows"][r], nlohmann::json({{"link", std::stoi(label.substr(8))}}));
           ++length_rows;
           continue;
         }
+        EXPECT_EQ(sj["rows"][r].at("label"), cs.segment.rows[r].label);
         EXPECT_EQ(sj["rows"][r].at("p0"), polynomial_to_json(cs.segment.rows[r].p0));
         // A row constant in s gives p0 only (the checker reads p1 = p0).
         const bool moving = !(cs.segment.rows[r].p1 == cs.segment.rows[r].p0);

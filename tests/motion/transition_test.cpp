@@ -100,9 +100,9 @@ TEST(Transitions, ThePapersFigure8Transition) {
 }
 
 // The drawing samples of a witness: spread over its pieces, each within a
-// twentieth of its tube's radius of the piece's centre line (inside the
+// quarter of its tube's radius of the piece's centre line (inside the
 // tube: what verify checks), with short decimal text: a coordinate rounded
-// on a grid 10^-p of at most a tenth of the radius has at most p places,
+// on a grid 10^-p of at most half the radius has at most p places,
 // and its shortest round-trip text is that decimal (at most 15 significant
 // digits).
 TEST(Transitions, DrawingSamplesLieInTheirTubesAndAreShort) {
@@ -124,7 +124,7 @@ TEST(Transitions, DrawingSamplesLieInTheirTubesAndAreShort) {
     const double sk = tube.s_lo + (x - std::floor(std::min(x, double(tubes.size() - 1)))) * (tube.s_hi - tube.s_lo);
     for (std::size_t v = 0; v < samples[k].size(); ++v) {
       const double line = tube.centre[v] + (sk - tube.s_mid()) * tube.tangent[v];
-      EXPECT_LE(std::fabs(samples[k][v] - line), tube.radius[v] / 20 * (1 + 1e-9) + 1e-15) << "sample " << k << ", coordinate " << v;
+      EXPECT_LE(std::fabs(samples[k][v] - line), tube.radius[v] / 4 * (1 + 1e-9) + 1e-15) << "sample " << k << ", coordinate " << v;
       char text[32];
       std::snprintf(text, sizeof text, "%.15g", samples[k][v]);
       EXPECT_EQ(std::strtod(text, nullptr), samples[k][v]) << text << ": not a decimal of at most 15 digits";

@@ -55,9 +55,9 @@ struct WitnessPath {
 
 // What pictures draw of a witness path: `count` configurations in path
 // order, from its start to its end, spread evenly over its certified
-// pieces, each on its piece's centre line to within a twentieth of the
+// pieces, each on its piece's centre line to within a quarter of the
 // tube's radius (so inside that piece's tube, which csgen verify checks):
-// each coordinate the double nearest a decimal on a grid a tenth of the
+// each coordinate the double nearest a decimal on a grid of half the
 // radius or finer, which a file writes in about half the digits.
 std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::size_t count = 12);
 
