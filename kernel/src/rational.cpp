@@ -378,7 +378,7 @@ std::int64_t decimal_digits(double d, int places) {
 
 std::optional<double> round_to_decimal(double x, int places) {
   if (places < 0 || places > 22 || !std::isfinite(x)) return std::nullopt;
-  const double m = std::nearbyint(x * kPowersOfTen[places]);
+  const double m = std::round(x * kPowersOfTen[places]);  // (ties away from zero, in any rounding mode)
   if (!(std::fabs(m) < kTwoTo50)) return std::nullopt;
   return m / kPowersOfTen[places];  // within an ulp of m / 10^p in any rounding mode
 }
@@ -394,6 +394,9 @@ void decimal_bounds(double d, int places, double& lo, double& hi) {
   // sign(d 10^p - M) = sign(d - D), exactly: the fma rounds once, and a
   // nonzero d 10^p - M (a multiple of d's ulp times 10^p, never tiny) keeps its sign.
   const double e = std::fma(d, kPowersOfTen[places], -m);
+  // (d must stand for the decimal: within an ulp of it, as round_to_decimal's are.)
+  const double ulp = std::nextafter(std::fabs(d), INFINITY) - std::fabs(d);
+  if (!(std::fabs(e) <= ulp * kPowersOfTen[places])) throw std::logic_error("decimal_bounds: the double is not within an ulp of its decimal");
   lo = e > 0 ? std::nextafter(d, -INFINITY) : d;
   hi = e < 0 ? std::nextafter(d, INFINITY) : d;
 }

@@ -597,8 +597,11 @@ RBox enclosure_at(const Tube& tb, const RBox& k, const Rational& s) {
 RBox outward_box(const std::vector<Ival>& v) {
   RBox b;
   for (const Ival& x : v) {
-    b.lo.push_back(Rational(x.lower()));
-    b.hi.push_back(Rational(x.upper()));
+    // (A bound beyond the doubles, from a hostile file's huge tube, is
+    // taken exactly: a double's infinity has no rational value.)
+    const double lo = x.lower(), hi = x.upper();
+    b.lo.push_back(std::isfinite(lo) ? Rational(lo) : x.lower_exact());
+    b.hi.push_back(std::isfinite(hi) ? Rational(hi) : x.upper_exact());
   }
   return b;
 }

@@ -89,7 +89,8 @@ RBox tube_hull(const Tube& tube, const Rational& a, const Rational& b);
 // c + (s - s_mid) t + K (exact, K's bounds given exactly).
 RBox enclosure_at(const Tube& tube, const RBox& k, const Rational& s);
 bool inside(const RBox& inner, const RBox& outer);
-// The intervals' box, each bound rounded outwards to a double (exact rationals).
+// The intervals' box, each bound rounded outwards to a double (exact
+// rationals), or exact where it lies beyond the doubles.
 RBox outward_box(const std::vector<Ival>& v);
 
 }  // namespace csgen::proofs

@@ -400,7 +400,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
     for (const auto& t : g.transitions) segments += t.witness ? t.witness->segments.size() : 0;
     return segments;
   }());
-  std::printf("%zu witnesses, %zu give an endpoint box\n", checked, endpoint_boxes);
+  EXPECT_LT(endpoint_boxes, checked);  // (most endpoints are their last end box: on the channel, all)
   EXPECT_GT(moving_rows, checked);  // every segment has a moving row (its progress), most have one
 }
 

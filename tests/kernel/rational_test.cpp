@@ -3,6 +3,7 @@
 
 #include <cmath>
 #include <cstdint>
+#include <cfenv>
 #include <cstring>
 #include <optional>
 #include <string>
@@ -162,8 +163,8 @@ TEST(ExactDecimal, ShortAndLongTextsReadTheSame) {
 // Short decimals for certificate boxes (DESIGN §3: any rational near the
 // float is as good a centre; short ones keep files small).
 TEST(ShortDecimal, NearestDecimalRoundsTheDoublesExactValue) {
-  // 3.358926187036559 to 12 places: the 13th digit is 5 followed by 59
-  // (the double is 3.35892618703655899...), so it rounds up to ...037.
+  // 3.358926187036559 to 12 places: the digits after the 12th are 559
+  // (the double is 3.358926187036558985...), so it rounds up to ...037.
   EXPECT_EQ(to_exact_string(nearest_decimal(3.358926187036559, 12)), "3.358926187037");
   EXPECT_EQ(to_exact_string(nearest_decimal(-3.358926187036559, 12)), "-3.358926187037");  // symmetric
   // 0.125 is exact in binary: a tie at 2 places, away from zero.
@@ -236,6 +237,21 @@ RC_GTEST_PROP(ShortDecimal, TheBoundsHoldTheDecimalExactly, ()) {
   RC_ASSERT(rational_from_double(lo) <= exact);
   RC_ASSERT(exact <= rational_from_double(hi));
   RC_ASSERT(hi <= std::nextafter(lo, INFINITY) || lo == hi);
+  // The same under rounding upwards (interval code calls these inside a
+  // RoundingGuard): the bounds of the same double are the same, and a
+  // double rounded so still stands for a decimal its bounds hold.
+  const int mode = std::fegetround();
+  std::fesetround(FE_UPWARD);
+  double lo_up = 0, hi_up = 0;
+  decimal_bounds(*d, places, lo_up, hi_up);
+  const std::optional<double> up = round_to_decimal(x, places);
+  double lo_u = 0, hi_u = 0;
+  if (up) decimal_bounds(*up, places, lo_u, hi_u);
+  const Rational exact_u = up ? decimal_value(*up, places) : Rational(0);
+  std::fesetround(mode);
+  RC_ASSERT(lo_up == lo && hi_up == hi);
+  RC_ASSERT(up.has_value());
+  RC_ASSERT(rational_from_double(lo_u) <= exact_u && exact_u <= rational_from_double(hi_u));
   // and it is the decimal nearest x on that grid: within half a step, and
   // the rounding of x 10^p (a relative 2^-53) more.
   mpz_class ten_p;

@@ -113,6 +113,29 @@ TEST(ParametricKrawczyk, ATubeOfShortDecimalsStandsForTheDecimals) {
   EXPECT_TRUE(parametric_krawczyk(seg, tube, *Y, 113).passed);
 }
 
+// The boxes drawn from a tube use the decimal, not the double nearest it.
+// d = double(0.1) = 0.1000000000000000055..., 5.55e-18 above the decimal
+// 0.1; with a radius r = 2^-60 (8.7e-19) the point d lies outside the
+// decimal tube [0.1 - r, 0.1 + r] but inside the double's [d - r, d + r].
+TEST(ParametricKrawczyk, TubeBoxesUseTheDecimalNotItsDouble) {
+  Tube decimal;
+  decimal.s_lo = 0;
+  decimal.s_hi = 1;
+  decimal.centre = {0.1};
+  decimal.tangent = {0};
+  decimal.radius = {std::ldexp(1.0, -60)};
+  Tube binary = decimal;
+  decimal.centre_places = {1};
+  const DoubleBox point{{0.1}, {0.1}};
+  EXPECT_TRUE(inside_tube_at(point, binary, 0.5));
+  EXPECT_FALSE(inside_tube_at(point, decimal, 0.5));
+  // The hull holds the decimal tube (its bounds rounded outwards).
+  const DoubleBox hull = tube_hull(decimal);
+  EXPECT_LE(rational_from_double(hull.lo[0]), ratio(1, 10) - rational_from_double(decimal.radius[0]));
+  EXPECT_GE(rational_from_double(hull.hi[0]), ratio(1, 10) + rational_from_double(decimal.radius[0]));
+  EXPECT_EQ(tube_at_exact(decimal, Rational(1, 2)).hi[0], ratio(1, 10) + rational_from_double(decimal.radius[0]));
+}
+
 TEST(ParametricKrawczyk, ItsImageHoldsTheNewtonMapOfEveryPointOfTheTube) {
   // By the mean value theorem x - x~ - Y G(x, s) = -Y G(x~, s) + (I - Y J)(x - x~)
   // with J a Jacobian at some point between x~ and x: whatever the test

@@ -967,6 +967,9 @@ TEST(Verify, HostileFilesAreInputErrors) {
     seg.erase("end_box");
     seg["end_radius"] = "0";
     expect_input_error(g.dump(), "segments[0].end_radius: not positive");
+    seg["end_radius"] = "1e-9";
+    seg["end_tightened"] = false;
+    expect_input_error(g.dump(), "segments[0].end_radius: only a tightened end has a radius");
   }
   {
     // The segment-triangle chain has one link: link 1 does not exist.

@@ -74,13 +74,15 @@ Rational one_digit_decimal_at_least(double r, int* exponent);
 // decimal is the exact value (what a certificate writes and proves), the
 // double its float stand-in. D is then recovered from (d, p) exactly.
 //
-// The double nearest x's decimal with `places` places; nullopt when places
+// The double nearest x's decimal with `places` places (ties away from
+// zero); nullopt when places
 // is outside 0..22 or |M| would reach 2^50 (then no short decimal helps).
 std::optional<double> round_to_decimal(double x, int places);
 // D itself, and a double enclosure [lo, hi] of it (d and a neighbour).
 Rational decimal_value(double d, int places);
 void decimal_bounds(double d, int places, double& lo, double& hi);
-// D as text: "-3.3589261870" with trailing zeros dropped ("0.5", "12").
+// D as text, trailing zeros dropped ("-3.358926187", "0.5", "12"), or with
+// an exponent where that is shorter ("3.1e-7").
 void append_decimal(std::string& out, double d, int places);
 
 // True when q is the square of a rational; then *root receives the root >= 0.

@@ -44,7 +44,7 @@ struct Tube {
 };
 
 // A centre-line number's places (-1: the double itself).
-inline int places_of(const std::vector<signed char>& places, std::size_t i) { return places.empty() ? -1 : places[i]; }
+inline int places_of(const std::vector<signed char>& places, std::size_t i) { return i < places.size() ? places[i] : -1; }
 // The exact value of centre[i] / tangent[i] (`v` one of them, `places`
 // its places), and a double enclosure of it.
 Rational line_number_exact(const std::vector<double>& v, const std::vector<signed char>& places, std::size_t i);
