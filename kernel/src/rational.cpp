@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstdlib>
 #include <cstdint>
 #include <numeric>
 #include <optional>
@@ -372,7 +373,9 @@ constexpr double kTwoTo50 = 1125899906842624.0;
 // product is within far less than 1/2 of M in any rounding mode.
 std::int64_t decimal_digits(double d, int places) {
   if (places < 0 || places > 22) throw std::invalid_argument("a decimal's places must be in 0..22");
-  return static_cast<std::int64_t>(std::llround(d * kPowersOfTen[places]));
+  const double scaled = d * kPowersOfTen[places];
+  if (!(std::fabs(scaled) < 0x1p62)) throw std::logic_error("a decimal's digits beyond 2^62");
+  return static_cast<std::int64_t>(std::llround(scaled));
 }
 }  // namespace
 
@@ -390,15 +393,18 @@ Rational decimal_value(double d, int places) {
 }
 
 void decimal_bounds(double d, int places, double& lo, double& hi) {
-  const double m = static_cast<double>(decimal_digits(d, places));  // exact: |M| < 2^50
-  // sign(d 10^p - M) = sign(d - D), exactly: the fma rounds once, and a
-  // nonzero d 10^p - M (a multiple of d's ulp times 10^p, never tiny) keeps its sign.
-  const double e = std::fma(d, kPowersOfTen[places], -m);
-  // (d must stand for the decimal: within an ulp of it, as round_to_decimal's are.)
-  const double ulp = std::nextafter(std::fabs(d), INFINITY) - std::fabs(d);
-  if (!(std::fabs(e) <= ulp * kPowersOfTen[places])) throw std::logic_error("decimal_bounds: the double is not within an ulp of its decimal");
-  lo = e > 0 ? std::nextafter(d, -INFINITY) : d;
-  hi = e < 0 ? std::nextafter(d, INFINITY) : d;
+  const std::int64_t digits = decimal_digits(d, places);
+  if (std::llabs(digits) >= (std::int64_t(1) << 53)) throw std::logic_error("decimal_bounds: more digits than a double holds exactly");
+  const double m = static_cast<double>(digits);  // exact
+  // The double q nearest D = M / 10^p (within an ulp of it in any rounding
+  // mode; d itself when d came from round_to_decimal, but any d whose
+  // decimal is D gives the same q): then sign(q 10^p - M) = sign(q - D),
+  // exactly: the fma rounds once, and a nonzero q 10^p - M (a multiple of
+  // q's ulp times 10^p, never tiny) keeps its sign.
+  const double q = m / kPowersOfTen[places];
+  const double e = std::fma(q, kPowersOfTen[places], -m);
+  lo = e > 0 ? std::nextafter(q, -INFINITY) : q;
+  hi = e < 0 ? std::nextafter(q, INFINITY) : q;
 }
 
 void append_decimal(std::string& out, double d, int places) {

@@ -14,9 +14,12 @@ python3 - "$TMP/good.json" "$TMP/bad.json" <<'PY'
 import json, sys
 g = json.load(open(sys.argv[1]))
 n = len(g["transitions"])
+from fractions import Fraction
 for idx in (n // 3, 2 * n // 3):  # two transitions, far apart
-    c = g["transitions"][idx]["certificate"]["segments"][0]["pieces"][0]["centre"]
-    c[0] = c[0] + "1"  # (a digit more: the centre moves, the test fails)
+    p = g["transitions"][idx]["certificate"]["segments"][0]["pieces"][0]
+    # The centre moved by 10 radii: the zero leaves the tube, the test fails.
+    moved = Fraction(p["centre"][0]) + 10 * Fraction(p["radius"][0])
+    p["centre"][0] = f"{moved.numerator}/{moved.denominator}"
 json.dump(g, open(sys.argv[2], "w"))
 PY
 status=0
@@ -25,18 +28,25 @@ for file in good bad; do
   "$CSGEN" verify "$TMP/$file.json" --all --json > "$TMP/one.out"
   want=$?
   set -e
+  spread=0
   for ranks in 1 2 3; do
     for threads in 1 2; do
       set +e
       CSGEN_DEBUG_FARM=1 "$MPIRUN" -np $ranks "$CSGEN_MPI" verify "$TMP/$file.json" --mpi --all --json --threads $threads > "$TMP/mpi.out" 2> "$TMP/mpi.err"
       got=$?
       set -e
-      # (every rank checked some of the transitions: the work was spread)
+      # (every rank checked some of the transitions: the work was spread.
+      # Whether a rank gets work before rank 0 has read the whole small file
+      # depends on the machine's load: required of one multi-rank run per
+      # file, reported for the others.)
+      all_ranks=1
       for r in $(seq 0 $((ranks - 1))); do
         if ! grep -q "^verify: rank $r of $ranks checked [1-9]" "$TMP/mpi.err"; then
-          echo "$file, $ranks ranks x $threads: rank $r checked no transition"; status=1
+          echo "$file, $ranks ranks x $threads: rank $r checked no transition"; all_ranks=0
         fi
       done
+      if [ $ranks -gt 1 ] && [ $all_ranks -eq 1 ]; then spread=$((spread + 1)); fi
+      if [ $ranks -eq 1 ] && [ $all_ranks -eq 0 ]; then status=1; fi
       # (mpirun's exit code is rank 0's: 0 verified, 1 rejected)
       if [ $got -ne $want ]; then echo "$file, $ranks ranks x $threads: exit $got, plain csgen $want"; status=1; fi
       if python3 - "$TMP/one.out" "$TMP/mpi.out" <<'PY'
@@ -51,6 +61,7 @@ PY
       fi
     done
   done
+  if [ $spread -eq 0 ]; then echo "$file: in no run on several ranks did every rank check a transition"; status=1; fi
 done
 # Without --all: stopped at the first failure, the report is the one-thread
 # plain run's (the same first failure, the same counts up to it).

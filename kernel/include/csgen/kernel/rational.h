@@ -69,10 +69,11 @@ Rational nearest_decimal(double v, int places);
 Rational one_digit_decimal_at_least(double r, int* exponent);
 
 // Doubles standing for short decimals. A double d with `places` p in 0..22
-// stands for the decimal D = M / 10^p, M = round(d 10^p), |M| < 2^50, d
-// being within an ulp of D (as the double from round_to_decimal is): the
+// stands for the decimal D = M / 10^p, M = round(d 10^p) (|M| < 2^53): the
 // decimal is the exact value (what a certificate writes and proves), the
-// double its float stand-in. D is then recovered from (d, p) exactly.
+// double its float stand-in (within an ulp of D where it came from
+// round_to_decimal; a double moved by hand stands for the decimal it
+// rounds to, and the bounds hold that one).
 //
 // The double nearest x's decimal with `places` places (ties away from
 // zero); nullopt when places
