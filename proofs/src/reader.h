@@ -42,6 +42,11 @@ struct Reader {
   }
   long integer(const json& j, const std::string& place, long lo, long hi) const {
     if (!j.is_number_integer() && !j.is_number_unsigned()) fail(place, "expected an integer");
+    // (An unsigned value beyond long, e.g. 2^64 - 1, named as it is written,
+    // not as the negative long it would convert to.)
+    if (j.is_number_unsigned() && j.get<unsigned long long>() > static_cast<unsigned long long>(hi)) {
+      fail(place, "value " + std::to_string(j.get<unsigned long long>()) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
+    }
     const long v = j.get<long>();
     if (v < lo || v > hi) fail(place, "value " + std::to_string(v) + " out of range [" + std::to_string(lo) + ", " + std::to_string(hi) + "]");
     return v;

@@ -976,6 +976,9 @@ TEST(Verify, HostileFilesAreInputErrors) {
     json g = original;
     g["transitions"][0]["certificate"]["segments"][0]["rows"][0]["link"] = 1;
     expect_input_error(g.dump(), "rows[0].link: value 1 out of range [0, 0]");
+    // 2^64 - 1 is named as written, not as the -1 a long would make of it.
+    g["transitions"][0]["certificate"]["segments"][0]["rows"][0]["link"] = 18446744073709551615ull;
+    expect_input_error(g.dump(), "rows[0].link: value 18446744073709551615 out of range [0, 0]");
   }
   {
     json g = original;
