@@ -386,6 +386,13 @@ std::optional<double> round_to_decimal(double x, int places) {
   return m / kPowersOfTen[places];  // within an ulp of m / 10^p in any rounding mode
 }
 
+int decimal_places_for_grid(double grid) {
+  if (!(grid > 0) || !std::isfinite(grid)) return -1;
+  for (int p = 0; p <= 22; ++p)
+    if (1 / kPowersOfTen[p] <= grid) return p;
+  return -1;
+}
+
 Rational decimal_value(double d, int places) {
   Rational out(mpz_class(static_cast<long>(decimal_digits(d, places))));
   out /= power_of_ten(places);

@@ -224,16 +224,6 @@ std::string classify_piece(const Scene& scene, const PathSegment& seg, const Inc
 // x rounded to the nearest multiple of 2^k.
 double round_to_grid(double x, int k) { return std::ldexp(std::nearbyint(std::ldexp(x, -k)), k); }
 
-// The fewest decimal places p whose grid 10^-p is at most `grid` (> 0);
-// -1 when that needs more than 22 (round_to_decimal then declines).
-int decimal_places_for_grid(double grid) {
-  if (!(grid > 0) || !std::isfinite(grid)) return -1;
-  double step = 1;
-  for (int p = 0; p <= 22; ++p, step /= 10)
-    if (step <= grid) return p;
-  return -1;
-}
-
 // The parametric test in double intervals, then (close to giving up on a
 // piece) in MPFI of rising precision.
 ParametricResult parametric_with_fallback(const PathSegment& seg, const Tube& tube, const std::vector<double>& Y,

@@ -180,25 +180,6 @@ bool certify_grazing(const Scene& scene, const StateAnchor& from, const Constrai
 
 }  // namespace
 
-namespace {
-// The double nearest the decimal M 10^-p nearest x, p the fewest places
-// whose grid 10^-p is at most 2 `within` (so within `within` of x, up to
-// the division's half ulp); x itself where no such p up to 17 exists or M
-// would not be exact. Its shortest decimal text is then that decimal.
-double short_decimal_within(double x, double within) {
-  static constexpr double kPowers[] = {1e0, 1e1, 1e2, 1e3, 1e4, 1e5, 1e6, 1e7, 1e8, 1e9,
-                                       1e10, 1e11, 1e12, 1e13, 1e14, 1e15, 1e16, 1e17};
-  if (!(within > 0) || !std::isfinite(x)) return x;
-  for (int p = 0; p <= 17; ++p) {
-    if (1 / kPowers[p] > 2 * within) continue;
-    const double m = std::round(x * kPowers[p]);
-    if (std::fabs(m) >= 9007199254740992.0) return x;  // 2^53: M no longer exact
-    return m / kPowers[p];
-  }
-  return x;
-}
-}  // namespace
-
 std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::size_t count) {
   std::vector<const Tube*> tubes;
   for (const auto& seg : path.segments)
@@ -216,7 +197,8 @@ std::vector<std::vector<double>> drawing_samples(const WitnessPath& path, std::s
     std::vector<double> q = tube.centre;
     for (std::size_t v = 0; v < q.size(); ++v) {
       q[v] += (s - tube.s_mid()) * tube.tangent[v];
-      q[v] = short_decimal_within(q[v], tube.radius[v] / 4);
+      // (the decimal on a grid of at most half the radius: within a quarter of it)
+      q[v] = round_to_decimal(q[v], decimal_places_for_grid(tube.radius[v] / 2)).value_or(q[v]);
     }
     out.push_back(std::move(q));
   }

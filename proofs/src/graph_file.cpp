@@ -134,8 +134,9 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
     s.end_tightened = r.boolean(r.member(sj, "end_tightened", sp), sp + ".end_tightened");
     if (s.end_tightened) s.end_centre = r.numbers(r.member(sj, "end_centre", sp), sp + ".end_centre", r.variables);
     // A tightened end's box may be given as its centre +- "end_radius".
-    if (!s.end_tightened && r.optional_member(sj, "end_radius")) r.fail(sp + ".end_radius", "only a tightened end has a radius");
-    if (const json* radius = s.end_tightened ? r.optional_member(sj, "end_radius") : nullptr) {
+    const json* radius = r.optional_member(sj, "end_radius");
+    if (radius && !s.end_tightened) r.fail(sp + ".end_radius", "only a tightened end has a radius");
+    if (radius) {
       if (r.optional_member(sj, "end_box")) r.fail(sp, "gives both end_box and end_radius");
       const Rational e = r.number(*radius, sp + ".end_radius");
       if (!(e > 0)) r.fail(sp + ".end_radius", "not positive");

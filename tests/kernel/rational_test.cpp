@@ -217,6 +217,13 @@ TEST(ShortDecimal, DoublesStandForTheDecimalsTheyRoundTo) {
     EXPECT_EQ(text, expected) << x;
     EXPECT_EQ(*parse_exact_number(text).value, decimal_value(*round_to_decimal(x, places), places)) << text;
   }
+  // The places of a grid: 10^-3 <= 1e-3, 10^-4 <= 2.5e-4 < 10^-3, none for
+  // a grid of 0 or finer than 10^-22.
+  EXPECT_EQ(decimal_places_for_grid(1e-3), 3);
+  EXPECT_EQ(decimal_places_for_grid(2.5e-4), 4);
+  EXPECT_EQ(decimal_places_for_grid(7.0), 0);
+  EXPECT_EQ(decimal_places_for_grid(0.0), -1);
+  EXPECT_EQ(decimal_places_for_grid(1e-23), -1);
   // Out of reach: more than 22 places, or M = 10^17 > 2^50.
   EXPECT_FALSE(round_to_decimal(1.0, 23).has_value());
   EXPECT_FALSE(round_to_decimal(1.0, 17).has_value());

@@ -79,6 +79,9 @@ Rational one_digit_decimal_at_least(double r, int* exponent);
 // zero); nullopt when places
 // is outside 0..22 or |M| would reach 2^50 (then no short decimal helps).
 std::optional<double> round_to_decimal(double x, int places);
+// The fewest places p whose grid 10^-p is at most `grid` (> 0); -1 when
+// that needs more than 22 places (round_to_decimal then declines).
+int decimal_places_for_grid(double grid);
 // D itself, and a double enclosure [lo, hi] of it (d and a neighbour).
 Rational decimal_value(double d, int places);
 void decimal_bounds(double d, int places, double& lo, double& hi);
