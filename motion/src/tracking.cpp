@@ -211,6 +211,13 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   double best = h0_norm;
   int best_step = 0;
   constexpr int kStallSteps = 40;
+  // A seek blocked by an obstacle: a step whose end leaves CF_i, and whose
+  // half leaves it too, ends the seek. Measured on the paper's example
+  // (issue 16): halving on to 2^-9 let 14 000 blocked seeks crawl along the
+  // obstacle, 700 000 of the 926 000 projections and checks of all seeks,
+  // and 15 of the 3 500 seeks that reached their targets had needed a
+  // quarter step or less on the way.
+  constexpr int kRefusalsPerStep = 2;
   for (int step = 0; step < 250; ++step) {
     std::vector<double> h = residual(q);
     const double hn = max_abs(h);
@@ -280,7 +287,9 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
     // new contact, or a corner cut too short), halve it before giving up.
     bool accepted = false;
     std::string problem;
-    for (int halving = 0; halving < 10 && !accepted; ++halving, delta *= 0.5) {
+    int refused = 0;  // steps whose end the check refused
+    const int refusals = hn < 0.1 * h0_norm ? 10 : kRefusalsPerStep;
+    for (int halving = 0; halving < 10 && !accepted && refused < refusals; ++halving, delta *= 0.5) {
       std::vector<double> x(n);
       for (std::size_t i = 0; i < n; ++i) x[i] = q[i] + delta(static_cast<Eigen::Index>(i));
       NewtonResult proj = project_onto(eqs, x);
@@ -292,6 +301,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
         FloatCheck check = check_configuration(scene, sys.incidences(), sys.cf(), proj.q);
         if (!check.ok) {
           problem = check.problem;
+          ++refused;
           continue;
         }
       }
