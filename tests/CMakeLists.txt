@@ -24,7 +24,7 @@ csgen_test(kernel_tests
 
 csgen_test(topology_tests
   SOURCES topology/pc_test.cpp topology/classify_test.cpp topology/hypotheses_test.cpp
-          topology/rules_test.cpp topology/properties_test.cpp
+          topology/rules_test.cpp topology/unrealizable_test.cpp topology/properties_test.cpp
   LIBS csgen_testing)
 
 csgen_test(motion_tests

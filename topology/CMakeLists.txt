@@ -4,6 +4,7 @@ add_library(csgen_topology
   src/classify.cpp
   src/neighbours.cpp
   src/pruning_rules.cpp
+  src/unrealizable.cpp
   src/hypotheses.cpp
 )
 csgen_install_module(csgen_topology topology)

@@ -21,6 +21,7 @@
 #include "farm_codec.h"
 #include "parallel_for.h"
 #include "csgen/topology/hypotheses.h"
+#include "csgen/topology/unrealizable.h"
 
 namespace csgen {
 
@@ -213,6 +214,7 @@ class GraphBuilder {
   std::deque<WorkItem> frontier_;
   std::mutex stats_mutex_;
   std::size_t checked_ = 0;
+  const RuleContext rules_{scene_};
   std::shared_ptr<TextSpool> spool_;  // graph_.witness_spool, writable
   std::size_t compacted_ = 0;  // transitions before this one have compact witnesses (options_.compact_witnesses)
   std::set<ContactFormation> hypothesized_cfs_;
@@ -644,6 +646,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     if (first && o.status == TransitionOutcome::Status::Rejected) {
       ++st_.rejected;
       if (mixed) ++st_.mixed;
+      if (!mixed && unrealizable(rules_, res.to)) ++st_.unrealizable;
     }
     if (first && o.status == TransitionOutcome::Status::Uncertified) ++st_.uncertified;
     if (!valid) {
@@ -834,6 +837,7 @@ bool GraphBuilder::reverse_arrivals() {
     Attempt& a = attempts[k];
     const ConstraintSystem& sys_j = *systems_.at(a.to);
     if (!sys_j.incidences().contradictions().empty() || sys_j.dimension() < 0) return;
+    if (unrealizable(rules_, a.to)) return;  // (no certificate can exist; k, and so the seeds, unchanged)
     std::vector<double> guess = a.failure.endpoint;
     if (guess.empty()) {
       std::vector<QuadraticPolynomial> eqs;

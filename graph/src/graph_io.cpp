@@ -323,6 +323,7 @@ json stats_to_json(const ContactStateGraph& graph) {
           {"geometrically_valid", st.geometrically_valid},
           {"rejected", st.rejected},
           {"mixed", st.mixed},
+          {"unrealizable", st.unrealizable},
           {"uncertified", st.uncertified},
           {"state_certificate_failed", st.state_certificate_failed},
           {"states_over_cap", st.states_over_cap},
@@ -693,7 +694,8 @@ std::string summary_table(const ContactStateGraph& g) {
                        " pairs of representatives joined" + (g.certified ? ", certified" : "") + "; " +
                        std::to_string(several) + " states with several)");
   }
-  row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes)");
+  row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes, " +
+                                         std::to_string(st.unrealizable) + " into CFs no configuration has)");
   row("uncertified (numeric motion only)", std::to_string(st.uncertified));
   if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));
   if (st.states_over_cap) {

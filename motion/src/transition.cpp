@@ -17,6 +17,7 @@
 
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
+#include "csgen/topology/unrealizable.h"
 #include "path_certification.h"
 
 namespace csgen {
@@ -48,6 +49,7 @@ void TransitionStats::merge(const TransitionStats& o) {
     t.seconds += v.seconds;
   }
   mixed += o.mixed;
+  unrealizable += o.unrealizable;
   rejected += o.rejected;
   seconds_search += o.seconds_search;
   seconds_certify += o.seconds_certify;
@@ -230,6 +232,21 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   if (assignments.empty()) {
     out.reason = to_string(to_cf) + " is not obtained from " + to_string(cf_i) + " by keep/change/remove";
     return finish(out);
+  }
+  // No search where no configuration has CF_j (an exact argument from the CF
+  // alone, topology/unrealizable.h): rejected as a search that found nothing
+  // would be (mixed assignments still say so), without one.
+  const bool all_mixed = std::all_of(assignments.begin(), assignments.end(), [](const ChangeAssignment& a) {
+    return a.direction == ChangeAssignment::Direction::Mixed;
+  });
+  if (!all_mixed) {
+    if (std::optional<std::string> why = unrealizable(RuleContext(scene), to_cf)) {
+      for (const auto& a : assignments) transition_stats().mixed += a.direction == ChangeAssignment::Direction::Mixed;
+      ++transition_stats().unrealizable;
+      out.reason = "no motion: no configuration has " + to_string(to_cf) + " (" + *why + ")";
+      out.assignment = assignments[0];
+      return finish(out);
+    }
   }
   std::optional<TransitionOutcome> uncertified;
   std::optional<PathCandidate> uncertified_path;

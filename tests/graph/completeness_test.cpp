@@ -19,6 +19,7 @@
 #include "csgen/graph/contact_state_graph.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/classify.h"
+#include "csgen/topology/unrealizable.h"
 #include "csgen/topology/hypotheses.h"
 
 namespace csgen {
@@ -46,6 +47,9 @@ Census construct_many(const Scene& s, int count, std::size_t max_pcs) {
     if (!v) continue;
     ++c.built;
     const Classification cl = classify_exact(s, Configuration::from_vertices(s.chain, *v));
+    // (The exact unrealizability tests, whose CFs the BFS does not search
+    // for, never fire on the CF of a free configuration.)
+    if (cl.free) EXPECT_FALSE(unrealizable(RuleContext(s), cl.cf).has_value()) << to_string(cl.cf) << " built by " << how;
     if (!cl.free || cl.cf.cardinality() == 0 || cl.cf.cardinality() > max_pcs) continue;
     ++c.free;
     std::string at;

@@ -21,6 +21,7 @@
 #include "csgen/kernel/scene_io.h"
 #include "csgen/topology/hypotheses.h"
 #include "csgen/topology/neighbours.h"
+#include "csgen/topology/unrealizable.h"
 #include "../../graph/src/parallel_for.h"
 
 namespace csgen {
@@ -539,6 +540,13 @@ TEST(Graph, PapersExampleEndToEnd) {
   std::uint64_t by_card = 0;
   for (const auto& [k, v] : st.states_by_cardinality) by_card += v;
   EXPECT_EQ(by_card, st.states);
+  // Hypotheses into CFs no configuration has (topology/unrealizable.h) are
+  // rejected without a search, and no certified state is one of them (417
+  // realizable CFs, among them e-e with a vertex of A inside the next link,
+  // {e2-e0, v1-e1}, where that vertex does not bound the edge).
+  EXPECT_GT(st.unrealizable, 0u);
+  EXPECT_LE(st.unrealizable + st.mixed, st.rejected);
+  for (const auto& state : g.states) EXPECT_FALSE(unrealizable(RuleContext(s), state.cf).has_value()) << to_string(state.cf);
   expect_certified_graph_rechecks(g);
 }
 

@@ -13,6 +13,7 @@
 #include "csgen/topology/classify.h"
 #include "csgen/topology/joint_state.h"
 #include "csgen/topology/pruning_rules.h"
+#include "csgen/topology/unrealizable.h"
 
 namespace csgen {
 namespace {
@@ -38,6 +39,28 @@ RC_GTEST_PROP(PruningRules, NeverRejectTheCFOfAFreeConfiguration, ()) {
   // Stronger: no rule fires on the set of all touching pairs either, for the
   // rules whose argument needs only touching (1: a vertex touches one element).
   RC_ASSERT_FALSE(rule1_vertex_contacts_two_elements(RuleContext(c.scene), ContactFormation(cl.touching)));
+}
+
+// The exact unrealizability tests (unrealizable.h) never fire on the CF of a
+// free configuration; tagged by the features their arguments turn on, so the
+// run shows that CFs close to them (a line contact with a vertex contact on
+// the next link, two line contacts of consecutive links) were built.
+RC_GTEST_PROP(Unrealizable, NeverFiresOnTheCFOfAFreeConfiguration, ()) {
+  const Constructed c = testing::build_from_recipe(*recipes());
+  const Classification cl = classify_case(c);
+  if (!cl.free) return;
+  bool line_then_vertex = false, two_lines = false;
+  for (const auto& x : cl.cf) {
+    if (x.type() != PrincipalContact::Type::EE) continue;
+    for (const auto& y : cl.cf) {
+      if (y.type() == PrincipalContact::Type::VE && std::abs(y.b.index - x.b.index) <= 1) line_then_vertex = true;
+      if (y.type() == PrincipalContact::Type::EE && y.b.index == x.b.index + 1) two_lines = true;
+    }
+  }
+  RC_CLASSIFY(line_then_vertex, "e-e with v-e on its link or the next");
+  RC_CLASSIFY(two_lines, "e-e of consecutive links");
+  if (std::optional<std::string> why = unrealizable(RuleContext(c.scene), cl.cf))
+    RC_FAIL(to_string(cl.cf) + " of " + show(c) + " called unrealizable: " + *why);
 }
 
 TEST(PropertyGenerator, ProducesTheHardCasesNotOnlyGenericOnes) {

@@ -1,0 +1,43 @@
+#pragma once
+// CFs that no configuration has, shown from the CF alone by an exact argument
+// (csgen's own, beyond the paper's ten pruning rules, which DESIGN §4 keeps
+// as the definition of the hypotheses). The BFS does not search for motions
+// into such a CF (issue 16: a third of the paper example's search went to
+// hypotheses whose target is one of these); each test states its argument,
+// and a property test checks that none fires on the CF of a free
+// configuration built by construction.
+
+#include <optional>
+#include <string>
+
+#include "csgen/topology/pruning_rules.h"
+
+namespace csgen {
+
+// A's vertex a inside link k (v-e (a, ek)), a bounding edge ei, and link k on
+// ei's line L by another PC: a line contact (ei, em) of link k or a link
+// next to it (they share a point of L, which is not a, an inner point of
+// link k), a v-v (b, vj) with b the other end of ei and vj an end of link k,
+// or a v-e (b, ek). Link k then lies on L with a inside it, so it overlaps
+// ei: (ei, ek) touches, and an e-e pair only its own elements could cover,
+// so it is a PC. With it in the CF, (ei, ek) covers (a, ek) where a is
+// convex, which is then no PC; where a is reflex link k runs on past a
+// along L into A. Either way no configuration has the CF.
+std::optional<std::string> vertex_of_an_edge_inside_a_link_on_its_line(const RuleContext& ctx,
+                                                                       const ContactFormation& cf);
+
+// e-e (ei, ek) and (el, e(k+1)) with edges ei, el meeting at A's vertex a,
+// and no v-v (a, v(k+1)). The joint v(k+1) lies on both edge lines, which
+// meet only at a, so (a, v(k+1)) touches. Where a is convex, link k runs from
+// a along ei and link k+1 along el (each overlaps its edge): A's corner is the
+// links' wedge (< 180 degrees), the joint is concave (DESIGN §4) and no line
+// contact covers the pair; where a is reflex, no line contact covers a pair
+// with a either (only convex bounding vertices are covered). Either way
+// (a, v(k+1)) is a PC the CF lacks.
+std::optional<std::string> links_along_two_edges_without_their_corner(const RuleContext& ctx,
+                                                                       const ContactFormation& cf);
+
+// The first of the tests above that applies: its argument, else nullopt.
+std::optional<std::string> unrealizable(const RuleContext& ctx, const ContactFormation& cf);
+
+}  // namespace csgen
