@@ -136,15 +136,11 @@ std::vector<std::vector<double>> tangent_basis_impl(const std::vector<QuadraticP
   std::vector<std::vector<double>> basis(variables);
   const MatrixT Jt = J.transpose();
   Eigen::ColPivHouseholderQR<MatrixT> qr(Jt);
-  const Eigen::Index rank = qr.rank(), n = Eigen::Index(variables);
-  // Q's trailing columns only: Q applied to those columns of the identity
-  // (the reflectors in the order householderQ() forms all of Q with).
-  MatrixT tail = MatrixT::Zero(n, n - rank);
-  for (Eigen::Index c = 0; c < n - rank; ++c) tail(rank + c, c) = 1;
-  tail.applyOnTheLeft(qr.householderQ());
+  const Eigen::Index rank = qr.rank();
+  const MatrixT Q = qr.householderQ();
   for (std::size_t i = 0; i < variables; ++i) {
     basis[i].reserve(variables - std::size_t(rank));
-    for (Eigen::Index c = 0; c < n - rank; ++c) basis[i].push_back(tail(Eigen::Index(i), c));
+    for (Eigen::Index c = rank; c < Eigen::Index(variables); ++c) basis[i].push_back(Q(Eigen::Index(i), c));
   }
   return basis;
 }
