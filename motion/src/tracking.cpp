@@ -207,10 +207,12 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   // step it was reached at. Measured on the paper's example (issue 16): the
   // seeks that ran all 250 steps without converging were 2.2 s of 6.7 s of
   // seeking, each wandering about a local minimum of the residual within
-  // CF_i for most of its steps.
+  // CF_i for most of its steps. 20 steps without a 1 % fall (at most a
+  // fifth of the scene's size walked; was 40): the graphs of scenes/ and of
+  // bench/scaling.sh's scenes the same, float-only 3.5 % faster.
   double best = h0_norm;
   int best_step = 0;
-  constexpr int kStallSteps = 40;
+  constexpr int kStallSteps = 20;
   // A seek blocked by an obstacle: a step whose end leaves CF_i, and whose
   // half leaves it too, ends the seek. Measured on the paper's example
   // (issue 16): halving on to 2^-9 let 14 000 blocked seeks crawl along the
