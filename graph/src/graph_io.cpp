@@ -406,7 +406,7 @@ std::string state_line(const ContactStateGraph& graph, const json& item_json, st
 // most of the file, 200 MB for the paper example), so that neither the whole
 // text nor all its lines are ever held at once.
 void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads) {
-  const json g = graph_to_json(graph, /*with_witnesses=*/false);
+  const json g = graph_to_json(graph, /*with_witnesses=*/false, threads);
   out << "{\n";
   bool first_key = true;
   for (auto it = g.begin(); it != g.end(); ++it) {
@@ -428,7 +428,9 @@ void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads)
       out << (count == 0 ? "]" : "\n ]");
     } else if (it.key() == "states") {
       out << "[";
-      for (std::size_t i = 0; i < it->size(); ++i) out << (i ? ",\n  " : "\n  ") << state_line(graph, (*it)[i], i);
+      std::vector<std::string> lines(it->size());  // (the states with their joins' witnesses: a few MB)
+      parallel_for(lines.size(), std::max(1, threads), [&](std::size_t i) { lines[i] = state_line(graph, (*it)[i], i); });
+      for (std::size_t i = 0; i < lines.size(); ++i) out << (i ? ",\n  " : "\n  ") << lines[i];
       out << (it->empty() ? "]" : "\n ]");
     } else {
       std::string block = it->dump(1);
@@ -469,70 +471,83 @@ std::vector<std::vector<double>> drawn_samples(const ContactStateGraph& g, const
 }
 }  // namespace
 
-json graph_to_json(const ContactStateGraph& g, bool with_witnesses) {
+namespace {
+json state_json(const ContactStateGraph& g, const ContactState& s, bool with_witnesses) {
+  json sj = {{"id", s.id}, {"cf", cf_json(s.cf)}, {"dimension", s.dimension}, {"seed", s.seed}, {"vertices", s.vertices}};
+  if (s.certificate) {
+    // Certified labels, for pictures and reports ("?": the box could not decide it).
+    json joints = json::array(), labels = json::array();
+    for (const auto& js : s.certificate->joint_states) joints.push_back(js ? std::string(to_string(*js)) : "?");
+    for (VertexLabel l : s.certificate->b_labels) labels.push_back(std::string(to_string(l)));
+    sj["joint_states"] = joints;
+    sj["b_vertex_labels"] = labels;
+  }
+  std::optional<ConstraintSystem> sys;  // (built once for the state's certificates)
+  auto system = [&]() -> const ConstraintSystem& {
+    if (!sys) sys.emplace(g.scene, s.cf);
+    return *sys;
+  };
+  if (s.certificate) sj["certificate"] = state_certificate_to_json(*s.certificate, system());
+  if (!s.representatives.empty()) {
+    // Representatives 1, 2, ... (the state's own certificate is 0).
+    json reps = json::array();
+    for (const auto& r : s.representatives) {
+      json rj = {{"vertices", r.vertices}};
+      if (r.certificate) rj["certificate"] = state_certificate_to_json(*r.certificate, system());
+      reps.push_back(rj);
+    }
+    sj["representatives"] = reps;
+    // Regions: representatives grouped by certified CF-compliant joins.
+    sj["regions"] = s.regions();
+    // (Their witnesses spliced in as text by write_graph when streamed.)
+    json joins = json::array();
+    for (const auto& jn : s.joins) {
+      json jj = {{"from", jn.from}, {"to", jn.to}};
+      if (jn.witness) {
+        jj["samples"] = jn.witness->samples;
+        if (with_witnesses) jj["certificate"] = witness_to_json(*jn.witness);
+      }
+      joins.push_back(jj);
+    }
+    sj["joins"] = joins;
+  }
+  return sj;
+}
+
+json transition_json(const ContactStateGraph& g, const Transition& t, bool with_witnesses) {
+  json tj = {{"id", t.id},         {"from", t.from},         {"to", t.to},
+             {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
+             {"changes", assignment_to_json(t.assignment)}, {"variant", t.variant},
+             {"certified", t.certified}, {"samples", drawn_samples(g, t)}};
+  if (t.from_representative != 0) tj["from_representative"] = t.from_representative;
+  if (t.reverse_of >= 0) tj["reverse_of"] = t.reverse_of;
+  // The regions it leaves and reaches, where certified: a witness leaves
+  // its start representative's region; a transition run backwards reaches
+  // the region its reverse leaves. (An arrival's end is placed in no
+  // region: its configuration is no representative.)
+  if (t.from_representative >= 0) tj["from_region"] = g.states[std::size_t(t.from)].region_of(t.from_representative);
+  if (t.reverse_of >= 0) {
+    const Transition& r = g.transitions[std::size_t(t.reverse_of)];
+    tj["to_region"] = g.states[std::size_t(t.to)].region_of(r.from_representative);
+  }
+  if (std::string text; with_witnesses && append_transition_witness(text, g, t)) tj["certificate"] = json::parse(text);
+  return tj;
+}
+}  // namespace
+
+json graph_to_json(const ContactStateGraph& g, bool with_witnesses, int threads) {
   json j;
   j["format"] = "csgen-graph/1";
   j["generator"] = {{"name", "csgen"}, {"version", "0.1.0"}, {"mode", g.certified ? "certified" : "float-only"}};
   j["scene"] = scene_to_json(g.scene);
-  json states = json::array();
-  for (const auto& s : g.states) {
-    json sj = {{"id", s.id}, {"cf", cf_json(s.cf)}, {"dimension", s.dimension}, {"seed", s.seed}, {"vertices", s.vertices}};
-    if (s.certificate) {
-      // Certified labels, for pictures and reports ("?": the box could not decide it).
-      json joints = json::array(), labels = json::array();
-      for (const auto& js : s.certificate->joint_states) joints.push_back(js ? std::string(to_string(*js)) : "?");
-      for (VertexLabel l : s.certificate->b_labels) labels.push_back(std::string(to_string(l)));
-      sj["joint_states"] = joints;
-      sj["b_vertex_labels"] = labels;
-      sj["certificate"] = state_certificate_to_json(*s.certificate, ConstraintSystem(g.scene, s.cf));
-    }
-    if (!s.representatives.empty()) {
-      // Representatives 1, 2, ... (the state's own certificate is 0).
-      json reps = json::array();
-      for (const auto& r : s.representatives) {
-        json rj = {{"vertices", r.vertices}};
-        if (r.certificate) rj["certificate"] = state_certificate_to_json(*r.certificate, ConstraintSystem(g.scene, s.cf));
-        reps.push_back(rj);
-      }
-      sj["representatives"] = reps;
-      // Regions: representatives grouped by certified CF-compliant joins.
-      sj["regions"] = s.regions();
-      // (Their witnesses spliced in as text by write_graph when streamed.)
-      json joins = json::array();
-      for (const auto& jn : s.joins) {
-        json jj = {{"from", jn.from}, {"to", jn.to}};
-        if (jn.witness) {
-          jj["samples"] = jn.witness->samples;
-          if (with_witnesses) jj["certificate"] = witness_to_json(*jn.witness);
-        }
-        joins.push_back(jj);
-      }
-      sj["joins"] = joins;
-    }
-    states.push_back(sj);
-  }
-  j["states"] = states;
-  json transitions = json::array();
-  for (const auto& t : g.transitions) {
-    json tj = {{"id", t.id},         {"from", t.from},         {"to", t.to},
-               {"kind", t.kind()},   {"motion", t.motion()},   {"categories", t.categories()},
-               {"changes", assignment_to_json(t.assignment)}, {"variant", t.variant},
-               {"certified", t.certified}, {"samples", drawn_samples(g, t)}};
-    if (t.from_representative != 0) tj["from_representative"] = t.from_representative;
-    if (t.reverse_of >= 0) tj["reverse_of"] = t.reverse_of;
-    // The regions it leaves and reaches, where certified: a witness leaves
-    // its start representative's region; a transition run backwards reaches
-    // the region its reverse leaves. (An arrival's end is placed in no
-    // region: its configuration is no representative.)
-    if (t.from_representative >= 0) tj["from_region"] = g.states[std::size_t(t.from)].region_of(t.from_representative);
-    if (t.reverse_of >= 0) {
-      const Transition& r = g.transitions[std::size_t(t.reverse_of)];
-      tj["to_region"] = g.states[std::size_t(t.to)].region_of(r.from_representative);
-    }
-    if (std::string text; with_witnesses && append_transition_witness(text, g, t)) tj["certificate"] = json::parse(text);
-    transitions.push_back(tj);
-  }
-  j["transitions"] = transitions;
+  // Each state's and transition's JSON on its own (in parallel), then in order.
+  std::vector<json> states(g.states.size()), transitions(g.transitions.size());
+  parallel_for(states.size(), std::max(1, threads),
+               [&](std::size_t i) { states[i] = state_json(g, g.states[i], with_witnesses); });
+  parallel_for(transitions.size(), std::max(1, threads),
+               [&](std::size_t i) { transitions[i] = transition_json(g, g.transitions[i], with_witnesses); });
+  j["states"] = json(std::move(states));
+  j["transitions"] = json(std::move(transitions));
   j["stats"] = stats_to_json(g);
   return j;
 }

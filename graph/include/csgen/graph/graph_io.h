@@ -12,7 +12,7 @@
 
 namespace csgen {
 
-nlohmann::json graph_to_json(const ContactStateGraph& graph, bool with_witnesses = true);
+nlohmann::json graph_to_json(const ContactStateGraph& graph, bool with_witnesses = true, int threads = 1);
 nlohmann::json witness_to_json(const WitnessPath& path);
 // The same JSON appended as text (no DOM: witnesses are most of a file).
 void append_witness_text(std::string& out, const WitnessPath& path);
