@@ -202,7 +202,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
   const double cap = 0.01 * size;
   // Long way: momentum phase state.
   bool momentum = style.long_way;
-  Vector last_step;
+  SmallVector last_step;
   // A descent that has stopped descending: the best residual so far and the
   // step it was reached at. Measured on the paper's example (issue 16): the
   // seeks that ran all 250 steps without converging were 2.2 s of 6.7 s of
@@ -238,28 +238,28 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
       out.reason = "CF_i's manifold has fewer free directions than changes";
       return out;
     }
-    Matrix Tm(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(d));
+    SmallMatrix Tm(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(d));
     for (std::size_t i = 0; i < n; ++i)
       for (std::size_t c = 0; c < d; ++c) Tm(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = T[i][c];
-    Matrix Jh(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(n));
+    SmallMatrix Jh(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(n));
     std::vector<double> row(n);
     for (std::size_t c = 0; c < r; ++c) {
       std::fill(row.begin(), row.end(), 0.0);
       progress[c].add_gradient(q.data(), row.data());
       for (std::size_t i = 0; i < n; ++i) Jh(static_cast<Eigen::Index>(c), static_cast<Eigen::Index>(i)) = row[i];
     }
-    Matrix A = Jh * Tm;
-    Vector hv(static_cast<Eigen::Index>(r));
+    SmallMatrix A = Jh * Tm;
+    SmallVector hv(static_cast<Eigen::Index>(r));
     for (std::size_t c = 0; c < r; ++c) hv(static_cast<Eigen::Index>(c)) = h[c];
     auto cod = A.completeOrthogonalDecomposition();
-    Vector alpha = -cod.solve(hv);
-    Vector delta = Tm * alpha;
+    SmallVector alpha = -cod.solve(hv);
+    SmallVector delta = Tm * alpha;
     if (momentum && last_step.size() > 0 && delta.dot(last_step) > 0) {
       momentum = false;  // descending now continues the motion: descend
     }
     if (momentum) {
       // Against the descent at first, then along the tangent nearest the last step.
-      Vector dir = last_step.size() == 0 ? Vector(-delta) : Vector(Tm * (Tm.transpose() * last_step));
+      SmallVector dir = last_step.size() == 0 ? SmallVector(-delta) : SmallVector(Tm * (Tm.transpose() * last_step));
       if (dir.norm() == 0) dir = -delta;
       delta = dir * (cap / std::max(dir.norm(), 1e-300));
       if (step > 200) {
@@ -275,12 +275,12 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
     if (norm > cap) delta *= cap / norm;
     if (style.amplitude > 0 && d > r) {
       // A tangent direction that leaves the progress unchanged: a null vector of A.
-      Eigen::JacobiSVD<Matrix> svd(A, Eigen::ComputeFullV);
-      const Matrix& V = svd.matrixV();
+      Eigen::JacobiSVD<SmallMatrix> svd(A, Eigen::ComputeFullV);
+      const SmallMatrix& V = svd.matrixV();
       const Eigen::Index free_dirs = static_cast<Eigen::Index>(d) - svd.rank();
       if (free_dirs > 0) {
         Eigen::Index c = svd.rank() + (style.direction % free_dirs);
-        Vector w = Tm * V.col(c);
+        SmallVector w = Tm * V.col(c);
         const double progress_done = 1.0 - hn / h0_norm;
         delta += style.amplitude * cap * std::sin(2 * M_PI * style.frequency * progress_done) * w / w.norm();
       }
@@ -307,7 +307,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
           continue;
         }
       }
-      Vector moved(static_cast<Eigen::Index>(n));
+      SmallVector moved(static_cast<Eigen::Index>(n));
       for (std::size_t i = 0; i < n; ++i) moved(static_cast<Eigen::Index>(i)) = proj.q[i] - q[i];
       last_step = moved;
       q = proj.q;
