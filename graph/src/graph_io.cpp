@@ -710,7 +710,7 @@ std::string summary_table(const ContactStateGraph& g) {
                        std::to_string(several) + " states with several)");
   }
   row("rejected (no motion found)", std::to_string(st.rejected) + "  (" + std::to_string(st.mixed) + " mixing up/down changes, " +
-                                         std::to_string(st.unrealizable) + " into CFs no configuration has)");
+                                         std::to_string(st.unrealizable) + " into CFs no free configuration has)");
   row("uncertified (numeric motion only)", std::to_string(st.uncertified));
   if (st.state_certificate_failed) row("new state not certified", std::to_string(st.state_certificate_failed));
   if (st.states_over_cap) {

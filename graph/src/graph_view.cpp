@@ -144,7 +144,7 @@ std::vector<std::pair<std::string, std::string>> stats_rows(const json& st) {
   add("geometrically_valid", "geometrically valid (certified)");
   add("rejected", "rejected (no motion found)");
   add("mixed", "rejected as mixing up/down changes");
-  add("unrealizable", "rejected: no configuration has the target CF");
+  add("unrealizable", "rejected: no free configuration has the target CF");
   add("uncertified", "uncertified (numeric motion only)");
   add("found_by_reverse_end", "found from where the opposite motion ended");
   if (auto it = st.find("search_variants"); it != st.end() && it->is_object()) {

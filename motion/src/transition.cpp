@@ -49,7 +49,6 @@ void TransitionStats::merge(const TransitionStats& o) {
     t.seconds += v.seconds;
   }
   mixed += o.mixed;
-  unrealizable += o.unrealizable;
   rejected += o.rejected;
   seconds_search += o.seconds_search;
   seconds_certify += o.seconds_certify;
@@ -233,17 +232,16 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     out.reason = to_string(to_cf) + " is not obtained from " + to_string(cf_i) + " by keep/change/remove";
     return finish(out);
   }
-  // No search where no configuration has CF_j (an exact argument from the CF
-  // alone, topology/unrealizable.h): rejected as a search that found nothing
-  // would be (mixed assignments still say so), without one.
+  // No search where no free configuration has CF_j (an exact argument from
+  // the CF alone, topology/unrealizable.h): rejected as a search that found
+  // nothing would be, without one. (Assignments of one hypothesis share their
+  // direction, so this never hides a "mixed" rejection.)
   const bool all_mixed = std::all_of(assignments.begin(), assignments.end(), [](const ChangeAssignment& a) {
     return a.direction == ChangeAssignment::Direction::Mixed;
   });
   if (!all_mixed) {
     if (std::optional<std::string> why = unrealizable(RuleContext(scene), to_cf)) {
-      for (const auto& a : assignments) transition_stats().mixed += a.direction == ChangeAssignment::Direction::Mixed;
-      ++transition_stats().unrealizable;
-      out.reason = "no motion: no configuration has " + to_string(to_cf) + " (" + *why + ")";
+      out.reason = "no motion: no free configuration has " + to_string(to_cf) + " (" + *why + ")";
       out.assignment = assignments[0];
       return finish(out);
     }

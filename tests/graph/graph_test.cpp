@@ -540,7 +540,7 @@ TEST(Graph, PapersExampleEndToEnd) {
   std::uint64_t by_card = 0;
   for (const auto& [k, v] : st.states_by_cardinality) by_card += v;
   EXPECT_EQ(by_card, st.states);
-  // Hypotheses into CFs no configuration has (topology/unrealizable.h) are
+  // Hypotheses into CFs no free configuration has (topology/unrealizable.h) are
   // rejected without a search, and no certified state is one of them (417
   // realizable CFs, among them e-e with a vertex of A inside the next link,
   // {e2-e0, v1-e1}, where that vertex does not bound the edge).

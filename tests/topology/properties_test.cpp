@@ -43,8 +43,12 @@ RC_GTEST_PROP(PruningRules, NeverRejectTheCFOfAFreeConfiguration, ()) {
 
 // The exact unrealizability tests (unrealizable.h) never fire on the CF of a
 // free configuration; tagged by the features their arguments turn on, so the
-// run shows that CFs close to them (a line contact with a vertex contact on
-// the next link, two line contacts of consecutive links) were built.
+// run shows how often CFs close to them (a line contact with a vertex contact
+// on its link or the next, line contacts of consecutive links on edges that
+// meet) were built. These generators reach them rarely (a few %); the
+// completeness census (tests/graph/completeness_test.cpp: 20 000 exact
+// constructions on the channel and the notch) and the paper's certified
+// states (Graph.PapersExampleEndToEnd) check the same on many more.
 RC_GTEST_PROP(Unrealizable, NeverFiresOnTheCFOfAFreeConfiguration, ()) {
   const Constructed c = testing::build_from_recipe(*recipes());
   const Classification cl = classify_case(c);
@@ -54,11 +58,14 @@ RC_GTEST_PROP(Unrealizable, NeverFiresOnTheCFOfAFreeConfiguration, ()) {
     if (x.type() != PrincipalContact::Type::EE) continue;
     for (const auto& y : cl.cf) {
       if (y.type() == PrincipalContact::Type::VE && std::abs(y.b.index - x.b.index) <= 1) line_then_vertex = true;
-      if (y.type() == PrincipalContact::Type::EE && y.b.index == x.b.index + 1) two_lines = true;
+      const Polygon& poly = c.scene.polygon;
+      const std::size_t e = std::size_t(x.a.index), f = std::size_t(y.a.index);
+      if (y.type() == PrincipalContact::Type::EE && y.b.index == x.b.index + 1 && (poly.next(e) == f || poly.next(f) == e))
+        two_lines = true;
     }
   }
   RC_CLASSIFY(line_then_vertex, "e-e with v-e on its link or the next");
-  RC_CLASSIFY(two_lines, "e-e of consecutive links");
+  RC_CLASSIFY(two_lines, "e-e of consecutive links on edges that meet");
   if (std::optional<std::string> why = unrealizable(RuleContext(c.scene), cl.cf))
     RC_FAIL(to_string(cl.cf) + " of " + show(c) + " called unrealizable: " + *why);
 }

@@ -92,7 +92,7 @@ struct GraphStats {
   std::uint64_t geometrically_valid = 0;  // hypotheses with a certified (or, float-only, numeric) motion
   std::uint64_t rejected = 0;           // no motion found
   std::uint64_t mixed = 0;              // of the rejected: up and down changes at once
-  std::uint64_t unrealizable = 0;       // of the rejected: no configuration has the target CF (topology/unrealizable.h), not searched
+  std::uint64_t unrealizable = 0;       // of the rejected: no free configuration has the target CF (topology/unrealizable.h), not searched
   std::uint64_t uncertified = 0;        // numeric motion found, certification failed
   std::uint64_t state_certificate_failed = 0;  // valid motion, but the new state's certificate failed
   std::uint64_t states_over_cap = 0;    // valid motions into new CFs left out: the graph had max_states states

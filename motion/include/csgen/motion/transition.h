@@ -178,7 +178,6 @@ struct TransitionStats {
   std::map<std::string, int> found_by_variant;
   std::map<std::string, VariantTally> variants;  // by family
   int mixed = 0, rejected = 0, uncertified = 0, valid = 0;
-  int unrealizable = 0;  // of the rejected: no configuration has CF_j (not searched)
   double seconds_search = 0, seconds_certify = 0;
   long pieces = 0, segments = 0;
   void merge(const TransitionStats& o);

@@ -1,11 +1,13 @@
 #pragma once
-// CFs that no configuration has, shown from the CF alone by an exact argument
+// CFs that no free configuration has, shown from the CF alone by an exact argument
 // (csgen's own, beyond the paper's ten pruning rules, which DESIGN §4 keeps
 // as the definition of the hypotheses). The BFS does not search for motions
 // into such a CF (issue 16: a third of the paper example's search went to
 // hypotheses whose target is one of these); each test states its argument,
 // and a property test checks that none fires on the CF of a free
-// configuration built by construction.
+// configuration built by construction. Both arguments use that a polygon has
+// no three consecutive collinear vertices (Polygon rejects them): two edges
+// that meet are never on one line.
 
 #include <optional>
 #include <string>
@@ -22,7 +24,7 @@ namespace csgen {
 // ei: (ei, ek) touches, and an e-e pair only its own elements could cover,
 // so it is a PC. With it in the CF, (ei, ek) covers (a, ek) where a is
 // convex, which is then no PC; where a is reflex link k runs on past a
-// along L into A. Either way no configuration has the CF.
+// along L into A (a penetration). Either way no free configuration has the CF.
 std::optional<std::string> vertex_of_an_edge_inside_a_link_on_its_line(const RuleContext& ctx,
                                                                        const ContactFormation& cf);
 
