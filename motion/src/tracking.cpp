@@ -189,6 +189,7 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
     eqs.push_back(std::move(row));
   }
   const std::size_t n = q0.size(), r = progress.size();
+  require_small(std::max(n, r), "seek_targets");  // (its step's matrices are fixed-capacity)
   std::vector<double> q = q0, tg;
   for (const auto& t : targets) tg.push_back(to_double(t));
   out.points.push_back(q);
