@@ -6,6 +6,7 @@
 
 #include "csgen/kernel/interval.h"
 #include "csgen/kernel/mpfi_interval.h"
+#include "small_matrix.h"
 
 namespace csgen {
 
@@ -172,11 +173,13 @@ Box DoubleBox::exact() const {
 std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, std::size_t n) {
   for (double v : J)
     if (!std::isfinite(v)) return std::nullopt;  // (pivoting on NaN is undefined)
-  Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), Eigen::Index(n),
-                                                                                              Eigen::Index(n));
-  Eigen::FullPivLU<Eigen::MatrixXd> lu(Jm);
+  require_small(n, "float_inverse");
+  // Fixed-capacity storage: this runs once per certified piece try.
+  const Eigen::Map<const Eigen::Matrix<double, Eigen::Dynamic, Eigen::Dynamic, Eigen::RowMajor>> Jm(J.data(), Eigen::Index(n),
+                                                                                                    Eigen::Index(n));
+  Eigen::FullPivLU<SmallMatrix> lu(Jm);
   if (!lu.isInvertible() || lu.rcond() < 1e-14) return std::nullopt;
-  Eigen::MatrixXd inv = lu.inverse();
+  const SmallMatrix inv = lu.inverse();
   std::vector<double> out(n * n);
   for (std::size_t i = 0; i < n; ++i)
     for (std::size_t j = 0; j < n; ++j) out[i * n + j] = inv(Eigen::Index(i), Eigen::Index(j));

@@ -340,6 +340,16 @@ bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, con
   return too_fat;
 }
 
+// The step after a failed try of span `span`: half of h, and less where
+// s_a + h had been cut back to s = 1, since a halving that still reaches
+// 1 would try the same piece again (the same tube, the same tests: 5 % of
+// the paper example's tries did).
+double shorter_step(double h, double span) {
+  h /= 2;
+  while (h >= span) h /= 2;
+  return h;
+}
+
 SegmentCertification certify_segment(const Scene& scene, const PathStructures& structures, const PathSegment& seg,
                                      const TrackResult& track, const StartKnowledge& start, int depth, double fat) {
   SegmentCertification out;
@@ -396,7 +406,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (!mid.ok || !pa.ok || !pb.ok) {
       out.reason = "Newton lost the path near s = " + std::to_string(sm);
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] newton lost\n", s_a, s_b);
-      h /= 2;
+      h = shorter_step(h, s_b - s_a);
       continue;
     }
     // After a piece, the tube first tries to swallow the previous piece's
@@ -408,7 +418,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (too_fat && before && incoming.previous_tube) too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, nullptr, scale, fat, tube);
     if (too_fat && h > h_min) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] too fat\n", s_a, s_b);
-      h /= 2;
+      h = shorter_step(h, s_b - s_a);
       continue;
     }
     const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
@@ -444,7 +454,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       }
     }
     if (!passed) {
-      h /= 2;
+      h = shorter_step(h, s_b - s_a);
       continue;
     }
     CertifiedPiece piece{tube, pr.precision_bits, pr.image, std::nullopt, {}};
@@ -462,7 +472,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (!problem.empty()) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", s_a, s_b, problem.c_str());
       out.reason = problem + " on s in [" + std::to_string(s_a) + ", " + std::to_string(s_b) + "]";
-      h /= 2;
+      h = shorter_step(h, s_b - s_a);
       continue;
     }
     if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] accepted\n", s_a, s_b);
