@@ -426,40 +426,69 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       out.reason = "singular segment system near s = " + std::to_string(sm);
       return out;
     }
+    // The parametric test on the tube, widened once where it failed
+    // (epsilon-inflation); whether the piece chains on.
     ParametricResult pr;
+    auto krawczyk_tries = [&] {
+      for (int inflate = 0; inflate < 2; ++inflate) {
+        // MPFI only where double rounding can matter: tubes thinner than
+        // 1e-11 of the scene (rounding errors of G are ~1e-16 of scale^2).
+        double thinnest = INFINITY;
+        for (double r : tube.radius) thinnest = std::min(thinnest, r);
+        pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/thinnest < 1e-11 * scale);
+        bool chains = false;
+        if (pr.passed) {
+          pr.image = short_outward(pr.image, &tube.radius);  // stored as the piece's enclosure
+          chains = chains_into(incoming, tube, pr.image);
+          if (!chains) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
+        } else {
+          out.reason = "parametric Krawczyk failed near s = " + std::to_string(sm);
+        }
+        if (debug) {
+          std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d (%d bits) chain %d contraction %g fail %d R0 %g\n", s_a, s_b,
+                       pr.passed, pr.precision_bits, chains, pr.contraction, pr.failing_component, tube.radius[0]);
+        }
+        if (chains) return true;
+        for (std::size_t i = 0; i < n; ++i) {
+          double need = 2 * tube.radius[i];
+          if (!pr.image.lo.empty()) need = std::max(need, 2 * std::max(-pr.image.lo[i], pr.image.hi[i]));
+          tube.radius[i] = short_radius(need);
+        }
+      }
+      return false;
+    };
+    // The predicates over the piece's tube.
+    CertifiedPiece piece;
+    auto classify_tube = [&] {
+      piece = CertifiedPiece{tube, 53, {}, std::nullopt, {}};
+      return classify_piece(scene, seg, holds, end, *Y, piece, false, exact_start ? &*exact_start : nullptr);
+    };
+    // Most tries that fail, fail in the predicates (30 420 of 43 000 on the
+    // paper's example, at the contacts that change or nearly touch), which
+    // need the tube only: they go first. Where a failed classification may
+    // lead to a try up to s = 1 (below), the test goes first as it did,
+    // since its outcome decides that. (A widened tube's hull holds the
+    // tube's, so its classification fails where the tube's does: the pieces
+    // are those of the test-first order.)
+    const bool may_try_to_end = seg.end_side > 0 && s_b < 1 && 1 - s_a <= end_span / 4;
+    std::string problem;
     bool passed = false;
-    for (int inflate = 0; inflate < 2 && !passed; ++inflate) {
-      // MPFI only where double rounding can matter: tubes thinner than
-      // 1e-11 of the scene (rounding errors of G are ~1e-16 of scale^2).
-      double thinnest = INFINITY;
-      for (double r : tube.radius) thinnest = std::min(thinnest, r);
-      pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/thinnest < 1e-11 * scale);
-      if (pr.passed) {
-        pr.image = short_outward(pr.image, &tube.radius);  // stored as the piece's enclosure
-        passed = chains_into(incoming, tube, pr.image);
-        if (!passed) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
-      } else {
-        out.reason = "parametric Krawczyk failed near s = " + std::to_string(sm);
-      }
-      if (debug) {
-        std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d (%d bits) chain %d contraction %g fail %d R0 %g\n", s_a, s_b,
-                     pr.passed, pr.precision_bits, passed, pr.contraction, pr.failing_component, tube.radius[0]);
-      }
-      if (passed) break;
-      // epsilon-inflation: widen the tube where K or the incoming enclosure did not fit.
-      for (std::size_t i = 0; i < n; ++i) {
-        double need = 2 * tube.radius[i];
-        if (!pr.image.lo.empty()) need = std::max(need, 2 * std::max(-pr.image.lo[i], pr.image.hi[i]));
-        tube.radius[i] = short_radius(need);
+    if (may_try_to_end) {
+      passed = krawczyk_tries();
+      if (passed) problem = classify_tube();
+    } else {
+      const std::vector<double> radius = tube.radius;
+      problem = classify_tube();
+      if (problem.empty()) {
+        passed = krawczyk_tries();
+        if (passed && tube.radius != radius) problem = classify_tube();
       }
     }
-    if (!passed) {
+    if (problem.empty() && !passed) {
       h = shorter_step(h, s_b - s_a);
       continue;
     }
-    CertifiedPiece piece{tube, pr.precision_bits, pr.image, std::nullopt, {}};
-    std::string problem = classify_piece(scene, seg, holds, end, *Y, piece, false, exact_start ? &*exact_start : nullptr);
-    if (!problem.empty() && seg.end_side > 0 && s_b < 1 && 1 - s_a <= end_span / 4) {
+    if (!problem.empty() && may_try_to_end) {
       // Near an arrival's end the predicates that vanish there are tiny but
       // certified only by the mean value form on the piece that reaches the
       // end: try one piece from here to s = 1 (again each time the
@@ -475,6 +504,8 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
       h = shorter_step(h, s_b - s_a);
       continue;
     }
+    piece.precision_bits = pr.precision_bits;
+    piece.image = pr.image;
     if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] accepted\n", s_a, s_b);
     incoming = after_piece(tube, pr.image);
     out.certified.pieces.push_back(std::move(piece));
