@@ -113,7 +113,7 @@ std::vector<double> flat(const std::vector<std::array<double, 2>>& v) {
 class GraphBuilder {
  public:
   GraphBuilder(const Scene& scene, const GenerateOptions& options)
-      : scene_(scene), options_(options), size_(scene_size(scene)), graph_{scene, options.certify, {}, {}, {}} {}
+      : scene_(scene), options_(options), size_(scene_size(scene)), graph_{scene, options.certify, {}, {}, {}, {}} {}
 
   ContactStateGraph run();
 
@@ -145,6 +145,13 @@ class GraphBuilder {
     std::string frame;
     std::vector<std::vector<double>> samples;
   };
+  // A witness turned into its spooled form where it was found: on the
+  // thread (or process) that certified it, while the others search.
+  static SpooledWitness spool_form(const WitnessPath& path) {
+    std::string text;
+    append_witness_text(text, path);
+    return SpooledWitness{zstd_compress(text), path.samples};
+  }
   // The result of checking one hypothesis (possibly on a worker thread).
   struct HypothesisResult {
     ContactFormation to;
@@ -442,12 +449,11 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
     }
     item.shared = farm::encode_outcome(o);
     if (o.path) {
-      std::string text;
-      append_witness_text(text, *o.path);
+      const SpooledWitness w = spool_form(*o.path);
       ByteWriter owner;
-      owner.str(zstd_compress(text));
-      owner.u64(o.path->samples.size());
-      for (const auto& q : o.path->samples) owner.doubles(q);
+      owner.str(w.frame);
+      owner.u64(w.samples.size());
+      for (const auto& q : w.samples) owner.doubles(q);
       item.owner = owner.take();
     }
     return item;
@@ -587,6 +593,13 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       }
       results[k].to = task.to;
       results[k].outcome = search(task);
+      // (The witness leaves memory as it is found, as from a farm: no
+      // compaction pass after the batch, which scaled 1.46x on 2 threads,
+      // and no copy of it in the serial merge.)
+      if (options_.compact_witnesses && results[k].outcome.path) {
+        results[k].witness = spool_form(*results[k].outcome.path);
+        results[k].outcome.path.reset();
+      }
     });
   }
   st_.seconds_transitions += since(t_t);
