@@ -151,6 +151,35 @@ TEST(ParallelFor, AWorkersExceptionIsTheCallersAfterAllJoin) {
   for (const auto& s : seen) EXPECT_EQ(s.load(), 1);
 }
 
+TEST(ParallelFor, NestedAndConcurrentLoopsRunEveryItemOnce) {
+  // The helpers are a pool's threads: a loop inside a loop's item, or one
+  // started from another thread while the pool is busy, must not wait for
+  // the pool (it would wait for itself) but run on threads of its own.
+  // 8 outer items x 16 inner: each of the 128 (outer, inner) pairs once.
+  std::vector<std::atomic<int>> pair(8 * 16);
+  parallel_for(8, 2, [&](std::size_t o) { parallel_for(16, 2, [&](std::size_t i) { ++pair[o * 16 + i]; }); });
+  for (const auto& p : pair) EXPECT_EQ(p.load(), 1);
+  // Two callers at once, each with 200 items: 400 runs, none lost.
+  std::vector<std::atomic<int>> a(200), b(200);
+  std::thread other([&] { parallel_for(200, 2, [&](std::size_t i) { ++b[i]; }); });
+  parallel_for(200, 2, [&](std::size_t i) { ++a[i]; });
+  other.join();
+  for (std::size_t i = 0; i < 200; ++i) {
+    EXPECT_EQ(a[i].load(), 1);
+    EXPECT_EQ(b[i].load(), 1);
+  }
+  // begin_worker / end_worker once per participating thread: with 3
+  // threads and 100 items, 3 begins and 3 ends (this thread and two
+  // helpers; a loop reuses the pool's threads, so thread ids may repeat
+  // across loops but not within one).
+  for (int round = 0; round < 3; ++round) {
+    std::atomic<int> begins{0}, ends{0};
+    parallel_for(100, 3, [](std::size_t) {}, [&] { ++begins; }, [&] { ++ends; });
+    EXPECT_EQ(begins.load(), 3);
+    EXPECT_EQ(ends.load(), 3);
+  }
+}
+
 TEST(Graph, SegmentAgainstTriangleIsTheHandDerivedGraph) {
   const Scene s = scene("segment_triangle.json");
   std::set<std::string> expected_states;
