@@ -109,6 +109,8 @@ KrawczykResult krawczyk_core(const SquareSystem& sys, const std::vector<NT>& X, 
 KrawczykResult krawczyk_test_double(const SquareSystem& sys, const Box& box, const std::vector<Rational>& centre,
                                     const RationalMatrix& Ym) {
   const std::size_t n = sys.size();
+  if (box.size() != n || centre.size() != n || (Ym.doubles.size() != n * n && Ym.a.size() != n * n))
+    return KrawczykResult{};  // sizes that do not match the system prove nothing
   RoundingGuard guard;
   std::vector<Interval> X(n), xt(n), Y(n * n);
   std::vector<double> lo_sup(n), hi_inf(n);
@@ -133,6 +135,7 @@ KrawczykResult krawczyk_test_double(const SquareSystem& sys, const Box& box, con
 KrawczykResult krawczyk_test_mpfi(const SquareSystem& sys, const Box& box, const std::vector<Rational>& centre,
                                   const RationalMatrix& Ym, int bits) {
   const std::size_t n = sys.size();
+  if (box.size() != n || centre.size() != n || Ym.a.size() != n * n) return KrawczykResult{};  // (a double-only Y: no test)
   MpfiPrecisionScope scope(bits);
   std::vector<MpfiInterval> X, xt, Y;
   for (std::size_t i = 0; i < n; ++i) {
@@ -186,6 +189,12 @@ std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, s
   for (double v : out)
     if (!std::isfinite(v)) return std::nullopt;
   return out;
+}
+
+std::optional<RationalMatrix> double_only_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
+  std::optional<std::vector<double>> inv = float_inverse(jacobian(sys, q), sys.size());
+  if (!inv) return std::nullopt;
+  return RationalMatrix{sys.size(), {}, std::move(*inv)};
 }
 
 std::optional<RationalMatrix> double_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {

@@ -254,7 +254,7 @@ bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<
   PointOnPath p = point_on(seg, guess, 1.0);
   if (!p.ok) return false;
   const SquareSystem g1 = at(seg, Rational(1));
-  std::optional<RationalMatrix> Y = double_preconditioner(g1, p.q);
+  std::optional<RationalMatrix> Y = double_only_preconditioner(g1, p.q);
   if (!Y) return false;
   const Box tube1 = tube_at_exact(last, Rational(1));
   std::vector<Rational> c;
@@ -278,7 +278,7 @@ bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& 
   const SquareSystem g1 = at(seg, Rational(1));
   std::vector<double> c;
   for (const auto& v : centre) c.push_back(to_double(v));
-  std::optional<RationalMatrix> Y = double_preconditioner(g1, c);
+  std::optional<RationalMatrix> Y = double_only_preconditioner(g1, c);
   return Y && krawczyk_test_double(g1, box, centre, *Y).passed;
 }
 

@@ -77,6 +77,9 @@ std::vector<double> jacobian(const SquareSystem& system, const std::vector<doubl
 std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, std::size_t n);
 // Y ~ J(q)^-1 in double; nullopt when J is numerically singular.
 std::optional<RationalMatrix> double_preconditioner(const SquareSystem& system, const std::vector<double>& q);
+// The same Y with its doubles only (no rationals): enough for
+// krawczyk_test_double, which reads only those.
+std::optional<RationalMatrix> double_only_preconditioner(const SquareSystem& system, const std::vector<double>& q);
 // Newton refinement of a centre and Y ~ J^-1 at `bits` precision (MPFR),
 // iterated until the step is below 2^-(bits - 8) relative to the centre's
 // scale (at most `iterations` steps; near-singular systems converge slowly).
