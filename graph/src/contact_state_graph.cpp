@@ -948,8 +948,14 @@ void GraphBuilder::join_regions() {
                                                      unsigned(options_.seed + std::uint64_t(b)));
           if (!o.joined) continue;
           j.witness = o.path;
-        } else if (!compliant_route(scene_, *n.system, n.reps[std::size_t(a)].q, n.reps[std::size_t(b)].q, size_)) {
-          continue;
+        } else {
+          // Float-only: the same route search, followed numerically (so
+          // that its regions are the certified run's, without proofs).
+          StateCertificate fa, fb;
+          if (!join_representatives(scene_, anchor(n, a, fa), anchor(n, b, fb), unsigned(options_.seed + std::uint64_t(b)), 3,
+                                    /*certify=*/false)
+                   .joined)
+            continue;
         }
         probe.joins.push_back(j);
         n.state.joins.push_back(std::move(j));

@@ -139,7 +139,7 @@ std::optional<std::vector<std::vector<double>>> route_between(const Scene& scene
 }  // namespace
 
 JoinOutcome join_representatives(const Scene& scene, const StateAnchor& a, const StateAnchor& b, unsigned seed,
-                                 int routes) {
+                                 int routes, bool certify) {
   JoinOutcome out;
   const ConstraintSystem& sys = *a.system;
   if (b.system->cf() != sys.cf()) {
@@ -167,6 +167,11 @@ JoinOutcome join_representatives(const Scene& scene, const StateAnchor& a, const
       if (!cand || !track_all(ctx, *cand, why)) {
         out.reason = "a route was found but not followed: " + why;
         continue;
+      }
+      if (!certify) {
+        out.joined = true;
+        out.reason = "numeric CF-compliant path (not certified)";
+        return out;
       }
       CertifyPathResult cp = certify_path(scene, a, sys, *cand, kSearchDepth);
       if (!cp.ok) {

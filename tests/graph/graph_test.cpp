@@ -243,6 +243,17 @@ TEST(Graph, SegmentAgainstTriangleFloatOnlyFindsTheSameGraph) {
   EXPECT_EQ(edges(gf), edges(gc));
   for (const auto& t : gf.transitions) EXPECT_FALSE(t.certified || t.witness.has_value());
   for (const auto& st : gf.states) EXPECT_FALSE(st.certificate.has_value());
+  // And the same regions where the geometry fixes them: vi-vj (the link
+  // turning about a corner of A, one arc of directions outside A's wedge)
+  // is one region, although the straight route between its two
+  // representatives turns the link the short way, through A's wedge: they
+  // are joined the long way round, through a detour. Float-only
+  // runs the certified run's route search, detours included (before, it
+  // tried only the straight route and left each such state two regions).
+  for (const auto& st : gf.states) {
+    const std::string cf = to_string(st.cf);
+    if (cf[1] == 'v' && cf.find("-v") != std::string::npos) EXPECT_EQ(st.regions().size(), 1u) << cf;
+  }
 }
 
 TEST(Graph, AutoSeedsWithoutASeedFindTheSameGraph) {

@@ -139,14 +139,16 @@ std::vector<std::vector<double>> approach_walks(const Scene& scene, const StateA
 // s = 1, or the end enclosure lies in b's box (each holds a unique zero of
 // b's system), or b's exact point is a zero of G(., 1) in that tube. Tried
 // along up to `routes` numeric routes: the straight one from a to b, else
-// through random detour points (two levels of them).
+// through random detour points (two levels of them). With `certify` false
+// (float-only generation) the same search, and the first route followed
+// numerically joins, without a witness.
 struct JoinOutcome {
   bool joined = false;
   std::string reason;               // how joined, or why not
   std::optional<WitnessPath> path;  // joined
 };
 JoinOutcome join_representatives(const Scene& scene, const StateAnchor& a, const StateAnchor& b, unsigned seed = 1,
-                                 int routes = 3);
+                                 int routes = 3, bool certify = true);
 
 // Re-checks a witness path from its data: every piece's parametric Krawczyk
 // test (recomputed), the chaining of pieces and segments (the start in state
