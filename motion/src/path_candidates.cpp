@@ -21,6 +21,7 @@
 #include "csgen/motion/box_classification.h"
 #include "csgen/motion/newton.h"
 #include "csgen/motion/tracking.h"
+#include "small_matrix.h"
 
 namespace csgen {
 
@@ -57,16 +58,19 @@ Eigen::MatrixXd jacobian_at(const std::vector<QuadraticPolynomial>& rows, const 
 }
 
 // Smallest singular value of the square Jacobian of `rows` at q (conditioning guide).
+// A cheap estimate of the smallest singular value of a square J: the last
+// pivot of a column-pivoted QR (exact up to a modest factor; a guide only).
+double smallest_singular(const SmallMatrix& J) {
+  const Eigen::ColPivHouseholderQR<SmallMatrix> qr(J);
+  const Eigen::Index n = J.rows();
+  return std::fabs(qr.matrixR()(n - 1, n - 1));
+}
+
 double smallest_singular(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
   const std::size_t n = q.size();
   if (rows.size() != n) return 0;
-  const Eigen::MatrixXd J = jacobian_at(rows, q);
-  // A cheap estimate of the smallest singular value: the last pivot of a
-  // column-pivoted QR (exact up to a modest factor; a guide only).
-  Eigen::ColPivHouseholderQR<Eigen::MatrixXd> qr(J);
-  const Eigen::MatrixXd& R = qr.matrixR();
-  double last = std::fabs(R(static_cast<Eigen::Index>(n) - 1, static_cast<Eigen::Index>(n) - 1));
-  return last;
+  require_small(n, "smallest_singular");
+  return smallest_singular(SmallMatrix(jacobian_at(rows, q)));
 }
 
 // The slice rows a path starts with: the state's own slices (box state), or
@@ -304,11 +308,34 @@ std::vector<int> choose_coordinates(const SearchContext& ctx, const std::vector<
   const std::size_t N = ctx.from.system->variable_count();
   std::vector<QuadraticPolynomial> with_fixed = equation_rows(*ctx.from.system);
   for (const auto& f : fixed) with_fixed.push_back(f);
+  // The rows of CF_i's equations and the fixed slices at each point, once:
+  // a candidate's Jacobian is these and its coordinates' unit rows (what
+  // conditioning_of builds from copies of the polynomials, the same
+  // numbers; this runs some 10^5 times a generation).
+  require_small(std::max(N, with_fixed.size()), "choose_coordinates");
+  const auto n = static_cast<Eigen::Index>(N), m = static_cast<Eigen::Index>(with_fixed.size());
+  std::vector<SmallMatrix> gradients;
+  gradients.reserve(points.size());
+  std::vector<double> g(N);
+  for (const auto& p : points) {
+    SmallMatrix G = SmallMatrix::Zero(m, n);
+    for (Eigen::Index i = 0; i < m; ++i) {
+      std::fill(g.begin(), g.end(), 0.0);
+      with_fixed[std::size_t(i)].add_gradient(p.data(), g.data());
+      for (Eigen::Index j = 0; j < n; ++j) G(i, j) = g[std::size_t(j)];
+    }
+    gradients.push_back(std::move(G));
+  }
   auto worst_of = [&](const std::vector<int>& coords) {
-    std::vector<QuadraticPolynomial> fs = fixed;
-    for (int v : coords) fs.push_back(coordinate(v));
+    if (with_fixed.size() + coords.size() != N) return points.empty() ? 1e300 : 0.0;  // (as conditioning_of: only square systems)
     double w = 1e300;
-    for (const auto& p : points) w = std::min(w, conditioning_of(*ctx.from.system, fs, p));
+    SmallMatrix J = SmallMatrix::Zero(n, n);
+    for (const SmallMatrix& G : gradients) {
+      J.setZero();
+      J.topRows(m) = G;
+      for (std::size_t c = 0; c < coords.size(); ++c) J(m + Eigen::Index(c), coords[c]) = 1.0;
+      w = std::min(w, smallest_singular(J));
+    }
     return w;
   };
   std::vector<std::vector<int>> candidates;
@@ -319,16 +346,17 @@ std::vector<int> choose_coordinates(const SearchContext& ctx, const std::vector<
     if (std::find(candidates.begin(), candidates.end(), c) == candidates.end()) candidates.push_back(c);
   }
   std::vector<int> best;
-  double best_w = -1;
+  double best_w = -1, current_w = -1;
   for (const auto& c : candidates) {
     const double w = worst_of(c);
+    if (c == current) current_w = w;  // (candidates[0]: not recomputed below)
     if (w > best_w) {
       best_w = w;
       best = c;
     }
   }
   if (!current.empty()) {
-    const double cw = worst_of(current);
+    const double cw = current_w;
     if (cw >= 0.25 * best_w && cw > 1e-9) {
       best = current;
       best_w = cw;
