@@ -21,7 +21,6 @@
 #include "farm_codec.h"
 #include "parallel_for.h"
 #include "csgen/topology/hypotheses.h"
-#include "csgen/topology/unrealizable.h"
 
 namespace csgen {
 
@@ -135,6 +134,7 @@ class GraphBuilder {
     int rep = 0;
     bool arrival = false;
     std::vector<double> endpoint;  // where an uncertified motion ended
+    bool unrealizable = false;     // rejected since no free configuration has the CF
   };
   struct WorkItem {
     int node, rep;
@@ -221,7 +221,6 @@ class GraphBuilder {
   std::deque<WorkItem> frontier_;
   std::mutex stats_mutex_;
   std::size_t checked_ = 0;
-  const RuleContext rules_{scene_};
   std::shared_ptr<TextSpool> spool_;  // graph_.witness_spool, writable
   std::size_t compacted_ = 0;  // transitions before this one have compact witnesses (options_.compact_witnesses)
   std::set<ContactFormation> hypothesized_cfs_;
@@ -653,21 +652,22 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     const TransitionOutcome& o = res.outcome;
     if (options_.on_outcome) options_.on_outcome(nodes_[std::size_t(id)].state, res.to, o);
     if (!first) ++st_.retried;
-    const bool mixed = o.reason.find("passes through another CF") != std::string::npos;
+    const bool mixed = o.rejection == TransitionOutcome::Rejection::Mixed;
     const bool valid = o.status == TransitionOutcome::Status::Valid ||
                        (o.status == TransitionOutcome::Status::Uncertified && options_.keep_uncertified);
     if (first && o.status == TransitionOutcome::Status::Rejected) {
       ++st_.rejected;
       if (mixed) ++st_.mixed;
-      if (!mixed && unrealizable(rules_, res.to)) ++st_.unrealizable;
+      if (o.rejection == TransitionOutcome::Rejection::Unrealizable) ++st_.unrealizable;
     }
     if (first && o.status == TransitionOutcome::Status::Uncertified) ++st_.uncertified;
     if (!valid) {
       if (first && !mixed) {
         const bool arrival = o.assignment && o.assignment->direction == ChangeAssignment::Direction::Arrival;
-        failed_[{id, res.to}] = Failure{o.status, item.rep, arrival, o.status == TransitionOutcome::Status::Uncertified
-                                                                           ? o.endpoint_float
-                                                                           : std::vector<double>{}};
+        failed_[{id, res.to}] = Failure{o.status, item.rep, arrival,
+                                        o.status == TransitionOutcome::Status::Uncertified ? o.endpoint_float
+                                                                                           : std::vector<double>{},
+                                        o.rejection == TransitionOutcome::Rejection::Unrealizable};
       }
       continue;
     }
@@ -850,7 +850,7 @@ bool GraphBuilder::reverse_arrivals() {
     Attempt& a = attempts[k];
     const ConstraintSystem& sys_j = *systems_.at(a.to);
     if (!sys_j.incidences().contradictions().empty() || sys_j.dimension() < 0) return;
-    if (unrealizable(rules_, a.to)) return;  // (no certificate can exist; k, and so the seeds, unchanged)
+    if (a.failure.unrealizable) return;  // (no certificate can exist; k, and so the seeds, unchanged)
     std::vector<double> guess = a.failure.endpoint;
     if (guess.empty()) {
       std::vector<QuadraticPolynomial> eqs;

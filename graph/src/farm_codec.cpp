@@ -33,6 +33,7 @@ std::vector<std::vector<double>> drawing_subset(const std::vector<std::vector<do
 std::string encode_outcome(const TransitionOutcome& o) {
   ByteWriter w;
   w.u64(std::uint64_t(o.status));
+  w.u64(std::uint64_t(o.rejection));
   w.str(o.reason);
   w.u64(o.assignment ? 1 : 0);
   if (o.assignment) {
@@ -60,6 +61,7 @@ TransitionOutcome decode_outcome(std::string_view bytes) {
   ByteReader r(bytes, "farm message");
   TransitionOutcome o;
   o.status = TransitionOutcome::Status(r.u64());
+  o.rejection = TransitionOutcome::Rejection(r.u64());
   o.reason = r.str();
   if (r.u64()) {
     ChangeAssignment a;

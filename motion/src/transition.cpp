@@ -230,6 +230,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   std::vector<ChangeAssignment> assignments = change_assignments(scene, cf_i, to_cf);
   if (assignments.empty()) {
     out.reason = to_string(to_cf) + " is not obtained from " + to_string(cf_i) + " by keep/change/remove";
+    out.rejection = TransitionOutcome::Rejection::NotFound;
     return finish(out);
   }
   // No search where no free configuration has CF_j (an exact argument from
@@ -242,13 +243,15 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   if (!all_mixed) {
     if (std::optional<std::string> why = unrealizable(RuleContext(scene), to_cf)) {
       out.reason = "no motion: no free configuration has " + to_string(to_cf) + " (" + *why + ")";
+      out.rejection = TransitionOutcome::Rejection::Unrealizable;
       out.assignment = assignments[0];
       return finish(out);
     }
   }
   std::optional<TransitionOutcome> uncertified;
   std::optional<PathCandidate> uncertified_path;
-  std::string rejection;
+  std::string rejection;  // mixed if any assignment is, else the first why no motion was found
+  bool rejection_mixed = false;
   std::optional<ConstraintSystem> own_sys_j;
   if (!to_system) own_sys_j.emplace(scene, to_cf);
   const ConstraintSystem& sys_j = to_system ? *to_system : *own_sys_j;
@@ -257,6 +260,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
     if (a.direction == ChangeAssignment::Direction::Mixed) {
       ++transition_stats().mixed;
       rejection = "mixes changes that gain and lose constraints: the motion passes through another CF";
+      rejection_mixed = true;  // (the reason whatever the other assignments found)
       continue;
     }
     SearchContext ctx{scene, from, cf_i, to_cf, a, options, sys_j, scene_size(scene), start_configuration(from)};
@@ -308,6 +312,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   }
   out.status = TransitionOutcome::Status::Rejected;
   out.reason = rejection;
+  out.rejection = rejection_mixed ? TransitionOutcome::Rejection::Mixed : TransitionOutcome::Rejection::NotFound;
   if (!assignments.empty()) out.assignment = assignments[0];
   return finish(out);
 }

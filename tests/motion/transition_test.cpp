@@ -211,6 +211,28 @@ TEST(Transitions, MixedChangesPassThroughAnotherCf) {
   TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{e2-e0}"));
   EXPECT_EQ(t.status, TransitionOutcome::Status::Rejected);
   EXPECT_NE(t.reason.find("passes through another CF"), std::string::npos) << t.reason;
+  EXPECT_EQ(t.rejection, TransitionOutcome::Rejection::Mixed);
+}
+
+TEST(Transitions, NoSearchIntoACfNoFreeConfigurationHas) {
+  // The paper's seed {v0-e0, v1-e1, v2-e2} -> {e0-e0, e0-e1, e1-e2}: e0-e1
+  // and e1-e2 lay links e1 and e2 along A's edges e0 and e1, which meet at
+  // A's convex corner v1, so their joint v2 is at v1, where it is concave:
+  // v1-v2 would be a PC, and no free configuration has this CF
+  // (topology/unrealizable.h). Rejected as such, with no search run.
+  const Scene& s = builtin_paper_scene();
+  CertifyOptions o;
+  o.guess = s.seeds[0].guess;
+  State st = certified(s, cf(s, "{v0-e0, v1-e1, v2-e2}"), o);
+  TransitionOutcome t = find_transition(s, st.anchor(), cf(s, "{e0-e0, e0-e1, e1-e2}"));
+  EXPECT_EQ(t.status, TransitionOutcome::Status::Rejected);
+  EXPECT_EQ(t.rejection, TransitionOutcome::Rejection::Unrealizable);
+  EXPECT_NE(t.reason.find("no free configuration has"), std::string::npos) << t.reason;
+  EXPECT_FALSE(t.path.has_value());
+  // A searched hypothesis that finds a motion is no rejection at all.
+  TransitionOutcome v = find_transition(s, st.anchor(), cf(s, "{v0-v0, v1-e1, v2-e2}"));
+  EXPECT_EQ(v.status, TransitionOutcome::Status::Valid) << v.reason;
+  EXPECT_EQ(v.rejection, TransitionOutcome::Rejection::None);
 }
 
 // The V notch with rational walls (0,0) (8,0) (8,4) (5,4) (3.5,2) (2,4) (0,4):

@@ -100,6 +100,12 @@ struct TransitionOptions {
 struct TransitionOutcome {
   enum class Status { Valid, Rejected, Uncertified };
   Status status = Status::Rejected;
+  // Rejected: by what. Mixed: every change assignment mixes gains and
+  // losses (the motion passes through another CF); Unrealizable: no free
+  // configuration has CF_j (topology/unrealizable.h, no search run);
+  // NotFound: searched, no motion found.
+  enum class Rejection { None, Mixed, Unrealizable, NotFound };
+  Rejection rejection = Rejection::None;
   std::string reason;  // why rejected / uncertified; how found when valid
   std::optional<ChangeAssignment> assignment;
   std::string variant;                 // the search variant that found the motion
