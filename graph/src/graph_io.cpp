@@ -406,7 +406,10 @@ std::string state_line(const ContactStateGraph& graph, const json& item_json, st
 // most of the file, 200 MB for the paper example), so that neither the whole
 // text nor all its lines are ever held at once.
 void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads) {
-  const json g = graph_to_json(graph, /*with_witnesses=*/false, threads);
+  // (Not const: each state's and transition's JSON is freed on the thread
+  // that wrote its line; freeing the whole tree at the end ran on one
+  // thread, 0.04 s of the paper example's 0.23 s of writing at 2 threads.)
+  json g = graph_to_json(graph, /*with_witnesses=*/false, threads);
   out << "{\n";
   bool first_key = true;
   for (auto it = g.begin(); it != g.end(); ++it) {
@@ -419,7 +422,11 @@ void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads)
       std::vector<std::string> lines(chunk);
       for (std::size_t begin = 0; begin < count; begin += chunk) {
         const std::size_t n = std::min(chunk, count - begin);
-        parallel_for(n, std::max(1, threads), [&](std::size_t k) { lines[k] = transition_line(graph, (*it)[begin + k], begin + k); });
+        parallel_for(n, std::max(1, threads), [&](std::size_t k) {
+          json& item = (*it)[begin + k];
+          lines[k] = transition_line(graph, item, begin + k);
+          item = nullptr;
+        });
         for (std::size_t k = 0; k < n; ++k) {
           out << (begin + k ? ",\n  " : "\n  ") << lines[k];
           std::string().swap(lines[k]);
@@ -429,7 +436,11 @@ void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads)
     } else if (it.key() == "states") {
       out << "[";
       std::vector<std::string> lines(it->size());  // (the states with their joins' witnesses: a few MB)
-      parallel_for(lines.size(), std::max(1, threads), [&](std::size_t i) { lines[i] = state_line(graph, (*it)[i], i); });
+      parallel_for(lines.size(), std::max(1, threads), [&](std::size_t i) {
+        json& item = (*it)[i];
+        lines[i] = state_line(graph, item, i);
+        item = nullptr;
+      });
       for (std::size_t i = 0; i < lines.size(); ++i) out << (i ? ",\n  " : "\n  ") << lines[i];
       out << (it->empty() ? "]" : "\n ]");
     } else {
