@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "newton_small.h"
 #include "small_matrix.h"
 
 namespace csgen {
@@ -127,17 +128,24 @@ namespace {
 // The null space of J: the trailing columns of Q in a column-pivoted QR of
 // J^T (orthonormal, and much cheaper than an SVD). MatrixT: Matrix, or
 // SmallMatrix where the sizes fit (no heap allocation; the same algorithm).
+// Q of the QR of J^T and the rank: the basis is Q's columns from rank on.
 template <class MatrixT, class VectorT>
-std::vector<std::vector<double>> tangent_basis_impl(const std::vector<QuadraticPolynomial>& eqs,
-                                                    const std::vector<double>& q, std::size_t variables) {
+Eigen::Index null_space_of(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q, MatrixT& Q) {
   VectorT F;
   MatrixT J;
   evaluate(eqs, q, F, J);
-  std::vector<std::vector<double>> basis(variables);
   const MatrixT Jt = J.transpose();
   Eigen::ColPivHouseholderQR<MatrixT> qr(Jt);
-  const Eigen::Index rank = qr.rank();
-  const MatrixT Q = qr.householderQ();
+  Q = qr.householderQ();
+  return qr.rank();
+}
+
+template <class MatrixT, class VectorT>
+std::vector<std::vector<double>> tangent_basis_impl(const std::vector<QuadraticPolynomial>& eqs,
+                                                    const std::vector<double>& q, std::size_t variables) {
+  MatrixT Q;
+  const Eigen::Index rank = null_space_of<MatrixT, VectorT>(eqs, q, Q);
+  std::vector<std::vector<double>> basis(variables);
   for (std::size_t i = 0; i < variables; ++i) {
     basis[i].reserve(variables - std::size_t(rank));
     for (Eigen::Index c = rank; c < Eigen::Index(variables); ++c) basis[i].push_back(Q(Eigen::Index(i), c));
@@ -145,6 +153,20 @@ std::vector<std::vector<double>> tangent_basis_impl(const std::vector<QuadraticP
   return basis;
 }
 }  // namespace
+
+std::size_t tangent_basis_into(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q,
+                               std::size_t variables, SmallMatrix& T) {
+  require_small(std::max({variables, eqs.size(), q.size()}), "tangent_basis_into");
+  const auto n = Eigen::Index(variables);
+  if (eqs.empty()) {
+    T = SmallMatrix::Identity(n, n);
+    return variables;
+  }
+  SmallMatrix Q;
+  const Eigen::Index rank = null_space_of<SmallMatrix, SmallVector>(eqs, q, Q);
+  T = Q.block(0, rank, n, n - rank);
+  return std::size_t(n - rank);
+}
 
 std::vector<std::vector<double>> tangent_basis(const std::vector<QuadraticPolynomial>& eqs, const std::vector<double>& q,
                                                std::size_t variables) {

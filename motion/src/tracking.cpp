@@ -8,6 +8,7 @@
 
 #include "csgen/motion/box_classification.h"
 #include "csgen/motion/newton.h"
+#include "newton_small.h"
 #include "small_matrix.h"
 
 namespace csgen {
@@ -233,15 +234,12 @@ NumericPath seek_targets(const Scene& scene, const ConstraintSystem& sys, const 
       out.reason = "the progress stopped falling short of its target";
       return out;
     }
-    std::vector<std::vector<double>> T = tangent_basis(eqs, q, n);
-    const std::size_t d = T.empty() ? 0 : T[0].size();
+    SmallMatrix Tm;
+    const std::size_t d = tangent_basis_into(eqs, q, n, Tm);
     if (d < r) {
       out.reason = "CF_i's manifold has fewer free directions than changes";
       return out;
     }
-    SmallMatrix Tm(static_cast<Eigen::Index>(n), static_cast<Eigen::Index>(d));
-    for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t c = 0; c < d; ++c) Tm(static_cast<Eigen::Index>(i), static_cast<Eigen::Index>(c)) = T[i][c];
     SmallMatrix Jh(static_cast<Eigen::Index>(r), static_cast<Eigen::Index>(n));
     std::vector<double> row(n);
     for (std::size_t c = 0; c < r; ++c) {
@@ -336,10 +334,11 @@ std::vector<double> random_walk(const Scene& scene, const ConstraintSystem& sys,
   for (const auto& e : sys.equations()) eqs.push_back(e.poly);
   std::vector<double> q = q0;
   const std::size_t n = q0.size();
+  require_small(std::max(n, eqs.size()), "random_walk");
+  SmallMatrix T;
   for (int k = 0; k < steps; ++k) {
-    std::vector<std::vector<double>> T = tangent_basis(eqs, q, n);
-    if (T.empty() || T[0].empty()) break;
-    const std::size_t d = T[0].size();
+    const std::size_t d = tangent_basis_into(eqs, q, n, T);
+    if (n == 0 || d == 0) break;
     std::vector<double> coef(d);
     double norm = 0;
     for (auto& c : coef) {
@@ -349,7 +348,7 @@ std::vector<double> random_walk(const Scene& scene, const ConstraintSystem& sys,
     norm = std::sqrt(norm);
     std::vector<double> x = q;
     for (std::size_t i = 0; i < n; ++i)
-      for (std::size_t c = 0; c < d; ++c) x[i] += step * size * T[i][c] * coef[c] / norm;
+      for (std::size_t c = 0; c < d; ++c) x[i] += step * size * T(Eigen::Index(i), Eigen::Index(c)) * coef[c] / norm;
     NewtonResult proj = project_onto(eqs, x);
     if (!proj.converged) continue;
     if (check_configuration(scene, sys.incidences(), sys.cf(), proj.q).ok) q = proj.q;
