@@ -36,8 +36,12 @@ class WorkerPool {
   bool start(int helpers, std::function<void()> job) {
     std::unique_lock<std::mutex> lock(mutex_);
     if (busy_) return false;
+    try {
+      while (int(threads_.size()) < helpers) threads_.emplace_back([this] { serve(); });
+    } catch (...) {
+      return false;  // (no thread to be had: the caller's own threads fail as before, and the pool stays usable)
+    }
     busy_ = true;
-    while (int(threads_.size()) < helpers) threads_.emplace_back([this] { serve(); });
     job_ = std::move(job);
     wanted_ = helpers;
     taken_ = finished_ = 0;

@@ -343,10 +343,11 @@ bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, con
 // The step after a failed try of span `span`: half of h, and less where
 // s_a + h had been cut back to s = 1, since a halving that still reaches
 // 1 would try the same piece again (the same tube, the same tests: 5 % of
-// the paper example's tries did).
-double shorter_step(double h, double span) {
+// the paper example's tries did). Not below h_min that way: at h_min a
+// tube too fat is tried all the same, so that try is not the same.
+double shorter_step(double h, double span, double h_min) {
   h /= 2;
-  while (h >= span) h /= 2;
+  while (h >= span && h > h_min) h /= 2;
   return h;
 }
 
@@ -391,8 +392,76 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
   const double h_min = std::ldexp(1.0, -depth);
   double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
+  // The parametric test on `tube` (the piece [a, b], middle m, after
+  // `from`), widened once where it failed (epsilon-inflation); whether the
+  // piece chains on. Where a test fails or does not chain, out.reason says
+  // so (also when the widened tube then passes).
+  ParametricResult pr;
+  bool reason_set = false;  // krawczyk_tries set out.reason
+  auto krawczyk_tries = [&](Tube& tube, const std::vector<double>& Y, double a, double b, double m,
+                            const StartKnowledge& from, bool log) {
+    for (int inflate = 0; inflate < 2; ++inflate) {
+      // MPFI only where double rounding can matter: tubes thinner than
+      // 1e-11 of the scene (rounding errors of G are ~1e-16 of scale^2).
+      double thinnest = INFINITY;
+      for (double r : tube.radius) thinnest = std::min(thinnest, r);
+      pr = parametric_with_fallback(seg, tube, Y, /*escalate=*/thinnest < 1e-11 * scale);
+      bool chains = false;
+      if (pr.passed) {
+        pr.image = short_outward(pr.image, &tube.radius);  // stored as the piece's enclosure
+        chains = chains_into(from, tube, pr.image);
+        if (!chains) {
+          out.reason = "pieces do not chain near s = " + std::to_string(a);
+          reason_set = true;
+        }
+      } else {
+        out.reason = "parametric Krawczyk failed near s = " + std::to_string(m);
+        reason_set = true;
+      }
+      if (log) {
+        std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d (%d bits) chain %d contraction %g fail %d R0 %g\n", a, b,
+                     pr.passed, pr.precision_bits, chains, pr.contraction, pr.failing_component, tube.radius[0]);
+      }
+      if (chains) return true;
+      for (std::size_t i = 0; i < n; ++i) {
+        double need = 2 * tube.radius[i];
+        if (!pr.image.lo.empty()) need = std::max(need, 2 * std::max(-pr.image.lo[i], pr.image.hi[i]));
+        tube.radius[i] = short_radius(need);
+      }
+    }
+    return false;
+  };
+  // The predicates over `tube`, into `piece`: the problem, or empty.
+  auto classify_tube = [&](const Tube& tube, const std::vector<double>& Y, CertifiedPiece& piece) {
+    piece = CertifiedPiece{tube, 53, {}, std::nullopt, {}};
+    return classify_piece(scene, seg, holds, end, Y, piece, false, exact_start ? &*exact_start : nullptr);
+  };
+  // The try that set out.reason, when its classification failed before
+  // the test ran. Callers read a failed segment's reason (a failed test is
+  // worth a finer rebuild, an undecided predicate a deeper try), so where
+  // the segment fails that try's test is run after all, and the reason is
+  // what the test-first order gave: the test's failure, or the
+  // classification of the tube it passed on.
+  struct UntestedTry {
+    Tube tube;
+    std::vector<double> Y;
+    double a, b, m;
+    std::optional<StartKnowledge> from;  // (set once a piece was accepted after it)
+  };
+  std::optional<UntestedTry> untested;
+  auto reason_as_tested = [&] {
+    if (!untested) return;
+    UntestedTry& t = *untested;
+    if (krawczyk_tries(t.tube, t.Y, t.a, t.b, t.m, t.from ? *t.from : incoming, false)) {
+      CertifiedPiece p;
+      const std::string problem = classify_tube(t.tube, t.Y, p);
+      if (!problem.empty()) out.reason = problem + " on s in [" + std::to_string(t.a) + ", " + std::to_string(t.b) + "]";
+    }
+    untested.reset();
+  };
   while (s_a < 1) {
     if (h < h_min) {
+      reason_as_tested();
       out.reason += " (pieces down to 2^-" + std::to_string(depth) + " near s = " + std::to_string(s_a) + ")";
       return out;
     }
@@ -405,8 +474,9 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     const PointOnPath& mid = on_path(sm);
     if (!mid.ok || !pa.ok || !pb.ok) {
       out.reason = "Newton lost the path near s = " + std::to_string(sm);
+      untested.reset();
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] newton lost\n", s_a, s_b);
-      h = shorter_step(h, s_b - s_a);
+      h = shorter_step(h, s_b - s_a, h_min);
       continue;
     }
     // After a piece, the tube first tries to swallow the previous piece's
@@ -418,51 +488,14 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (too_fat && before && incoming.previous_tube) too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, nullptr, scale, fat, tube);
     if (too_fat && h > h_min) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] too fat\n", s_a, s_b);
-      h = shorter_step(h, s_b - s_a);
+      h = shorter_step(h, s_b - s_a, h_min);
       continue;
     }
-    const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+    std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
     if (!Y) {
       out.reason = "singular segment system near s = " + std::to_string(sm);
       return out;
     }
-    // The parametric test on the tube, widened once where it failed
-    // (epsilon-inflation); whether the piece chains on.
-    ParametricResult pr;
-    auto krawczyk_tries = [&] {
-      for (int inflate = 0; inflate < 2; ++inflate) {
-        // MPFI only where double rounding can matter: tubes thinner than
-        // 1e-11 of the scene (rounding errors of G are ~1e-16 of scale^2).
-        double thinnest = INFINITY;
-        for (double r : tube.radius) thinnest = std::min(thinnest, r);
-        pr = parametric_with_fallback(seg, tube, *Y, /*escalate=*/thinnest < 1e-11 * scale);
-        bool chains = false;
-        if (pr.passed) {
-          pr.image = short_outward(pr.image, &tube.radius);  // stored as the piece's enclosure
-          chains = chains_into(incoming, tube, pr.image);
-          if (!chains) out.reason = "pieces do not chain near s = " + std::to_string(s_a);
-        } else {
-          out.reason = "parametric Krawczyk failed near s = " + std::to_string(sm);
-        }
-        if (debug) {
-          std::fprintf(stderr, "piece [%.9g, %.9g] krawczyk %d (%d bits) chain %d contraction %g fail %d R0 %g\n", s_a, s_b,
-                       pr.passed, pr.precision_bits, chains, pr.contraction, pr.failing_component, tube.radius[0]);
-        }
-        if (chains) return true;
-        for (std::size_t i = 0; i < n; ++i) {
-          double need = 2 * tube.radius[i];
-          if (!pr.image.lo.empty()) need = std::max(need, 2 * std::max(-pr.image.lo[i], pr.image.hi[i]));
-          tube.radius[i] = short_radius(need);
-        }
-      }
-      return false;
-    };
-    // The predicates over the piece's tube.
-    CertifiedPiece piece;
-    auto classify_tube = [&] {
-      piece = CertifiedPiece{tube, 53, {}, std::nullopt, {}};
-      return classify_piece(scene, seg, holds, end, *Y, piece, false, exact_start ? &*exact_start : nullptr);
-    };
     // Most tries that fail, fail in the predicates (30 420 of 43 000 on the
     // paper's example, at the contacts that change or nearly touch), which
     // need the tube only: they go first. Where a failed classification may
@@ -471,21 +504,24 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     // tube's, so its classification fails where the tube's does: the pieces
     // are those of the test-first order.)
     const bool may_try_to_end = seg.end_side > 0 && s_b < 1 && 1 - s_a <= end_span / 4;
+    CertifiedPiece piece;
     std::string problem;
     bool passed = false;
+    reason_set = false;
     if (may_try_to_end) {
-      passed = krawczyk_tries();
-      if (passed) problem = classify_tube();
+      passed = krawczyk_tries(tube, *Y, s_a, s_b, sm, incoming, debug);
+      if (passed) problem = classify_tube(tube, *Y, piece);
     } else {
-      const std::vector<double> radius = tube.radius;
-      problem = classify_tube();
+      problem = classify_tube(tube, *Y, piece);
       if (problem.empty()) {
-        passed = krawczyk_tries();
-        if (passed && tube.radius != radius) problem = classify_tube();
+        const std::vector<double> radius = tube.radius;
+        passed = krawczyk_tries(tube, *Y, s_a, s_b, sm, incoming, debug);
+        if (passed && tube.radius != radius) problem = classify_tube(tube, *Y, piece);
       }
     }
+    if (reason_set) untested.reset();  // (a newer reason, the test-first order's too)
     if (problem.empty() && !passed) {
-      h = shorter_step(h, s_b - s_a);
+      h = shorter_step(h, s_b - s_a, h_min);
       continue;
     }
     if (!problem.empty() && may_try_to_end) {
@@ -501,12 +537,18 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (!problem.empty()) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", s_a, s_b, problem.c_str());
       out.reason = problem + " on s in [" + std::to_string(s_a) + ", " + std::to_string(s_b) + "]";
-      h = shorter_step(h, s_b - s_a);
+      // Untested only where the classification of the tube as sized failed
+      // (after a widening, the test has run and its classification is the
+      // test-first order's).
+      if (passed) untested.reset();
+      else untested = UntestedTry{std::move(tube), std::move(*Y), s_a, s_b, sm, std::nullopt};
+      h = shorter_step(h, s_b - s_a, h_min);
       continue;
     }
     piece.precision_bits = pr.precision_bits;
     piece.image = pr.image;
     if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] accepted\n", s_a, s_b);
+    if (untested && !untested->from) untested->from = std::move(incoming);  // (what it chained from)
     incoming = after_piece(tube, pr.image);
     out.certified.pieces.push_back(std::move(piece));
     points.erase(points.begin(), points.lower_bound(s_b));
