@@ -340,11 +340,9 @@ bool size_tube(const std::vector<double>& qa, const std::vector<double>& qb, con
   return too_fat;
 }
 
-// The step after a failed try of span `span`: half of h, and less where
-// s_a + h had been cut back to s = 1, since a halving that still reaches
-// 1 would try the same piece again (the same tube, the same tests: 5 % of
-// the paper example's tries did). Not below h_min that way: at h_min a
-// tube too fat is tried all the same, so that try is not the same.
+// (path_certification.h) A halving that still reaches 1 would try the same
+// piece again: the same tube, the same tests (5 % of the paper example's
+// tries did).
 double shorter_step(double h, double span, double h_min) {
   h /= 2;
   while (h >= span && h > h_min) h /= 2;

@@ -1,6 +1,7 @@
 #pragma once
 // Internal to motion/: path certification, shared by the transition search
-// (transition.cpp, path_candidates.cpp) and its re-check. Not installed.
+// (transition.cpp, path_candidates.cpp) and its re-check. Not installed
+// (tests/motion includes it for white-box tests).
 
 #include <string>
 
@@ -28,6 +29,12 @@ std::vector<Rational> exact_coordinates(const StateCertificate& c);
 
 // inner within outer (exact bounds).
 bool box_inside(const Box& inner, const Box& outer);
+
+// The step after a failed try of a piece [s_a, min(1, s_a + h)] of span
+// `span`: h halved, and halved again while the try would still reach 1
+// (the same try again), but not below h_min that way (at h_min a tube too
+// fat is tried all the same).
+double shorter_step(double h, double span, double h_min);
 
 // Certifies the candidate's tracked segments one after another from state
 // i's certified configuration, pieces down to 2^-depth of s, and classifies

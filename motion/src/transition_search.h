@@ -4,7 +4,8 @@
 // arrival and departure segments); path_certification.cpp certifies them
 // (path_certification.h); search_variants.cpp lists the search
 // variants in the order they are tried (paper §V.B's wiggling, DESIGN §5's
-// CF-compliant approaches). Not installed; include only from motion/src.
+// CF-compliant approaches). Not installed; include only from motion/src
+// (and its white-box tests).
 
 #include <cstddef>
 #include <functional>

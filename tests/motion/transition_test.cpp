@@ -16,6 +16,7 @@
 #include "csgen/motion/transition.h"
 #include "csgen/topology/hypotheses.h"
 #include "csgen/topology/neighbours.h"
+#include "../../motion/src/path_certification.h"
 
 namespace csgen {
 namespace {
@@ -199,6 +200,22 @@ TEST(Transitions, TwoChangesArrivingTogetherNextToAnEdgeLineCertify) {
   ASSERT_EQ(t.status, TransitionOutcome::Status::Valid) << t.reason;
   EXPECT_EQ(t.assignment->direction, ChangeAssignment::Direction::Arrival);
   EXPECT_TRUE(recheck_witness(s, st.anchor(), to, *t.path).ok);
+}
+
+TEST(Transitions, AFailedPieceTriesAnotherPiece) {
+  using transition_detail::shorter_step;
+  const double h_min = std::ldexp(1.0, -16);
+  // Not cut back: [0, 0.5] failed, [0, 0.25] next.
+  EXPECT_EQ(shorter_step(0.5, 0.5, h_min), 0.25);
+  // s_a = 0.875, h = 0.5: the try was [0.875, 1] (span 1/8). h = 1/4 and
+  // 1/8 would try [0.875, 1] again; 1/16 tries [0.875, 0.9375].
+  EXPECT_EQ(shorter_step(0.5, 0.125, h_min), 0.0625);
+  // s_a = 1 - 2^-16 after a piece of 2^-16, h doubled to 2^-15: the try was
+  // [s_a, 1] (span 2^-16), too fat. At h = h_min = 2^-16 it is tried all the
+  // same (too fat is waived at the smallest step): not skipped.
+  EXPECT_EQ(shorter_step(std::ldexp(1.0, -15), h_min, h_min), h_min);
+  // And below h_min the segment gives up: one halving past it.
+  EXPECT_EQ(shorter_step(h_min, h_min, h_min), h_min / 2);
 }
 
 TEST(Transitions, MixedChangesPassThroughAnotherCf) {
