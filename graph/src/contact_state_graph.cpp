@@ -367,10 +367,9 @@ void GraphBuilder::compact_witnesses() {
   parallel_for(ts.size() - compacted_, [&](std::size_t k) {
     Transition& t = ts[compacted_ + k];
     if (!t.witness) return;
-    std::string text;
-    append_witness_text(text, *t.witness);
-    t.witness_spooled = out.append(text);
-    t.witness_samples = std::move(t.witness->samples);
+    SpooledWitness w = spool_form(*t.witness);
+    t.witness_spooled = out.append_frame(w.frame);
+    t.witness_samples = std::move(w.samples);
     t.witness.reset();
   });
   compacted_ = ts.size();

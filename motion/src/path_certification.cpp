@@ -429,6 +429,10 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     }
     return false;
   };
+  // A failed classification as a segment's reason.
+  auto classification_reason = [](const std::string& problem, double a, double b) {
+    return problem + " on s in [" + std::to_string(a) + ", " + std::to_string(b) + "]";
+  };
   // The predicates over `tube`, into `piece`: the problem, or empty.
   auto classify_tube = [&](const Tube& tube, const std::vector<double>& Y, CertifiedPiece& piece) {
     piece = CertifiedPiece{tube, 53, {}, std::nullopt, {}};
@@ -453,7 +457,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (krawczyk_tries(t.tube, t.Y, t.a, t.b, t.m, t.from ? *t.from : incoming, false)) {
       CertifiedPiece p;
       const std::string problem = classify_tube(t.tube, t.Y, p);
-      if (!problem.empty()) out.reason = problem + " on s in [" + std::to_string(t.a) + ", " + std::to_string(t.b) + "]";
+      if (!problem.empty()) out.reason = classification_reason(problem, t.a, t.b);
     }
     untested.reset();
   };
@@ -534,7 +538,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     }
     if (!problem.empty()) {
       if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] classification: %s\n", s_a, s_b, problem.c_str());
-      out.reason = problem + " on s in [" + std::to_string(s_a) + ", " + std::to_string(s_b) + "]";
+      out.reason = classification_reason(problem, s_a, s_b);
       // Untested only where the classification of the tube as sized failed
       // (after a widening, the test has run and its classification is the
       // test-first order's).
