@@ -63,6 +63,52 @@ TEST(Unrealizable, LinksAlongTwoEdgesWithoutTheirCorner) {
   EXPECT_FALSE(fires(t, notch, "{e3-e0, e4-e1, v4-v1}"));
 }
 
+TEST(Unrealizable, ALinkBetweenTwoPointsOfAnEdgeLine) {
+  const Argument t = link_between_two_points_of_an_edge_line;
+  // Links 0 and 2 along e1 (v1 (0, 0) to v2 (6, 0)): v1 and v2 of the chain
+  // are on the line y = 0, so link 1 is too; no joint folds, so all three run
+  // one way, and with links 0 and 2 each overlapping [0, 6], link 1 between
+  // them lies inside it: e1-e1 touches and is a PC.
+  EXPECT_TRUE(fires(t, paper(), "{e1-e0, e1-e2}"));
+  EXPECT_FALSE(fires(t, paper(), "{e1-e0, e1-e1, e1-e2}"));
+  // Link 0 along e1 and the chain's v2 inside e1: link 1 runs from link 0's
+  // end, on e1's side of it, to a point of the open edge.
+  EXPECT_TRUE(fires(t, paper(), "{e1-e0, e1-v2}"));
+  // The chain's v1 at A's v1, an end of e1, and v2 inside e1: link 1 is a
+  // piece of e1.
+  EXPECT_TRUE(fires(t, paper(), "{e1-v2, v1-v1}"));
+  // Link 0 along e1 and link 1's far end at A's v2 (6, 0), e1's other end:
+  // link 1 reaches it along the line from inside the edge.
+  EXPECT_TRUE(fires(t, paper(), "{e1-e0, v2-v2}"));
+  // Both ends of link 1 at A's v1: the guard (no configuration at all, and
+  // rule 1's case), not this argument.
+  EXPECT_FALSE(fires(t, paper(), "{v1-v1, v1-v2}"));
+  // Links 0 and 2 along different edges, and a link along e1 with its next
+  // link's far end on e1: link 1 may leave the line (states of the paper's graph
+  // below are checked by Graph.PapersExampleEndToEnd).
+  EXPECT_FALSE(fires(t, paper(), "{e1-e0, e2-e2}"));
+  EXPECT_FALSE(fires(t, paper(), "{e1-e0, e1-v3}"));
+}
+
+TEST(Unrealizable, APinnedVertexOutOfReach) {
+  const Argument t = pinned_vertex_out_of_reach;
+  // The chain's v1 at A's v2 (6, 0), and link 2 along e0, the line through
+  // (0, 0) and (1.996667, 2.99555) (|e0| = 3.6): its distance from v2 is
+  // 6 * 2.99555 / 3.6 = 4.99, beyond link 1 (4.24) that would bring v2 there.
+  EXPECT_TRUE(fires(t, paper(), "{e0-e2, v2-v1}"));
+  // From v0 at A's v2, links 0 and 1 (9.04) reach e0's line.
+  EXPECT_FALSE(fires(t, paper(), "{e0-e2, v2-v0}"));
+  // The chain's v0 at A's v0, and A's v2 (|e2| = 5.0 away) inside link 0
+  // (4.8) or at the joint v1: out of reach.
+  EXPECT_TRUE(fires(t, paper(), "{v0-v0, v2-e0}"));
+  EXPECT_TRUE(fires(t, paper(), "{v0-v0, v2-v1}"));
+  // A's v1 (|e0| = 3.6 from v0) inside link 0: within reach.
+  EXPECT_FALSE(fires(t, paper(), "{v0-v0, v1-e0}"));
+  // The chain's v1 at A's v2 and its v3 in e0 (4.99 from v2 at the nearest,
+  // links 1 and 2 are 9.83): within reach.
+  EXPECT_FALSE(fires(t, paper(), "{e0-v3, v2-v1}"));
+}
+
 TEST(Unrealizable, NamesTheArgument) {
   const auto why = unrealizable(RuleContext(paper()), parse_contact_formation("{e1-e1, e2-e0}", paper(), "", ""));
   ASSERT_TRUE(why.has_value());

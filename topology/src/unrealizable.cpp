@@ -1,5 +1,9 @@
 #include "csgen/topology/unrealizable.h"
 
+#include <algorithm>
+#include <cmath>
+#include <vector>
+
 namespace csgen {
 namespace {
 
@@ -62,9 +66,137 @@ std::optional<std::string> links_along_two_edges_without_their_corner(const Rule
   return std::nullopt;
 }
 
+namespace {
+
+// A PC of the CF that puts chain vertex v on edge `edge`'s line, and the end
+// of the edge it puts v at (v-v), or -1 (on the line elsewhere).
+struct OnLine {
+  PrincipalContact by;
+  long at_end;
+};
+
+// What holds chain vertex v on the line of A's edge `edge`; `neighbour` is the
+// link next to v on the far side of the link in question (v's other link),
+// or -1 when v is an end of the chain on that side.
+std::vector<OnLine> holders_on_line(const Polygon& poly, const ContactFormation& cf, std::size_t edge, int v,
+                                    int neighbour) {
+  std::vector<OnLine> out;
+  const PrincipalContact line{Element::edge(int(edge)), Element::edge(neighbour)};
+  if (neighbour >= 0 && cf.contains(line)) out.push_back({line, -1});
+  const PrincipalContact inside{Element::edge(int(edge)), Element::vertex(v)};
+  if (cf.contains(inside)) out.push_back({inside, -1});
+  for (const std::size_t end : {edge, poly.next(edge)}) {
+    const PrincipalContact at{Element::vertex(int(end)), Element::vertex(v)};
+    if (cf.contains(at)) out.push_back({at, long(end)});
+  }
+  return out;
+}
+
+}  // namespace
+
+std::optional<std::string> link_between_two_points_of_an_edge_line(const RuleContext& ctx,
+                                                                    const ContactFormation& cf) {
+  const Polygon& poly = ctx.polygon();
+  const int links = int(ctx.chain().links());
+  for (std::size_t edge = 0; edge < poly.size(); ++edge) {
+    for (int k = 0; k < links; ++k) {
+      const PrincipalContact missing{Element::edge(int(edge)), Element::edge(k)};
+      if (cf.contains(missing)) continue;
+      const std::vector<OnLine> low = holders_on_line(poly, cf, edge, k, k - 1);
+      const std::vector<OnLine> high = holders_on_line(poly, cf, edge, k + 1, k + 1 < links ? k + 1 : -1);
+      for (const OnLine& l : low) {
+        for (const OnLine& h : high) {
+          if (l.at_end >= 0 && l.at_end == h.at_end) continue;  // one point for both ends: no such configuration
+          return to_string(l.by) + " and " + to_string(h.by) + " put both ends of link " + edge_name(std::size_t(k)) +
+                 " on " + edge_name(edge) + "'s line, overlapping " + edge_name(edge) + ": " + to_string(missing) +
+                 " would be a PC";
+        }
+      }
+    }
+  }
+  return std::nullopt;
+}
+
+namespace {
+
+// |p - (closed segment a b)|^2 and |p - (line a b)|^2, exactly.
+Rational squared_distance_to_line(const ExactPoint& p, const ExactPoint& a, const ExactPoint& b) {
+  const Rational c = orientation_det(a, b, p);
+  return c * c / squared_distance(a, b);
+}
+Rational squared_distance_to_segment(const ExactPoint& p, const ExactPoint& a, const ExactPoint& b) {
+  const Rational len2 = squared_distance(a, b);
+  const Rational t = ((p.x - a.x) * (b.x - a.x) + (p.y - a.y) * (b.y - a.y)) / len2;
+  if (sgn(t) <= 0) return squared_distance(p, a);
+  if (t >= Rational(1)) return squared_distance(p, b);
+  return squared_distance_to_line(p, a, b);
+}
+
+// The sum of the lengths of links lo .. hi - 1.
+Rational chain_length(const Chain& chain, std::size_t lo, std::size_t hi) {
+  Rational r(0);
+  for (std::size_t m = lo; m < hi; ++m) r += chain.length(m);
+  return r;
+}
+// How far chain vertex j reaches: to vertex k, and to any point of link k.
+Rational reach_to_vertex(const Chain& chain, std::size_t j, std::size_t k) {
+  return chain_length(chain, std::min(j, k), std::max(j, k));
+}
+Rational reach_to_link(const Chain& chain, std::size_t j, std::size_t k) {
+  return j <= k ? chain_length(chain, j, k + 1) : chain_length(chain, k, j);
+}
+
+}  // namespace
+
+std::optional<std::string> pinned_vertex_out_of_reach(const RuleContext& ctx, const ContactFormation& cf) {
+  const Polygon& poly = ctx.polygon();
+  const Chain& chain = ctx.chain();
+  for (const auto& pin : cf) {
+    if (pin.type() != Type::VV) continue;
+    const ExactPoint& p = poly.vertex(idx(pin.a));
+    const std::size_t j = idx(pin.b);
+    std::optional<std::string> why;
+    // `what` needs a point at squared distance d2 from p within `reach` of vj.
+    auto check = [&](const PrincipalContact& other, const std::string& what, const Rational& d2, const Rational& reach) {
+      if (why || d2 <= reach * reach) return;
+      why = to_string(pin) + " holds " + vertex_name(j) + " at A's " + vertex_name(idx(pin.a)) + ", and " +
+            to_string(other) + " needs " + what + " " + std::to_string(std::sqrt(to_double(d2))) +
+            " from there, beyond the chain's reach of " + std::to_string(to_double(reach));
+    };
+    for (const auto& pc : cf) {
+      if (pc == pin) continue;
+      const std::size_t a = idx(pc.a), b = idx(pc.b);
+      switch (pc.type()) {
+        case Type::VV:
+          check(pc, vertex_name(b), squared_distance(p, poly.vertex(a)), reach_to_vertex(chain, j, b));
+          break;
+        case Type::EV:
+          check(pc, vertex_name(b), squared_distance_to_segment(p, poly.vertex(a), poly.vertex(a + 1)),
+                reach_to_vertex(chain, j, b));
+          break;
+        case Type::VE:
+          check(pc, "a point of link " + edge_name(b), squared_distance(p, poly.vertex(a)), reach_to_link(chain, j, b));
+          break;
+        case Type::EE: {
+          const Rational line = squared_distance_to_line(p, poly.vertex(a), poly.vertex(a + 1));
+          check(pc, vertex_name(b), line, reach_to_vertex(chain, j, b));
+          check(pc, vertex_name(b + 1), line, reach_to_vertex(chain, j, b + 1));
+          check(pc, "a point of link " + edge_name(b), squared_distance_to_segment(p, poly.vertex(a), poly.vertex(a + 1)),
+                reach_to_link(chain, j, b));
+          break;
+        }
+      }
+      if (why) return why;
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> unrealizable(const RuleContext& ctx, const ContactFormation& cf) {
   if (auto why = vertex_of_an_edge_inside_a_link_on_its_line(ctx, cf)) return why;
-  return links_along_two_edges_without_their_corner(ctx, cf);
+  if (auto why = links_along_two_edges_without_their_corner(ctx, cf)) return why;
+  if (auto why = link_between_two_points_of_an_edge_line(ctx, cf)) return why;
+  return pinned_vertex_out_of_reach(ctx, cf);
 }
 
 }  // namespace csgen

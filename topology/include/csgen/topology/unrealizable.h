@@ -39,6 +39,31 @@ std::optional<std::string> vertex_of_an_edge_inside_a_link_on_its_line(const Rul
 std::optional<std::string> links_along_two_edges_without_their_corner(const RuleContext& ctx,
                                                                        const ContactFormation& cf);
 
+// Link k without the line contact (ei, ek), both of whose ends lie on ei's
+// line L by other PCs: vk by (ei, e(k-1)), (ei, vk) or a v-v of vk at an end
+// of ei; v(k+1) likewise by (ei, e(k+1)), (ei, v(k+1)) or a v-v at an end of
+// ei (not at the same end as vk). Link k then lies on L, and it overlaps ei
+// over a positive length: along L a line contact's link overlaps ei and no
+// joint folds back (theta = +-180 is excluded), so consecutive links on L run
+// one way; a link next to link k that overlaps ei keeps link k's end on ei's
+// side, an end in the open edge or at its ends is in the closed edge, and a
+// link from one end of ei reaching a link on L that overlaps ei runs into ei.
+// So (ei, ek) touches, and an e-e pair is covered by no other pair: it is a
+// PC the CF lacks. (The paper's example: {e1-e0, e1-e2}, links 0 and 2 along
+// the bottom edge, puts link 1 there too.)
+std::optional<std::string> link_between_two_points_of_an_edge_line(const RuleContext& ctx,
+                                                                    const ContactFormation& cf);
+
+// A chain vertex vj held at A's vertex a (v-v) and a chain element another
+// PC puts where the chain cannot reach from a: the links between vj and it
+// are shorter than its distance from a (compared squared, exactly). The
+// other element: a vertex vk at A's vertex b (v-v) or in edge ei (e-v; the
+// distance to the closed edge), vk on ei's line (e-e of a link ending at vk;
+// the distance to the line), or a link k through A's vertex b (v-e) or
+// overlapping ei (e-e; the distance to the closed edge), whose points are
+// within the lengths of the links from vj to link k's far end.
+std::optional<std::string> pinned_vertex_out_of_reach(const RuleContext& ctx, const ContactFormation& cf);
+
 // The first of the tests above that applies: its argument, else nullopt.
 std::optional<std::string> unrealizable(const RuleContext& ctx, const ContactFormation& cf);
 
