@@ -109,6 +109,20 @@ TEST(Unrealizable, APinnedVertexOutOfReach) {
   EXPECT_FALSE(fires(t, paper(), "{e0-v3, v2-v1}"));
 }
 
+TEST(Unrealizable, ALineContactWithItsLinksEndInsideTheEdge) {
+  const Argument t = line_contact_with_its_links_end_inside_the_edge;
+  // Link 1 along e1 (y = 0, A above it) with its end v2 inside e1: link 2
+  // either runs on along y = 0 or turns down (the joint is convex, and e1-e1
+  // covers e1-v2), or turns up into A.
+  EXPECT_TRUE(fires(t, paper(), "{e1-e1, e1-v2}"));
+  EXPECT_TRUE(fires(t, paper(), "{e1-e1, e1-v1}"));
+  // The chain's end v3 inside e1 with link 2 along it: a convex end.
+  EXPECT_TRUE(fires(t, paper(), "{e1-e2, e1-v3}"));
+  // v3 is no end of link 1, and e0 is another edge.
+  EXPECT_FALSE(fires(t, paper(), "{e1-e1, e1-v3}"));
+  EXPECT_FALSE(fires(t, paper(), "{e1-e1, e0-v2}"));
+}
+
 TEST(Unrealizable, NamesTheArgument) {
   const auto why = unrealizable(RuleContext(paper()), parse_contact_formation("{e1-e1, e2-e0}", paper(), "", ""));
   ASSERT_TRUE(why.has_value());

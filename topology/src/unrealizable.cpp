@@ -192,10 +192,24 @@ std::optional<std::string> pinned_vertex_out_of_reach(const RuleContext& ctx, co
   return std::nullopt;
 }
 
+std::optional<std::string> line_contact_with_its_links_end_inside_the_edge(const RuleContext&,
+                                                                            const ContactFormation& cf) {
+  for (const auto& line : cf) {
+    if (line.type() != Type::EE) continue;
+    for (const int end : {line.b.index, line.b.index + 1}) {
+      const PrincipalContact inside{line.a, Element::vertex(end)};
+      if (cf.contains(inside))
+        return to_string(line) + " covers " + to_string(inside) + " (a convex end of the link, or the next link runs into A)";
+    }
+  }
+  return std::nullopt;
+}
+
 std::optional<std::string> unrealizable(const RuleContext& ctx, const ContactFormation& cf) {
   if (auto why = vertex_of_an_edge_inside_a_link_on_its_line(ctx, cf)) return why;
   if (auto why = links_along_two_edges_without_their_corner(ctx, cf)) return why;
   if (auto why = link_between_two_points_of_an_edge_line(ctx, cf)) return why;
+  if (auto why = line_contact_with_its_links_end_inside_the_edge(ctx, cf)) return why;
   return pinned_vertex_out_of_reach(ctx, cf);
 }
 

@@ -64,6 +64,15 @@ std::optional<std::string> link_between_two_points_of_an_edge_line(const RuleCon
 // within the lengths of the links from vj to link k's far end.
 std::optional<std::string> pinned_vertex_out_of_reach(const RuleContext& ctx, const ContactFormation& cf);
 
+// e-e (ei, ek) and e-v (ei, vj) with vj an end of link k: vj, in the open
+// edge, is a convex bounding vertex of link k, so (ei, ek) covers (ei, vj),
+// which is then no PC. An end of the chain is convex; a joint is convex
+// where its other link runs on along ei's line (straight) or turns away from
+// A, and where it turns towards A it enters A's interior, which lies on one
+// side of ei next to a point inside it (a penetration).
+std::optional<std::string> line_contact_with_its_links_end_inside_the_edge(const RuleContext& ctx,
+                                                                            const ContactFormation& cf);
+
 // The first of the tests above that applies: its argument, else nullopt.
 std::optional<std::string> unrealizable(const RuleContext& ctx, const ContactFormation& cf);
 
