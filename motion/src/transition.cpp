@@ -240,7 +240,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
   const bool all_mixed = std::all_of(assignments.begin(), assignments.end(), [](const ChangeAssignment& a) {
     return a.direction == ChangeAssignment::Direction::Mixed;
   });
-  if (!all_mixed) {
+  if (!all_mixed && options.reject_unrealizable) {
     if (std::optional<std::string> why = unrealizable(RuleContext(scene), to_cf)) {
       out.reason = "no motion: no free configuration has " + to_string(to_cf) + " (" + *why + ")";
       out.rejection = TransitionOutcome::Rejection::Unrealizable;

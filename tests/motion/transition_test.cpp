@@ -493,20 +493,24 @@ TEST(CheapRejection, AnArrivalWhoseEveryTargetFoldsBuildsNoCandidate) {
   // covers [a + 4.24, a + 9.83], overlapping it needs a < -0.64. So every
   // configuration of the target folds two links onto each other, a fact of
   // its equations (decided from them over any box): the numeric end is not
-  // free, and no candidate can end free.
+  // free, and no candidate can end free. (topology's unrealizable() knows
+  // this CF from the CF alone, a link between two points of an edge line:
+  // it is off here, to test the search's own rejection.)
   const Scene& s = builtin_paper_scene();
   CertifyResult r = certify_state(s, cf(s, "{e0-v0, e0-v2}"), {});
   ASSERT_TRUE(r.certified) << r.reason;
   const State from{*r.certificate, ConstraintSystem(s, cf(s, "{e0-v0, e0-v2}"))};
+  TransitionOptions on;
+  on.reject_unrealizable = false;
   transition_stats() = {};
-  TransitionOutcome with = find_transition(s, from.anchor(), cf(s, "{e0-e0, e0-e2}"));
+  TransitionOutcome with = find_transition(s, from.anchor(), cf(s, "{e0-e0, e0-e2}"), on);
   EXPECT_EQ(with.status, TransitionOutcome::Status::Rejected) << with.reason;
   EXPECT_GT(candidates_given_up(), 0) << with.reason;
   EXPECT_EQ(candidates_tracked(), 0);
   EXPECT_NE(with.reason.find("where the targets are reached: not free: links e0 and e1 fold"), std::string::npos)
       << with.reason;
   // Without it the candidates are built and tracked, and fail all the same.
-  TransitionOptions off;
+  TransitionOptions off = on;
   off.reject_penetrating_ends = false;
   transition_stats() = {};
   TransitionOutcome without = find_transition(s, from.anchor(), cf(s, "{e0-e0, e0-e2}"), off);
@@ -518,9 +522,12 @@ TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
   // Soundness for the search: every hypothesis from these states ends the
   // same (status, and the variant that found it) whether or not such ends
   // are given up early, while the check fires on several of them (measured:
-  // 5 and 11 candidates), so the two searches differ.
+  // 5 and 11 candidates), so the two searches differ. (Unrealizable
+  // targets are searched too: most of the ends given up are theirs.)
   const Scene& s = builtin_paper_scene();
-  TransitionOptions off;
+  TransitionOptions on;
+  on.reject_unrealizable = false;
+  TransitionOptions off = on;
   off.reject_penetrating_ends = false;
   for (const char* text : {"{e0-v0, e0-v2}", "{e0-v3, v0-e0}"}) {
     const ContactFormation c = cf(s, text);
@@ -530,7 +537,7 @@ TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
     long given_up = 0;
     for (const auto& to : hypothesize(s, c).hypotheses) {
       transition_stats() = {};
-      TransitionOutcome with = find_transition(s, from.anchor(), to);
+      TransitionOutcome with = find_transition(s, from.anchor(), to, on);
       given_up += candidates_given_up();
       TransitionOutcome without = find_transition(s, from.anchor(), to, off);
       EXPECT_EQ(with.status, without.status) << text << " -> " << to_string(to) << ": " << with.reason << " / "
@@ -538,6 +545,32 @@ TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
       EXPECT_EQ(with.variant, without.variant) << text << " -> " << to_string(to);
     }
     EXPECT_GT(given_up, 0) << text;
+  }
+}
+
+TEST(CheapRejection, UnrealizableTargetsFindNoMotionWhenSearched) {
+  // Soundness of topology's unrealizable() for the search, beyond the
+  // property test over constructed configurations: every hypothesis of
+  // these states of the paper's example that it rejects, searched in full
+  // (every variant, certified), finds no motion either; and it rejects
+  // some of each state's (measured: 3, 1 and 46).
+  const Scene& s = builtin_paper_scene();
+  TransitionOptions searched;
+  searched.reject_unrealizable = false;
+  for (const char* text : {"{e0-v0, e0-v2}", "{e0-v3, v0-e0}", "{v0-e0, v1-e1, v2-e2}"}) {
+    const ContactFormation c = cf(s, text);
+    CertifyResult r = certify_state(s, c, {});
+    ASSERT_TRUE(r.certified) << text << ": " << r.reason;
+    const State from{*r.certificate, ConstraintSystem(s, c)};
+    int rejected = 0;
+    for (const auto& to : hypothesize(s, c).hypotheses) {
+      const TransitionOutcome quick = find_transition(s, from.anchor(), to);
+      if (quick.rejection != TransitionOutcome::Rejection::Unrealizable) continue;
+      ++rejected;
+      const TransitionOutcome full = find_transition(s, from.anchor(), to, searched);
+      EXPECT_NE(full.status, TransitionOutcome::Status::Valid) << text << " -> " << to_string(to) << ": " << quick.reason;
+    }
+    EXPECT_GT(rejected, 0) << text;
   }
 }
 

@@ -82,6 +82,11 @@ struct TransitionOptions {
   // per variant family as `ended_not_free`). Off: every candidate is built
   // and tracked, as before issue 16 (tests compare the two).
   bool reject_penetrating_ends = true;
+  // Reject a hypothesis whose CF no free configuration has, by an exact
+  // argument from the CF alone (topology/unrealizable.h), without a search.
+  // Off: searched like any other (tests compare the two, and test the
+  // search's own rejections on such targets).
+  bool reject_unrealizable = true;
   // Check a candidate's far end before tracking all of it: an arrival's
   // end at s = 1 where the tracker's corrector lands from the numeric
   // path's end, a departure's first steps from the numeric approach's end
