@@ -249,6 +249,10 @@ bool inside_tube_at(const DoubleBox& inner, const Tube& tb, double s) {
   return true;
 }
 
+// Rounds of the velocity enclosure's fixed-point iteration (the checker
+// runs its own, as many or more: a narrower enclosure only decides more).
+constexpr int kVelocityRounds = 8;
+
 std::optional<DoubleBox> derivative_enclosure(const PathSegment& seg, const DoubleBox& box, double s_lo, double s_hi,
                                               const std::vector<double>& Yd) {
   const std::size_t n = seg.size();
@@ -287,12 +291,30 @@ std::optional<DoubleBox> derivative_enclosure(const PathSegment& seg, const Doub
   for (const auto& v : z) zmax = std::max(zmax, std::max(std::fabs(v.inf()), std::fabs(v.sup())));
   const Interval one_minus_rho = Interval(1) - Interval(rho);
   const double beta = (Interval(zmax) / one_minus_rho).sup();
+  std::vector<Interval> V(n, Interval(-beta, beta));
+  // Each solution x has x = z + C x (C = I - Y A, z = Y b): with x in V, x
+  // lies in (z + C V) n V. The first round bounds each component by the
+  // common beta; the next ones use each component's own bound, which is
+  // what makes a small component of q'(s) (a contact's slow separation)
+  // certainly signed. Gauss-Seidel (a component narrowed is used at once),
+  // until no width falls by more than 2^-10 of itself.
+  for (int round = 0; round < kVelocityRounds; ++round) {
+    bool narrowed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      Interval q = z[i];
+      for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * V[j];
+      const double lo = std::max(q.inf(), V[i].inf()), hi = std::min(q.sup(), V[i].sup());
+      if (!(lo <= hi)) return std::nullopt;  // (no solution in V: not for a true path)
+      const double width = V[i].sup() - V[i].inf();
+      narrowed = narrowed || hi - lo < width - std::ldexp(width, -10);
+      V[i] = Interval(lo, hi);
+    }
+    if (!narrowed) break;
+  }
   DoubleBox out;
-  for (std::size_t i = 0; i < n; ++i) {
-    Interval q = z[i];
-    for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * Interval(-beta, beta);
-    out.lo.push_back(std::max(q.inf(), -beta));
-    out.hi.push_back(std::min(q.sup(), beta));
+  for (const Interval& v : V) {
+    out.lo.push_back(v.inf());
+    out.hi.push_back(v.sup());
   }
   return out;
 }

@@ -168,26 +168,51 @@ bool box_inside(const DoubleBox& inner, const DoubleBox& outer) {
 // shorter in the file but cost 1.6-4 % more pieces on the paper's example.)
 double short_radius(double r) { return short_outward(r, +1, 3); }
 
+// q'(s) over the part [a, b] of a piece next to the changing end: the
+// part's own enclosure, over its hull (narrower than the piece's, and its
+// G_q varies less, so it exists where the piece's may not), within the
+// piece's where that exists. The mean value form on a part needs q' there
+// only: p(q(s)) = p'(xi) (s - end) with xi between s and the end, which
+// the part reaching the end holds.
+std::optional<DoubleBox> part_velocity(const PathSegment& seg, const CertifiedPiece& piece, double a, double b,
+                                       const std::vector<double>& Y) {
+  if (a == piece.tube.s_lo && b == piece.tube.s_hi) return piece.velocity;
+  std::optional<DoubleBox> v = derivative_enclosure(seg, tube_hull(piece.tube, a, b), a, b, Y);
+  if (!v || !piece.velocity) return v ? v : piece.velocity;
+  for (std::size_t i = 0; i < v->size(); ++i) {
+    v->lo[i] = std::max(v->lo[i], piece.velocity->lo[i]);
+    v->hi[i] = std::min(v->hi[i], piece.velocity->hi[i]);
+    if (!(v->lo[i] <= v->hi[i])) return piece.velocity;  // (both hold q'(s): not for a true path)
+  }
+  return v;
+}
+
 // The classification of a piece's part, s in [a, b]: over its hull, and
 // where that is undecided, over its halves' hulls, `splits` times at most
 // (the checker does the same: proofs/src/verify.cpp classify_tube). The mean
-// value form on the parts that reach the changing end.
+// value form on the parts that reach the changing end, each with its own
+// q'(s) enclosure; where a part has none, its halves are tried.
 constexpr int kClassificationSplits = 3;
 std::string classify_part(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
-                          const IncidenceStructure* end, CertifiedPiece& piece, double a, double b,
-                          const std::vector<ExactPoint>* exact_end, int splits) {
+                          const IncidenceStructure* end, const std::vector<double>& Y, CertifiedPiece& piece, double a,
+                          double b, const std::vector<ExactPoint>* exact_end, int splits) {
+  auto halves = [&] {
+    const double m = 0.5 * (a + b);  // dyadic: exact
+    std::string left = classify_part(scene, seg, holds, end, Y, piece, a, m, exact_end, splits - 1);
+    return left.empty() ? classify_part(scene, seg, holds, end, Y, piece, m, b, exact_end, splits - 1) : left;
+  };
   const DoubleBox hull = tube_hull(piece.tube, a, b);
   const bool reaches_end = end && (seg.end_side > 0 ? b == 1 : a == 0);
+  std::optional<DoubleBox> velocity;
+  if (reaches_end) {
+    velocity = part_velocity(seg, piece, a, b, Y);
+    if (!velocity) return splits == 0 ? "no derivative enclosure next to the changing end" : halves();
+  }
   BoxClassification bc = reaches_end
-                             ? classify_piece_near_end(scene, holds, hull, *end, *piece.velocity, seg.end_side, exact_end)
+                             ? classify_piece_near_end(scene, holds, hull, *end, *velocity, seg.end_side, exact_end)
                              : classify_piece_box(scene, holds, hull);
   const Classification& c = bc.classification;
-  if (!c.decided) {
-    if (splits == 0) return "undecided: " + c.undecided_at;
-    const double m = 0.5 * (a + b);  // dyadic: exact
-    std::string left = classify_part(scene, seg, holds, end, piece, a, m, exact_end, splits - 1);
-    return left.empty() ? classify_part(scene, seg, holds, end, piece, m, b, exact_end, splits - 1) : left;
-  }
+  if (!c.decided) return splits == 0 ? "undecided: " + c.undecided_at : halves();
   if (!c.free) return "not free: " + describe(c.violations[0], scene);
   if (c.cf != seg.holds) return "CF " + to_string(c.cf) + " instead of " + to_string(seg.holds);
   piece.predicates.from_equations += bc.tally.from_equations;
@@ -197,27 +222,22 @@ std::string classify_part(const Scene& scene, const PathSegment& seg, const Inci
 }
 
 // Classification of a piece: the segment's CF over the whole piece (mean
-// value form next to a changing end), and freeness. The velocity enclosure
-// is computed and stored (generation) or recomputed and checked against
-// the stored one (re-checking), then used as stored.
+// value form next to a changing end), and freeness. The whole piece's
+// velocity enclosure, where it exists, is computed and kept (generation) or
+// recomputed and checked against a kept one (re-checking); its parts next
+// to the end narrow it.
 std::string classify_piece(const Scene& scene, const PathSegment& seg, const IncidenceStructure& holds,
                            const IncidenceStructure* end, const std::vector<double>& Y,
                            CertifiedPiece& piece, bool check_stored_velocity = false,
                            const std::vector<ExactPoint>* exact_end = nullptr) {
-  if (end && piece_touches_end(seg, piece.tube)) {
-    const DoubleBox hull = tube_hull(piece.tube);
-    std::optional<DoubleBox> v = derivative_enclosure(seg, hull, piece.tube.s_lo, piece.tube.s_hi, Y);
-    if (!v) return "no derivative enclosure next to the changing end";
-    if (!check_stored_velocity) {
-      piece.velocity = short_outward(*v);
-    } else if (!piece.velocity) {
-      return "the derivative enclosure next to the changing end is missing";
-    } else if (!box_inside(*v, *piece.velocity)) {
-      return "the stored derivative enclosure does not hold q'(s)";
-    }
-  }
   const bool near_end = end && piece_touches_end(seg, piece.tube);
-  return classify_part(scene, seg, holds, near_end ? end : nullptr, piece, piece.tube.s_lo, piece.tube.s_hi, exact_end,
+  if (near_end) {
+    std::optional<DoubleBox> v = derivative_enclosure(seg, tube_hull(piece.tube), piece.tube.s_lo, piece.tube.s_hi, Y);
+    if (check_stored_velocity && piece.velocity && (!v || !box_inside(*v, *piece.velocity)))
+      return "the stored derivative enclosure does not hold q'(s)";
+    piece.velocity = v ? std::optional<DoubleBox>(short_outward(*v)) : std::nullopt;
+  }
+  return classify_part(scene, seg, holds, near_end ? end : nullptr, Y, piece, piece.tube.s_lo, piece.tube.s_hi, exact_end,
                        kClassificationSplits);
 }
 

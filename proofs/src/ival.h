@@ -129,6 +129,14 @@ class Ival {
   }
   // Every element of a is below every element of b.
   friend bool certainly_less(const Ival& a, const Ival& b) { return mpfr_less_p(a.hi(), b.lo()) != 0; }
+  // This interval cut down to its common part with o (exact: each end is
+  // one of the two); false, and this unchanged, when they are disjoint.
+  bool intersect(const Ival& o) {
+    if (mpfr_less_p(hi(), o.lo()) || mpfr_less_p(o.hi(), lo())) return false;
+    mpfr_max(lo(), lo(), o.lo(), MPFR_RNDD);
+    mpfr_min(hi(), hi(), o.hi(), MPFR_RNDU);
+    return true;
+  }
   // The largest |x| over the interval, rounded up.
   double magnitude() const { return std::max(-lower(), upper()); }
   MpfiInterval to_mpfi() const {

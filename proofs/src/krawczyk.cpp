@@ -502,8 +502,13 @@ ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vect
 
 std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, const std::vector<CompiledRow>& rows,
                                                     const Tube& tube) {
-  const RBox box = tube_hull(tube);
-  const Rational &s_lo = tube.s_lo, &s_hi = tube.s_hi;
+  return velocity_enclosure(G, rows, tube, tube.s_lo, tube.s_hi);
+}
+
+std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, const std::vector<CompiledRow>& rows,
+                                                    const Tube& tube, const Rational& s_lo, const Rational& s_hi) {
+  if (!(tube.s_lo <= s_lo && s_lo < s_hi && s_hi <= tube.s_hi)) return std::nullopt;
+  const RBox box = tube_hull(tube, s_lo, s_hi);
   const std::size_t n = box.size();
   if (G.size() != n || rows.size() != n) return std::nullopt;
   std::vector<Ival> X;
@@ -550,13 +555,25 @@ std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, c
   for (const auto& v : z) zmax = std::max(zmax, v.magnitude());
   // beta >= zmax / (1 - rho), rounded up (in MPFI: the one division here).
   const double beta = (MpfiInterval(zmax, zmax, 128) / (MpfiInterval(1) - MpfiInterval(rho, rho, 128))).upper();
-  std::vector<Ival> out;
-  for (std::size_t i = 0; i < n; ++i) {
-    Ival q = z[i];
-    for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * Ival(-beta, beta);
-    out.push_back(q);
+  // x in V gives x in z + C V: the first round bounds every component by
+  // beta, the next ones by each component's own bound, Gauss-Seidel (a
+  // component narrowed is used at once), until no width falls by more than
+  // 2^-11 of itself (the generator stops at 2^-10 and after 8 rounds: a
+  // narrower enclosure only decides more).
+  std::vector<Ival> V(n, Ival(-beta, beta));
+  for (int round = 0; round < 16; ++round) {
+    bool narrowed = false;
+    for (std::size_t i = 0; i < n; ++i) {
+      Ival q = z[i];
+      for (std::size_t j = 0; j < n; ++j) q += C[i * n + j] * V[j];
+      const double width = V[i].upper() - V[i].lower();
+      if (!q.intersect(V[i])) return std::nullopt;  // (no solution in V: not for a true path)
+      narrowed = narrowed || q.upper() - q.lower() < width - std::ldexp(width, -11);
+      V[i] = q;
+    }
+    if (!narrowed) break;
   }
-  return out;
+  return V;
 }
 
 RBox tube_at(const Tube& tb, const Rational& s) {

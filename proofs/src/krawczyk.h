@@ -75,11 +75,15 @@ enum class ParametricOutcome { Passes, Fails, NotInStoredImage };
 ParametricOutcome parametric_krawczyk(const std::vector<Row>& G, const std::vector<CompiledRow>& compiled,
                                       const Tube& tube, const RBox* stored_image, std::vector<Ival>& image);
 
-// An enclosure of q'(s) = -G_q^-1 G_s over the tube's hull and s-interval
-// (preconditioned, like the parametric test, by the float inverse of G_q at
-// the tube's centre); nullopt when the contraction does not prove it.
+// An enclosure of q'(s) = -G_q^-1 G_s over the hull of the tube's part for
+// s in [a, b] (the whole piece by default), preconditioned, like the
+// parametric test, by the float inverse of G_q at the tube's centre, and
+// narrowed by the fixed-point iteration x = Y b + (I - Y A) x; nullopt when
+// the contraction does not prove it.
 std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, const std::vector<CompiledRow>& compiled,
                                                     const Tube& tube);
+std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, const std::vector<CompiledRow>& compiled,
+                                                    const Tube& tube, const Rational& a, const Rational& b);
 
 // The tube's box at s, and its hull over the whole piece (exact).
 RBox tube_at(const Tube& tube, const Rational& s);

@@ -333,24 +333,69 @@ bool same_rows(const std::vector<Poly>& a, const std::vector<Poly>& b) {
   return true;
 }
 
+// q'(s) next to a segment's changing end, for the parts of one piece: the
+// whole piece's enclosure where it exists, and for a part its own (over the
+// part's hull, narrower), within the piece's. The mean value form on a part
+// that reaches the end needs q' there only: p(q(s)) = p'(xi) (s - end), xi
+// between s and the end.
+struct EndVelocity {
+  const std::vector<Row>* rows = nullptr;
+  const std::vector<CompiledRow>* compiled = nullptr;
+  const Tube* tube = nullptr;
+  std::optional<std::vector<Ival>> whole;
+  MeanValueEnd<Ival> end;  // the end, its side and exact configuration; velocities per part
+
+  std::optional<MeanValueEnd<Ival>> for_part(const Rational& a, const Rational& b) const {
+    std::optional<std::vector<Ival>> v = whole;
+    if (a != tube->s_lo || b != tube->s_hi) {
+      if (std::optional<std::vector<Ival>> own = velocity_enclosure(*rows, *compiled, *tube, a, b)) {
+        if (whole) {
+          for (std::size_t i = 0; i < own->size(); ++i)
+            if (!(*own)[i].intersect((*whole)[i])) return std::nullopt;  // (both hold q': not for a true path)
+        }
+        v = std::move(own);
+      }
+    }
+    if (!v) return std::nullopt;
+    MeanValueEnd<Ival> mv = end;
+    for (std::size_t j = 0; 2 * j + 1 < v->size(); ++j) mv.chain_velocity.push_back({(*v)[2 * j], (*v)[2 * j + 1]});
+    return mv;
+  }
+};
+
 // The classification over the tube's part for s in [a, b]: over its hull,
 // and where that is undecided (a long piece's hull is a coarse box of a
 // link that turns, so a predicate near zero somewhere on it cannot be
 // decided), over the hulls of the two halves in s, `splits` times at most.
 // The parts cover the piece, so each being the CF held and free is the
 // piece being so. The mean value form next to the changing end holds on
-// any part that reaches that end (the velocity enclosure is the whole
-// piece's); the other parts are classified plainly.
+// any part that reaches that end, with that part's q'(s) enclosure (where
+// a part has none, its halves are tried); the other parts are classified
+// plainly.
 ClassificationResult classify_tube(const Scene& scene, const Incidences& holds, const std::set<Pc>& expected,
-                                   const Tube& tube, const Rational& a, const Rational& b, const MeanValueEnd<Ival>* mv,
+                                   const Tube& tube, const Rational& a, const Rational& b, const EndVelocity* ev,
                                    int splits) {
-  const bool reaches_end = mv && (mv->side > 0 ? b == 1 : a == 0);
-  ClassificationResult c = classify_configuration<Ival>(scene, holds, hull_of(tube_hull(tube, a, b)), reaches_end ? mv : nullptr);
+  auto halves = [&] {
+    const Rational m = (a + b) / 2;
+    ClassificationResult left = classify_tube(scene, holds, expected, tube, a, m, ev, splits - 1);
+    if (!(left.decided && left.free && left.cf == expected)) return left;
+    return classify_tube(scene, holds, expected, tube, m, b, ev, splits - 1);
+  };
+  const bool reaches_end = ev && (ev->end.side > 0 ? b == 1 : a == 0);
+  std::optional<MeanValueEnd<Ival>> mv;
+  if (reaches_end) {
+    mv = ev->for_part(a, b);
+    if (!mv) {
+      if (splits > 0) return halves();
+      ClassificationResult c;
+      c.decided = false;
+      c.undecided_at = "no enclosure of q'(s) proven next to the changing end";
+      return c;
+    }
+  }
+  ClassificationResult c = classify_configuration<Ival>(scene, holds, hull_of(tube_hull(tube, a, b)), mv ? &*mv : nullptr);
   if (c.decided || splits == 0) return c;
-  const Rational m = (a + b) / 2;
-  ClassificationResult left = classify_tube(scene, holds, expected, tube, a, m, mv, splits - 1);
-  if (!(left.decided && left.free && left.cf == expected)) return left;
-  return classify_tube(scene, holds, expected, tube, m, b, mv, splits - 1);
+  return halves();
 }
 
 // Where the path is known to be at the start of a segment.
@@ -461,22 +506,23 @@ Start follow_path(const Scene& scene, const Catalogue& cat, const FileState& fro
       previous_enclosure = enclosure_at(piece.tube, image, piece.tube.s_hi);
       previous_tube = piece.tube;
       const bool at_change = seg.end_cf && ((seg.end_side > 0 && piece.tube.s_hi == 1) || (seg.end_side < 0 && piece.tube.s_lo == 0));
-      std::optional<MeanValueEnd<Ival>> mv;
+      std::optional<EndVelocity> ev;
       if (at_change) {
-        std::optional<std::vector<Ival>> v = velocity_enclosure(seg.rows, compiled, piece.tube);
-        if (!v) fail(pw + ": no enclosure of q'(s) proven");
-        if (piece.velocity && !encloses(*piece.velocity, *v)) fail(pw + ": the stored derivative enclosure does not hold q'(s)");
-        mv.emplace();
-        mv->end = &*end;
-        mv->side = seg.end_side;
+        ev.emplace();
+        ev->rows = &seg.rows;
+        ev->compiled = &compiled;
+        ev->tube = &piece.tube;
+        ev->whole = velocity_enclosure(seg.rows, compiled, piece.tube);  // (the checker's own)
+        if (piece.velocity && (!ev->whole || !encloses(*piece.velocity, *ev->whole)))
+          fail(pw + ": the stored derivative enclosure does not hold q'(s)");
+        ev->end.end = &*end;
+        ev->end.side = seg.end_side;
         // A departure that is the path's first segment from an exact state
         // starts exactly there (segment 0's G(., 0) vanishes at it, checked
         // above, and its tube at s = 0 holds it, checked below).
-        if (k == 0 && from.exact && seg.end_side < 0) mv->exact = &from.vertices;
-        const std::vector<Ival>& vel = *v;  // (the checker's own, inside the stored one when given)
-        for (std::size_t j = 0; 2 * j + 1 < vel.size(); ++j) mv->chain_velocity.push_back({vel[2 * j], vel[2 * j + 1]});
+        if (k == 0 && from.exact && seg.end_side < 0) ev->end.exact = &from.vertices;
       }
-      require_classified(classify_tube(scene, holds, seg.holds, piece.tube, piece.tube.s_lo, piece.tube.s_hi, mv ? &*mv : nullptr, 3),
+      require_classified(classify_tube(scene, holds, seg.holds, piece.tube, piece.tube.s_lo, piece.tube.s_hi, ev ? &*ev : nullptr, 3),
                          seg.holds, pw);
       s_expected = piece.tube.s_hi;
     }

@@ -9,6 +9,7 @@
 
 #include <array>
 #include <cmath>
+#include <cstdio>
 
 #include "csgen/motion/parametric_krawczyk.h"
 
@@ -187,6 +188,46 @@ TEST(ParametricKrawczyk, RefusesSizesThatDoNotMatch) {
   Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
   tube.radius.pop_back();
   EXPECT_FALSE(parametric_krawczyk(seg, tube, std::vector<double>(4, 1.0)).passed);
+}
+
+TEST(ParametricKrawczyk, EnclosesTheVelocityOverAPieceAndNarrowerOverItsParts) {
+  // q(s) = (1, s) / sqrt(1 + s^2), so q'(s) = (-s, 1) / (1 + s^2)^(3/2):
+  // over s in [0, 1/4], x' runs from 0 down to -0.25 / 1.0625^1.5 = -0.2283
+  // and y' from 1 down to 1 / 1.0625^1.5 = 0.9131 (both monotone there).
+  // The enclosure (over the tube's hull, the preconditioner at its centre)
+  // must hold those values. Over the part s in [0, 1/8], with the same
+  // preconditioner, every interval operation works on sub-intervals of the
+  // whole piece's, so the part's enclosure lies inside the piece's; and it
+  // is much narrower: this tube is fat (radii 0.02 and 0.01, against a
+  // y-motion of 0.24), and over the whole piece y' is not signed (measured:
+  // [-0.014, 1.94]), over the part it is ([0.60, 1.39]). That is what the
+  // mean value form next to a changing end gets from its parts' own
+  // enclosures.
+  const PathSegment seg = circle_segment();
+  const Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
+  const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
+  ASSERT_TRUE(Y.has_value());
+  const std::optional<DoubleBox> whole = derivative_enclosure(seg, tube_hull(tube), 0, 0.25, *Y);
+  const std::optional<DoubleBox> part = derivative_enclosure(seg, tube_hull(tube, 0, 0.125), 0, 0.125, *Y);
+  ASSERT_TRUE(whole.has_value());
+  ASSERT_TRUE(part.has_value());
+  for (int k = 0; k <= 8; ++k) {
+    const double s = 0.25 * k / 8, f = std::pow(1 + s * s, -1.5);
+    EXPECT_LE(whole->lo[0], -s * f);
+    EXPECT_GE(whole->hi[0], -s * f);
+    EXPECT_LE(whole->lo[1], f);
+    EXPECT_GE(whole->hi[1], f);
+    if (s > 0.125) continue;
+    EXPECT_LE(part->lo[0], -s * f);
+    EXPECT_GE(part->hi[0], -s * f);
+    EXPECT_LE(part->lo[1], f);
+    EXPECT_GE(part->hi[1], f);
+  }
+  for (int i = 0; i < 2; ++i) {
+    EXPECT_GE(part->lo[i], whole->lo[i]);
+    EXPECT_LE(part->hi[i], whole->hi[i]);
+  }
+  EXPECT_GT(part->lo[1], 0.0);
 }
 
 }  // namespace

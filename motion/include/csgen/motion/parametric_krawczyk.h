@@ -78,8 +78,9 @@ Box tube_at_exact(const Tube& tube, const Rational& s);
 bool inside_tube_at(const DoubleBox& inner, const Tube& tube, double s);
 
 // An enclosure of q'(s) = -G_q^-1 G_s over a box and an s-interval (interval
-// linear system solved by the Krawczyk contraction with preconditioner Y);
-// nullopt when ||I - Y G_q|| >= 1 there.
+// linear system solved by the Krawczyk contraction with preconditioner Y,
+// then narrowed by its fixed-point iteration); nullopt when
+// ||I - Y G_q|| >= 1 there.
 std::optional<DoubleBox> derivative_enclosure(const PathSegment& segment, const DoubleBox& box, double s_lo, double s_hi,
                                               const std::vector<double>& Y);
 
