@@ -406,7 +406,11 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
   // s values are dyadic rationals with at most depth + 1 bits (depth <= 30):
   // every sum and half below is exact in double.
   double s_a = 0;
-  double h = 0.5;
+  // The whole segment first: most segments are short and smooth (a switch of
+  // slices, a slide to an edge's end), and one piece where [0, 1/2] and
+  // [1/2, 1] used to be two (paper's example: 34 473 -> 29 253 pieces, the
+  // same certification time; docs/performance.md).
+  double h = 1.0;
   const double h_min = std::ldexp(1.0, -depth);
   double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
