@@ -3,6 +3,7 @@
 // MpfiInterval). Includes CGAL through interval.h; keep it in motion/src.
 
 #include <algorithm>
+#include <array>
 #include <type_traits>
 #include <set>
 #include <tuple>
@@ -23,6 +24,8 @@ struct NumberOps<Interval> {
   }
   static MpfiInterval to_mpfi(const Interval& v) { return MpfiInterval(v.inf(), v.sup(), 64); }
   static bool certainly_less(const Interval& a, const Interval& b) { return a.sup() < b.inf(); }
+  static double lower(const Interval& v) { return v.inf(); }
+  static double upper(const Interval& v) { return v.sup(); }
 };
 template <>
 struct NumberOps<MpfiInterval> {
@@ -31,6 +34,8 @@ struct NumberOps<MpfiInterval> {
   static MpfiInterval to_mpfi(const MpfiInterval& v) { return v; }
   // (upper() rounds up, lower() down: a strict comparison of them is safe)
   static bool certainly_less(const MpfiInterval& a, const MpfiInterval& b) { return a.upper() < b.lower(); }
+  static double lower(const MpfiInterval& v) { return v.lower(); }
+  static double upper(const MpfiInterval& v) { return v.upper(); }
 };
 
 // The changing end of a path piece: predicates that vanish there (forced by
@@ -180,6 +185,16 @@ class BoxSigns {
            below(C.y, D.y, A.y, B.y);
   }
 
+  // The segment [a, b]'s bounding box certainly apart from A's.
+  bool apart_from_polygon(PointRef a, PointRef b) const {
+    const Point2<NT> &A = at(a), &B = at(b);
+    using Ops = NumberOps<NT>;
+    return (Ops::certainly_less(A.x, a_box_[0]) && Ops::certainly_less(B.x, a_box_[0])) ||
+           (Ops::certainly_less(a_box_[1], A.x) && Ops::certainly_less(a_box_[1], B.x)) ||
+           (Ops::certainly_less(A.y, a_box_[2]) && Ops::certainly_less(B.y, a_box_[2])) ||
+           (Ops::certainly_less(a_box_[3], A.y) && Ops::certainly_less(a_box_[3], B.y));
+  }
+
   Tri coincide(PointRef p, PointRef q) const {
     if (inc_->forces_coincident(p, q)) {
       forced({2, {id(p), id(q), 0}}, Sign::Zero);
@@ -234,6 +249,16 @@ class BoxSigns {
       } else {
         a_.push_back({NumberOps<NT>::make(poly.vertex(i).x, bits), NumberOps<NT>::make(poly.vertex(i).y, bits)});
       }
+    }
+    // A's bounding box by its extreme vertices' coordinates (a point of the
+    // chain certainly below the lowest of their lower bounds, say, is
+    // certainly left of A): left, right, below, above.
+    a_box_ = {a_[0].x, a_[0].x, a_[0].y, a_[0].y};
+    for (const auto& v : a_) {
+      if (NumberOps<NT>::lower(v.x) < NumberOps<NT>::lower(a_box_[0])) a_box_[0] = v.x;
+      if (NumberOps<NT>::upper(v.x) > NumberOps<NT>::upper(a_box_[1])) a_box_[1] = v.x;
+      if (NumberOps<NT>::lower(v.y) < NumberOps<NT>::lower(a_box_[2])) a_box_[2] = v.y;
+      if (NumberOps<NT>::upper(v.y) > NumberOps<NT>::upper(a_box_[3])) a_box_[3] = v.y;
     }
   }
   // A's vertex x in the open link (a, b) needs the whole link on any line
@@ -295,6 +320,7 @@ class BoxSigns {
   bool record_facts_ = true;
   Point2<NT> zero_{NT(0), NT(0)};
   std::vector<Point2<NT>> a_, b_;
+  std::array<NT, 4> a_box_;  // A's extreme x (left, right) and y (below, above) coordinates
   mutable PredicateTally tally_;  // bookkeeping of how each query was decided
   mutable std::set<ForcedFact> facts_;
 };

@@ -18,6 +18,10 @@
 //        true only when the closed segments [a, b] and [c, d] (a == b: a
 //        point) certainly share no point: their bounding boxes are apart
 //        (a cheap filter before the signs); the exact source never needs it.
+//   bool apart_from_polygon(PointRef a, PointRef b) const;
+//        true only when the closed segment [a, b] (a == b: a point) lies
+//        certainly outside A's bounding box, so outside A (the same kind of
+//        filter, for a whole link or a point against all of A).
 //   bool separates(std::size_t edge, PointRef p, PointRef q) const;
 //        true only when A's edge and the link [p, q] cannot cross properly
 //        whatever the signs say (the box source: an end of the link is held
@@ -124,6 +128,7 @@ Tri points_into_interior_at_vertex(const S& s, std::size_t i, PointRef x) {
 // pairwise non-parallel directions guarantee one works for an exact point.
 template <class S>
 Tri strictly_inside(const S& s, PointRef x) {
+  if (s.apart_from_polygon(x, x)) return Tri::False;  // (what a usable ray says, for less)
   const Polygon& poly = s.polygon();
   const std::size_t m = poly.size();
   for (int k = 0; k <= static_cast<int>(m); ++k) {
@@ -186,6 +191,9 @@ Penetration link_meets_interior(const S& s, std::size_t jp, std::size_t jq) {
   const std::size_t m = poly.size();
   const PointRef p = vertex_b(jp), q = vertex_b(jq);
   Penetration out;
+  // Outside A's bounding box: every test below would find the link apart
+  // from each edge and vertex, and its ends outside A.
+  if (s.apart_from_polygon(p, q)) return out;
   Tri touches = Tri::False;  // the link meets A's boundary somewhere
   auto consider = [&](Tri t, Penetration::Kind kind, int a_element, int b_vertex) {
     if (t == Tri::True) out = {Tri::True, kind, a_element, b_vertex};

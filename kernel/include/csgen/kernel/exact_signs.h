@@ -52,6 +52,7 @@ class ExactSigns {
   bool excludes_open_segment(PointRef, PointRef, PointRef) const { return false; }
   bool separates(std::size_t, PointRef, PointRef) const { return false; }
   bool apart(PointRef, PointRef, PointRef, PointRef) const { return false; }
+  bool apart_from_polygon(PointRef, PointRef) const { return false; }
   // sign of (theta_j - degrees), theta_j in (-180, 180] the turn at joint vj
   Sign joint_turn_minus(std::size_t joint, const Rational& degrees) const;
 
