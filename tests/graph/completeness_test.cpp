@@ -49,7 +49,9 @@ Census construct_many(const Scene& s, int count, std::size_t max_pcs) {
     const Classification cl = classify_exact(s, Configuration::from_vertices(s.chain, *v));
     // (The exact unrealizability tests, whose CFs the BFS does not search
     // for, never fire on the CF of a free configuration.)
-    if (cl.free) EXPECT_FALSE(unrealizable(RuleContext(s), cl.cf).has_value()) << to_string(cl.cf) << " built by " << how;
+    if (cl.free) {
+      EXPECT_FALSE(unrealizable(RuleContext(s), cl.cf).has_value()) << to_string(cl.cf) << " built by " << how;
+    }
     if (!cl.free || cl.cf.cardinality() == 0 || cl.cf.cardinality() > max_pcs) continue;
     ++c.free;
     std::string at;

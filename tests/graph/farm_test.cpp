@@ -70,8 +70,11 @@ class ThreadFarm final : public WorkFarm {
     hub_.fingerprints[std::size_t(rank_)] = work.fingerprint;
     hub_.barrier();
     // (Every process at the same tasks: the BFS is the same everywhere.)
-    if (rank_ == 0)
-      for (std::uint64_t f : hub_.fingerprints) EXPECT_EQ(f, work.fingerprint);
+    if (rank_ == 0) {
+      for (std::uint64_t f : hub_.fingerprints) {
+        EXPECT_EQ(f, work.fingerprint);
+      }
+    }
     std::vector<FarmItem> all(work.count);
     for (int r = 0; r < hub_.n; ++r) {
       for (const auto& [k, item] : hub_.parts[std::size_t(r)]) {

@@ -229,8 +229,12 @@ TEST(Graph, SegmentAgainstTriangleIsTheHandDerivedGraph) {
   for (const auto& st : g.states) {
     const std::string cf = to_string(st.cf);
     const std::size_t regions = st.regions().size();
-    if (cf[1] == 'v' && cf.find("-v") != std::string::npos) EXPECT_EQ(regions, 1u) << cf;
-    if (cf.find("-e0") != std::string::npos) EXPECT_LE(regions, 2u) << cf;
+    if (cf[1] == 'v' && cf.find("-v") != std::string::npos) {
+      EXPECT_EQ(regions, 1u) << cf;
+    }
+    if (cf.find("-e0") != std::string::npos) {
+      EXPECT_LE(regions, 2u) << cf;
+    }
   }
 }
 
@@ -252,7 +256,9 @@ TEST(Graph, SegmentAgainstTriangleFloatOnlyFindsTheSameGraph) {
   // tried only the straight route and left each such state two regions).
   for (const auto& st : gf.states) {
     const std::string cf = to_string(st.cf);
-    if (cf[1] == 'v' && cf.find("-v") != std::string::npos) EXPECT_EQ(st.regions().size(), 1u) << cf;
+    if (cf[1] == 'v' && cf.find("-v") != std::string::npos) {
+      EXPECT_EQ(st.regions().size(), 1u) << cf;
+    }
   }
 }
 
@@ -400,13 +406,17 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
         // A row constant in s gives p0 only (the checker reads p1 = p0).
         const bool moving = !(cs.segment.rows[r].p1 == cs.segment.rows[r].p0);
         EXPECT_EQ(sj["rows"][r].contains("p1"), moving);
-        if (moving) EXPECT_EQ(sj["rows"][r].at("p1"), polynomial_to_json(cs.segment.rows[r].p1));
+        if (moving) {
+          EXPECT_EQ(sj["rows"][r].at("p1"), polynomial_to_json(cs.segment.rows[r].p1));
+        }
         moving_rows += moving;
       }
       EXPECT_EQ(sj.at("holds"), cf_strings(cs.segment.holds));
       EXPECT_EQ(sj.at("kind"), to_string(cs.segment.kind));
       EXPECT_EQ(sj.contains("end_cf"), cs.segment.end_cf.has_value());
-      if (cs.segment.end_cf) EXPECT_EQ(sj["end_cf"], cf_strings(*cs.segment.end_cf));
+      if (cs.segment.end_cf) {
+        EXPECT_EQ(sj["end_cf"], cf_strings(*cs.segment.end_cf));
+      }
       // A tightened end's box c +- r is given as end_centre and end_radius.
       if (sj.contains("end_radius")) {
         EXPECT_FALSE(sj.contains("end_box"));
@@ -529,11 +539,15 @@ TEST(Graph, NotchCertifiedAgainstFloatOnlyEveryDifferenceExplained) {
   for (const auto& s : sf) {
     if (sc.count(s)) continue;
     for (const Edge& edge : ef)
-      if (edge.second == s) EXPECT_FALSE(ec.count(edge));
+      if (edge.second == s) {
+        EXPECT_FALSE(ec.count(edge));
+      }
   }
   // What certification refused is a numeric motion, never found valid there.
   for (const auto& [edge, status] : c.outcome) {
-    if (status == TransitionOutcome::Status::Uncertified) EXPECT_FALSE(ec.count(edge)) << edge.first << " -> " << edge.second;
+    if (status == TransitionOutcome::Status::Uncertified) {
+      EXPECT_FALSE(ec.count(edge)) << edge.first << " -> " << edge.second;
+    }
   }
   std::printf("notch: certified %zu states / %zu edges, float-only %zu / %zu; differences: %d unreached, "
               "%d uncertified, %d rejected from the other representative\n",

@@ -287,7 +287,9 @@ TEST_F(ValidationReport, VerifyRejectsEachFalseClaim) {
     mutate(j);
     const proofs::VerifyReport r = verify(j, "mutant");
     EXPECT_FALSE(r.ok) << name;
-    if (!r.ok && !why.empty()) EXPECT_TRUE(contains(r.failures[0].reason, why)) << name << ": " << r.failures[0].reason;
+    if (!r.ok && !why.empty()) {
+      EXPECT_TRUE(contains(r.failures[0].reason, why)) << name << ": " << r.failures[0].reason;
+    }
   }
 }
 

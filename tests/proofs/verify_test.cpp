@@ -169,7 +169,7 @@ OneTransition verify_one(const Scene& s, const std::string& from, const std::vec
   // seeds, whose states would be flagged `seed`.)
   Scene unseeded = s;
   unseeded.seeds.clear();
-  ContactStateGraph g{unseeded, true, {}, {}, {}};
+  ContactStateGraph g{unseeded, true, {}, {}, {}, {}};
   const ContactFormation cf_i = parse_contact_formation(from, s, "", ""), cf_j = parse_contact_formation(to, s, "", "");
   CertifyOptions co;
   co.guess = from_vertices;
