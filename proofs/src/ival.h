@@ -130,8 +130,10 @@ class Ival {
   // Every element of a is below every element of b.
   friend bool certainly_less(const Ival& a, const Ival& b) { return mpfr_less_p(a.hi(), b.lo()) != 0; }
   // This interval cut down to its common part with o (exact: each end is
-  // one of the two); false, and this unchanged, when they are disjoint.
+  // one of the two); false, and this unchanged, when they are disjoint or
+  // either is not a number.
   bool intersect(const Ival& o) {
+    if (mpfr_nan_p(lo()) || mpfr_nan_p(hi()) || mpfr_nan_p(o.lo()) || mpfr_nan_p(o.hi())) return false;  // (no bound)
     if (mpfr_less_p(hi(), o.lo()) || mpfr_less_p(o.hi(), lo())) return false;
     mpfr_max(lo(), lo(), o.lo(), MPFR_RNDD);
     mpfr_min(hi(), hi(), o.hi(), MPFR_RNDU);

@@ -548,6 +548,7 @@ std::optional<std::vector<Ival>> velocity_enclosure(const std::vector<Row>& G, c
       row += Ival(0.0, m.magnitude());
     }
     for (std::size_t l = 0; l < n; ++l) z[i] += Ival((*Yd)[i * n + l], (*Yd)[i * n + l]) * b[l];
+    if (std::isnan(row.upper())) return std::nullopt;  // (std::max would drop it)
     rho = std::max(rho, row.upper());
   }
   if (!(rho < 1)) return std::nullopt;

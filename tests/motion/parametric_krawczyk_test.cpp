@@ -195,14 +195,14 @@ TEST(ParametricKrawczyk, EnclosesTheVelocityOverAPieceAndNarrowerOverItsParts) {
   // over s in [0, 1/4], x' runs from 0 down to -0.25 / 1.0625^1.5 = -0.2283
   // and y' from 1 down to 1 / 1.0625^1.5 = 0.9131 (both monotone there).
   // The enclosure (over the tube's hull, the preconditioner at its centre)
-  // must hold those values. Over the part s in [0, 1/8], with the same
-  // preconditioner, every interval operation works on sub-intervals of the
-  // whole piece's, so the part's enclosure lies inside the piece's; and it
-  // is much narrower: this tube is fat (radii 0.02 and 0.01, against a
-  // y-motion of 0.24), and over the whole piece y' is not signed (measured:
-  // [-0.014, 1.94]), over the part it is ([0.60, 1.39]). That is what the
-  // mean value form next to a changing end gets from its parts' own
-  // enclosures.
+  // must hold those values, and so must the one over the part s in
+  // [0, 1/8], with the same preconditioner. The part's is much narrower:
+  // this tube is fat (radii 0.02 and 0.01, against a y-motion of 0.24), and
+  // over the whole piece y' is not signed (measured: [-0.014, 1.94]), over
+  // the part it is ([0.60, 1.39]). That is what the mean value form next to
+  // a changing end gets from its parts' own enclosures. (Narrower here, not
+  // always inside the piece's: the iteration's stopping rule depends on the
+  // data; the generator and the checker intersect the two.)
   const PathSegment seg = circle_segment();
   const Tube tube = secant_tube(0, 0.25, {0.02, 0.01});
   const std::optional<std::vector<double>> Y = tube_preconditioner(seg, tube);
@@ -223,10 +223,7 @@ TEST(ParametricKrawczyk, EnclosesTheVelocityOverAPieceAndNarrowerOverItsParts) {
     EXPECT_LE(part->lo[1], f);
     EXPECT_GE(part->hi[1], f);
   }
-  for (int i = 0; i < 2; ++i) {
-    EXPECT_GE(part->lo[i], whole->lo[i]);
-    EXPECT_LE(part->hi[i], whole->hi[i]);
-  }
+  EXPECT_LT(part->hi[1] - part->lo[1], whole->hi[1] - whole->lo[1]);
   EXPECT_GT(part->lo[1], 0.0);
 }
 

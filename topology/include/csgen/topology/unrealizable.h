@@ -5,7 +5,7 @@
 // into such a CF (issue 16: a third of the paper example's search went to
 // hypotheses whose target is one of these); each test states its argument,
 // and a property test checks that none fires on the CF of a free
-// configuration built by construction. Both arguments use that a polygon has
+// configuration built by construction. The first two use that a polygon has
 // no three consecutive collinear vertices (Polygon rejects them): two edges
 // that meet are never on one line.
 
