@@ -196,8 +196,16 @@ std::optional<Rational> uniform_radius(const Box& b, const std::vector<Rational>
   return r;
 }
 
+// Whether row w of `seg` starts where row w of `previous` ends (its p0 is
+// the previous p1): on a path's junctions most rows do (the CF's equations,
+// the slices moving on), and such a row is written without p0.
+bool row_continues(const PathSegment& seg, const PathSegment* previous, std::size_t w) {
+  return previous && previous->rows.size() == seg.rows.size() && seg.rows[w].p0 == previous->rows[w].p1;
+}
+
 // A segment's object without its closing brace (the pieces follow).
-void append_segment_head(std::string& out, const CertifiedSegment& cs) {
+// `previous`: the path's segment before it, if any.
+void append_segment_head(std::string& out, const CertifiedSegment& cs, const PathSegment* previous) {
   const PathSegment& seg = cs.segment;
   // A tightened end's box centre +- r (Box::short_around's) as its centre
   // and r: 7 % of a file less, written out as a box.
@@ -228,22 +236,33 @@ void append_segment_head(std::string& out, const CertifiedSegment& cs) {
   append_cf(out, seg.holds);
   out += ",\"kind\":";
   append_string(out, to_string(seg.kind));
+  // Rows that continue the previous segment's give no p0 ("rows_continue":
+  // p0 is that segment's p1 at the same place), and a constant one only its
+  // label: 8 % of a 4-link file, where joins run through 16 segments.
+  bool continues = false;
+  for (std::size_t w = 0; w < seg.rows.size() && !continues; ++w)
+    continues = length_row_link(seg.rows[w]) < 0 && row_continues(seg, previous, w);
   out += ",\"rows\":";
+  std::size_t w = 0;
   append_list(out, seg.rows, [&](const auto& r) {
+    const bool from_previous = continues && row_continues(seg, previous, w++);
     if (const int link = length_row_link(r); link >= 0) {  // (its label would only repeat the link)
       out += "{\"link\":" + std::to_string(link) + '}';
       return;
     }
     out += "{\"label\":";
     append_string(out, r.label);
-    out += ",\"p0\":";
-    append_polynomial(out, r.p0);
+    if (!from_previous) {
+      out += ",\"p0\":";
+      append_polynomial(out, r.p0);
+    }
     if (!(r.p1 == r.p0)) {  // (a row constant in s has p0 only: most rows are)
       out += ",\"p1\":";
       append_polynomial(out, r.p1);
     }
     out += '}';
   });
+  if (continues) out += ",\"rows_continue\":true";
 }
 
 // The endpoint; its box is left out when it is the last segment's end box
@@ -272,7 +291,7 @@ void append_witness(std::string& out, const WitnessPath& path) {
   out += "{\"segments\":[";
   for (std::size_t k = 0; k < path.segments.size(); ++k) {
     if (k) out += ',';
-    append_segment_head(out, path.segments[k]);
+    append_segment_head(out, path.segments[k], k ? &path.segments[k - 1].segment : nullptr);
     out += ",\"pieces\":[";
     const auto& pieces = path.segments[k].pieces;
     for (std::size_t p = 0; p < pieces.size(); ++p) {

@@ -95,6 +95,13 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
       s.end_side = side == "s=1" ? 1 : -1;
     }
     const json& rows = r.array(r.member(sj, "rows", sp), sp + ".rows", r.variables);
+    // With "rows_continue", a row that gives no p0 starts where the previous
+    // segment's row at the same place ends (p0 = its p1).
+    const json* cont = r.optional_member(sj, "rows_continue");
+    const bool continues = cont && r.boolean(*cont, sp + ".rows_continue");
+    if (continues && (k == 0 || w.segments[k - 1].rows.size() != rows.size()))
+      r.fail(sp + ".rows_continue", "no previous segment with as many rows to continue");
+    const FileSegment* previous = continues ? &w.segments[k - 1] : nullptr;
     for (std::size_t w = 0; w < rows.size(); ++w) {
       const std::string rp = sp + ".rows[" + std::to_string(w) + "]";
       // A link's length equation may be given by the link alone
@@ -107,7 +114,9 @@ FileWitness read_witness(const Reader& r, const json& cert, const std::string& c
         continue;
       }
       // A row constant in s may give p0 only (p1 = p0).
-      Poly p0 = r.poly(r.member(rows[w], "p0", rp), rp + ".p0");
+      const json* given = r.optional_member(rows[w], "p0");
+      if (!given && !continues) r.member(rows[w], "p0", rp);  // (fails: names the missing member)
+      Poly p0 = given ? r.poly(*given, rp + ".p0") : previous->rows[w].p1;
       const json* p1 = r.optional_member(rows[w], "p1");
       Poly q1 = p1 ? r.poly(*p1, rp + ".p1") : p0;
       s.rows.push_back({std::move(p0), std::move(q1)});

@@ -376,7 +376,8 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   // approach, change and departure segments, tightened ends among them).
   GenerateOptions o;
   const ContactStateGraph g = generate_graph(scene("channel.json"), o);
-  std::size_t checked = 0, tightened = 0, moving_rows = 0, length_rows = 0, endpoint_boxes = 0, radius_ends = 0;
+  std::size_t checked = 0, tightened = 0, moving_rows = 0, length_rows = 0, endpoint_boxes = 0, radius_ends = 0,
+              continued_rows = 0;
   auto cf_strings = [](const ContactFormation& cf) {
     nlohmann::json a = nlohmann::json::array();
     for (const auto& pc : cf) a.push_back(to_string(pc));
@@ -402,7 +403,16 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
           continue;
         }
         EXPECT_EQ(sj["rows"][r].at("label"), cs.segment.rows[r].label);
-        EXPECT_EQ(sj["rows"][r].at("p0"), polynomial_to_json(cs.segment.rows[r].p0));
+        // In a segment marked rows_continue, a row that starts where the
+        // previous segment's row at its place ends (p0 = that p1) gives no p0.
+        const bool continues = k > 0 && t.witness->segments[k - 1].segment.rows.size() == cs.segment.rows.size() &&
+                               cs.segment.rows[r].p0 == t.witness->segments[k - 1].segment.rows[r].p1;
+        if (continues) EXPECT_TRUE(sj.value("rows_continue", false)) << "segment " << k;
+        EXPECT_EQ(sj["rows"][r].contains("p0"), !continues) << "segment " << k << " row " << r;
+        if (!continues) {
+          EXPECT_EQ(sj["rows"][r].at("p0"), polynomial_to_json(cs.segment.rows[r].p0));
+        }
+        continued_rows += continues;
         // A row constant in s gives p0 only (the checker reads p1 = p0).
         const bool moving = !(cs.segment.rows[r].p1 == cs.segment.rows[r].p0);
         EXPECT_EQ(sj["rows"][r].contains("p1"), moving);
@@ -453,6 +463,7 @@ TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {
   }());
   EXPECT_LT(endpoint_boxes, checked);  // (most endpoints are their last end box: on the channel, all)
   EXPECT_GT(moving_rows, checked);  // every segment has a moving row (its progress), most have one
+  EXPECT_GT(continued_rows, 0u);   // (a change after an approach continues the CF's rows and its slices)
 }
 
 // The notch scene: non-convex A (a V-shaped notch with its reflex bottom v4)

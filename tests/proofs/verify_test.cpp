@@ -617,6 +617,22 @@ std::vector<Mutation> mutations(const json& original) {
                  g["states"].push_back(copy);
                },
                "state ", "duplicates state 0"});
+  // A row that continues the previous segment's given a p0 of its own:
+  // G(., 0) then no longer vanishes where the previous segment ends.
+  m.push_back({"give a continuing row a start of its own",
+               [](json& g) {
+                 for (auto& t : g["transitions"]) {
+                   for (auto& seg : t["certificate"]["segments"]) {
+                     if (!seg.contains("rows_continue")) continue;
+                     for (auto& row : seg["rows"]) {
+                       if (row.contains("link") || row.contains("p0")) continue;
+                       row["p0"] = json::array({json::array({"7"}), json::array({"1", "x0"})});
+                       return;
+                     }
+                   }
+                 }
+               },
+               "transition ", "does not vanish where the previous segment ends"});
   m.push_back({"claim an uncertified edge is certified, with no witness",
                [](json& g) { g["transitions"][0].erase("certificate"); },
                "transition 0", ""});
@@ -987,6 +1003,37 @@ TEST(Verify, HostileFilesAreInputErrors) {
     json& row = g["transitions"][0]["certificate"]["segments"][0]["rows"][0];
     row["p0"] = json::array({json::array({"1"})});
     expect_input_error(g.dump(), "rows[0]: a length row gives its link or its polynomial, not both");
+  }
+  {
+    // Rows that continue the previous segment's: segment k > 0 says
+    // "rows_continue", and its rows without p0 start at the previous
+    // segment's p1 at the same place. Without the flag such a row lacks its
+    // p0; the first segment has nothing to continue.
+    json g = original;
+    json* cont = nullptr;
+    std::string where;
+    for (std::size_t t = 0; t < g["transitions"].size() && !cont; ++t) {
+      json& segs = g["transitions"][t]["certificate"]["segments"];
+      for (std::size_t k = 1; k < segs.size() && !cont; ++k) {
+        if (segs[k].contains("rows_continue")) {
+          cont = &segs[k];
+          where = "transitions[" + std::to_string(t) + "].certificate.segments[" + std::to_string(k) + "]";
+        }
+      }
+    }
+    ASSERT_NE(cont, nullptr) << "no segment continues the rows of the one before it";
+    json keep = *cont;
+    cont->erase("rows_continue");
+    expect_input_error(g.dump(), where + ".rows[");
+    *cont = keep;
+    (*cont)["rows_continue"] = "yes";
+    expect_input_error(g.dump(), where + ".rows_continue");
+    *cont = keep;
+    (*cont)["rows"].erase((*cont)["rows"].size() - 1);
+    expect_input_error(g.dump(), where + ".rows_continue: no previous segment with as many rows to continue");
+    json h = original;
+    h["transitions"][0]["certificate"]["segments"][0]["rows_continue"] = true;
+    expect_input_error(h.dump(), "segments[0].rows_continue: no previous segment");
   }
   {
     std::string deep(100000, '[');
