@@ -35,6 +35,16 @@ State certified(const Scene& s, const ContactFormation& c, CertifyOptions o = {}
   EXPECT_TRUE(r.certified) << to_string(c) << ": " << r.reason;
   return State{*r.certificate, ConstraintSystem(s, c)};
 }
+// f(from, to) for every hypothesis of the state of CF `text` (certified
+// first): the CheapRejection tests compare searches over all of them.
+template <class F>
+void for_each_hypothesis(const Scene& s, const char* text, F&& f) {
+  const ContactFormation c = cf(s, text);
+  CertifyResult r = certify_state(s, c, {});
+  ASSERT_TRUE(r.certified) << text << ": " << r.reason;
+  const State from{*r.certificate, ConstraintSystem(s, c)};
+  for (const auto& to : hypothesize(s, c).hypotheses) f(from, to);
+}
 
 using testing::guess_at;
 
@@ -530,12 +540,8 @@ TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
   TransitionOptions off = on;
   off.reject_penetrating_ends = false;
   for (const char* text : {"{e0-v0, e0-v2}", "{e0-v3, v0-e0}"}) {
-    const ContactFormation c = cf(s, text);
-    CertifyResult r = certify_state(s, c, {});
-    ASSERT_TRUE(r.certified) << text << ": " << r.reason;
-    const State from{*r.certificate, ConstraintSystem(s, c)};
     long given_up = 0;
-    for (const auto& to : hypothesize(s, c).hypotheses) {
+    for_each_hypothesis(s, text, [&](const State& from, const ContactFormation& to) {
       transition_stats() = {};
       TransitionOutcome with = find_transition(s, from.anchor(), to, on);
       given_up += candidates_given_up();
@@ -543,7 +549,7 @@ TEST(CheapRejection, TwoStatesOfThePapersExampleEndTheSameWithAndWithoutIt) {
       EXPECT_EQ(with.status, without.status) << text << " -> " << to_string(to) << ": " << with.reason << " / "
                                              << without.reason;
       EXPECT_EQ(with.variant, without.variant) << text << " -> " << to_string(to);
-    }
+    });
     EXPECT_GT(given_up, 0) << text;
   }
 }
@@ -558,18 +564,14 @@ TEST(CheapRejection, UnrealizableTargetsFindNoMotionWhenSearched) {
   TransitionOptions searched;
   searched.reject_unrealizable = false;
   for (const char* text : {"{e0-v0, e0-v2}", "{e0-v3, v0-e0}", "{v0-e0, v1-e1, v2-e2}"}) {
-    const ContactFormation c = cf(s, text);
-    CertifyResult r = certify_state(s, c, {});
-    ASSERT_TRUE(r.certified) << text << ": " << r.reason;
-    const State from{*r.certificate, ConstraintSystem(s, c)};
     int rejected = 0;
-    for (const auto& to : hypothesize(s, c).hypotheses) {
+    for_each_hypothesis(s, text, [&](const State& from, const ContactFormation& to) {
       const TransitionOutcome quick = find_transition(s, from.anchor(), to);
-      if (quick.rejection != TransitionOutcome::Rejection::Unrealizable) continue;
+      if (quick.rejection != TransitionOutcome::Rejection::Unrealizable) return;
       ++rejected;
       const TransitionOutcome full = find_transition(s, from.anchor(), to, searched);
       EXPECT_NE(full.status, TransitionOutcome::Status::Valid) << text << " -> " << to_string(to) << ": " << quick.reason;
-    }
+    });
     EXPECT_GT(rejected, 0) << text;
   }
 }
@@ -585,12 +587,8 @@ TEST(CheapRejection, FarEndsCheckedFirstChangeNoOutcome) {
   TransitionOptions off;
   off.check_ends_before_tracking = false;
   for (const char* text : {"{e0-e0, v1-v1}", "{e1-e1, v0-e0}", "{v0-e0, v2-v3}"}) {
-    const ContactFormation c = cf(s, text);
-    CertifyResult r = certify_state(s, c, {});
-    ASSERT_TRUE(r.certified) << text << ": " << r.reason;
-    const State from{*r.certificate, ConstraintSystem(s, c)};
     long checked_first = 0;
-    for (const auto& to : hypothesize(s, c).hypotheses) {
+    for_each_hypothesis(s, text, [&](const State& from, const ContactFormation& to) {
       transition_stats() = {};
       TransitionOutcome with = find_transition(s, from.anchor(), to);
       for (const auto& [family, tally] : transition_stats().variants) checked_first += tally.failed_before_tracking;
@@ -600,7 +598,7 @@ TEST(CheapRejection, FarEndsCheckedFirstChangeNoOutcome) {
       EXPECT_EQ(with.status, without.status) << text << " -> " << to_string(to) << ": " << with.reason << " / "
                                              << without.reason;
       EXPECT_EQ(with.variant, without.variant) << text << " -> " << to_string(to);
-    }
+    });
     EXPECT_GT(checked_first, 0) << text;
   }
 }
