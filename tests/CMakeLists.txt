@@ -20,6 +20,7 @@ endfunction()
 csgen_test(kernel_tests
   SOURCES kernel/rational_test.cpp kernel/number_types_test.cpp kernel/scene_io_test.cpp
           kernel/configuration_test.cpp kernel/predicates_test.cpp kernel/file_text_test.cpp
+          kernel/first_order_form_test.cpp
   LIBS csgen_kernel CGAL::CGAL nlohmann_json::nlohmann_json)
 
 csgen_test(topology_tests
@@ -37,8 +38,10 @@ csgen_test(graph_tests
   LIBS csgen_graph csgen_proofs csgen_testing nlohmann_json::nlohmann_json)
 
 csgen_test(proofs_tests
-  SOURCES proofs/verify_test.cpp
+  SOURCES proofs/verify_test.cpp proofs/form_test.cpp
   LIBS csgen_proofs csgen_graph nlohmann_json::nlohmann_json)
+# form_test.cpp tests the checker's own interval type (proofs/src/ival.h).
+target_include_directories(proofs_tests PRIVATE ${PROJECT_SOURCE_DIR}/proofs/src)
 add_dependencies(proofs_tests csgen)
 
 # The facade alone (it compiles on its own), and the installed package used

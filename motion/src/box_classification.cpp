@@ -83,6 +83,45 @@ BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStr
   return run_piece(scene, inc, box, &mv);
 }
 
+namespace {
+BoxClassification run_tube(const Scene& scene, const IncidenceStructure& inc, const TubePart& part,
+                           const detail::MeanValueEnd<detail::TubeForm>* end) {
+  using detail::TubeForm;
+  const FormParameter<Interval> sigma{Interval(part.sigma_lo, part.sigma_hi),
+                                      CGAL::square(Interval(part.sigma_lo, part.sigma_hi))};
+  auto coordinate = [&](std::size_t i) {
+    return TubeForm(Interval(part.centre.lo[i], part.centre.hi[i]), Interval(part.tangent.lo[i], part.tangent.hi[i]),
+                    Interval(-part.radius[i], part.radius[i]), sigma);
+  };
+  std::vector<Point2<TubeForm>> chain;
+  for (std::size_t j = 0; 2 * j + 1 < part.radius.size(); ++j) chain.push_back({coordinate(2 * j), coordinate(2 * j + 1)});
+  detail::BoxSigns<TubeForm> signs(scene, inc, std::move(chain), false, end);
+  BoxClassification out{classify(signs), {}, {}};
+  out.tally = signs.tally();
+  return out;
+}
+}  // namespace
+
+BoxClassification classify_tube_part(const Scene& scene, const IncidenceStructure& inc, const TubePart& part) {
+  RoundingGuard guard;
+  return run_tube(scene, inc, part, nullptr);
+}
+
+BoxClassification classify_tube_part_near_end(const Scene& scene, const IncidenceStructure& inc, const TubePart& part,
+                                              const IncidenceStructure& end, const DoubleBox& velocity, int side,
+                                              const std::vector<ExactPoint>* exact_end) {
+  RoundingGuard guard;
+  detail::MeanValueEnd<detail::TubeForm> mv;
+  mv.structure = &end;
+  mv.exact = exact_end;
+  mv.side = side;
+  for (std::size_t j = 0; 2 * j + 1 < velocity.size(); ++j) {
+    mv.velocity.push_back({detail::TubeForm::constant(Interval(velocity.lo[2 * j], velocity.hi[2 * j])),
+                           detail::TubeForm::constant(Interval(velocity.lo[2 * j + 1], velocity.hi[2 * j + 1]))});
+  }
+  return run_tube(scene, inc, part, &mv);
+}
+
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {
   MpfiPrecisionScope scope(bits);
   return run<MpfiInterval>(scene, inc, box, bits);

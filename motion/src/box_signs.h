@@ -8,16 +8,28 @@
 #include <set>
 #include <tuple>
 
+#include "csgen/kernel/first_order_form.h"
 #include "csgen/kernel/interval.h"
 #include "csgen/kernel/mpfi_interval.h"
 #include "csgen/motion/box_classification.h"
+
+namespace csgen {
+// A first-order form's certified sign over its piece: that of its range.
+inline Sign sign_of(const FirstOrderForm<Interval>& f) { return sign_of(f.range()); }
+}  // namespace csgen
 
 namespace csgen::detail {
 
 template <class NT>
 struct NumberOps;
+// kDouble: the type's values have a double interval enclosure (range()),
+// which takes A's vertices from their double bounds and filters joint-limit
+// comparisons before MPFI's atan2.
 template <>
 struct NumberOps<Interval> {
+  static constexpr bool kDouble = true;
+  static Interval from_interval(const Interval& v) { return v; }
+  static Interval range(const Interval& v) { return v; }
   static Interval make(const Rational& q, int) { return to_interval(q); }
   static Interval hull(const Rational& lo, const Rational& hi, int) {
     return Interval(to_interval(lo).inf(), to_interval(hi).sup());
@@ -27,8 +39,30 @@ struct NumberOps<Interval> {
   static double lower(const Interval& v) { return v.inf(); }
   static double upper(const Interval& v) { return v.sup(); }
 };
+// A path piece's coordinates as first-order forms in s (a tube: centre +
+// sigma tangent +- radius): the predicates' variation along the piece stays
+// tied to sigma. Comparisons are per configuration (a - b over the piece).
+using TubeForm = FirstOrderForm<Interval>;
+template <>
+struct NumberOps<TubeForm> {
+  static constexpr bool kDouble = true;
+  static TubeForm from_interval(const Interval& v) { return TubeForm::constant(v); }
+  static Interval range(const TubeForm& v) { return v.range(); }
+  static TubeForm make(const Rational& q, int) { return TubeForm::constant(to_interval(q)); }
+  static TubeForm hull(const Rational& lo, const Rational& hi, int) {
+    return TubeForm::constant(Interval(to_interval(lo).inf(), to_interval(hi).sup()));
+  }
+  static MpfiInterval to_mpfi(const TubeForm& v) {
+    const Interval r = v.range();
+    return MpfiInterval(r.inf(), r.sup(), 64);
+  }
+  static bool certainly_less(const TubeForm& a, const TubeForm& b) { return (a - b).range().sup() < 0; }
+  static double lower(const TubeForm& v) { return v.range().inf(); }
+  static double upper(const TubeForm& v) { return v.range().sup(); }
+};
 template <>
 struct NumberOps<MpfiInterval> {
+  static constexpr bool kDouble = false;
   static MpfiInterval make(const Rational& q, int bits) { return MpfiInterval(q, bits); }
   static MpfiInterval hull(const Rational& lo, const Rational& hi, int bits) { return MpfiInterval(lo, hi, bits); }
   static MpfiInterval to_mpfi(const MpfiInterval& v) { return v; }
@@ -228,11 +262,11 @@ class BoxSigns {
       return sign_of(Rational(along == Sign::Positive ? 0 : 180) - degrees);
     }
     auto [c, s] = turn_components(at(prev), at(mid), at(next));
-    if constexpr (std::is_same_v<NT, Interval>) {
+    if constexpr (NumberOps<NT>::kDouble) {
       // The double-interval filter first (atan2 in MPFI costs microseconds:
       // most of a scene with joint limits was spent there).
       if (const std::array<double, 2>* t = chain().limit_half_tangent(j, degrees)) {
-        const Sign f = compare_turn_half_tangent(c, s, *t);
+        const Sign f = compare_turn_half_tangent(NumberOps<NT>::range(c), NumberOps<NT>::range(s), *t);
         if (is_certain(f)) return certified(f);
       }
     }
@@ -243,9 +277,9 @@ class BoxSigns {
   void set_a(int bits) {
     const Polygon& poly = scene_->polygon;
     for (std::size_t i = 0; i < poly.size(); ++i) {
-      if constexpr (std::is_same_v<NT, Interval>) {
+      if constexpr (NumberOps<NT>::kDouble) {
         const auto& b = poly.vertex_bounds(i);
-        a_.push_back({Interval(b[0], b[1]), Interval(b[2], b[3])});
+        a_.push_back({NumberOps<NT>::from_interval(Interval(b[0], b[1])), NumberOps<NT>::from_interval(Interval(b[2], b[3]))});
       } else {
         a_.push_back({NumberOps<NT>::make(poly.vertex(i).x, bits), NumberOps<NT>::make(poly.vertex(i).y, bits)});
       }

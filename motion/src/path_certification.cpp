@@ -187,8 +187,27 @@ std::optional<DoubleBox> part_velocity(const PathSegment& seg, const CertifiedPi
   return v;
 }
 
-// The classification of a piece's part, s in [a, b]: over its hull, and
-// where that is undecided, over its halves' hulls, `splits` times at most
+// The part s in [a, b] of a tube as centre + (s - s_mid) tangent +- radius.
+TubePart tube_part(const Tube& tube, double a, double b) {
+  TubePart part;
+  const std::size_t n = tube.size();
+  for (DoubleBox* box : {&part.centre, &part.tangent}) {
+    box->lo.resize(n);
+    box->hi.resize(n);
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    line_number_bounds(tube.centre, tube.centre_places, i, part.centre.lo[i], part.centre.hi[i]);
+    line_number_bounds(tube.tangent, tube.tangent_places, i, part.tangent.lo[i], part.tangent.hi[i]);
+  }
+  part.radius = tube.radius;
+  part.sigma_lo = a - tube.s_mid();  // (dyadic: exact)
+  part.sigma_hi = b - tube.s_mid();
+  return part;
+}
+
+// The classification of a piece's part, s in [a, b]: over its hull, where
+// that is undecided over its tube (first-order forms in s), and where that
+// is undecided too, over its halves the same way, `splits` times at most
 // (the checker does the same: proofs/src/verify.cpp classify_tube). The mean
 // value form on the parts that reach the changing end, each with its own
 // q'(s) enclosure; where a part has none, its halves are tried.
@@ -211,6 +230,14 @@ std::string classify_part(const Scene& scene, const PathSegment& seg, const Inci
   BoxClassification bc = reaches_end
                              ? classify_piece_near_end(scene, holds, hull, *end, *velocity, seg.end_side, exact_end)
                              : classify_piece_box(scene, holds, hull);
+  if (!bc.classification.decided) {
+    // The part's tube, its coordinates as first-order forms in s: decides
+    // most of what its hull box leaves open (a link turning past A's vertex),
+    // before the part is split.
+    const TubePart part = tube_part(piece.tube, a, b);
+    bc = reaches_end ? classify_tube_part_near_end(scene, holds, part, *end, *velocity, seg.end_side, exact_end)
+                     : classify_tube_part(scene, holds, part);
+  }
   const Classification& c = bc.classification;
   if (!c.decided) return splits == 0 ? "undecided: " + c.undecided_at : halves();
   if (!c.free) return "not free: " + describe(c.violations[0], scene);

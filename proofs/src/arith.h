@@ -4,6 +4,7 @@
 // certain or Unknown; an interval never proves a zero (zeros come from the
 // equations, see Incidences).
 
+#include "csgen/kernel/first_order_form.h"
 #include "csgen/kernel/mpfi_interval.h"
 #include "csgen/kernel/rational.h"
 #include "ival.h"
@@ -35,6 +36,19 @@ struct Arith<Ival> {
   }
   static MpfiInterval to_mpfi(const Ival& v) { return v.to_mpfi(); }
   static bool less(const Ival& a, const Ival& b) { return certainly_less(a, b); }
+};
+
+// A path piece's coordinates as first-order forms in s (kernel's
+// FirstOrderForm over the checker's interval): centre + sigma tangent +-
+// radius, so a predicate's variation along the piece stays tied to sigma.
+// Signs and comparisons hold per configuration of the piece.
+using FormIval = FirstOrderForm<Ival>;
+template <>
+struct Arith<FormIval> {
+  static FormIval from(const Rational& q) { return FormIval::constant(Ival(q)); }
+  static Sgn sign(const FormIval& v) { return Arith<Ival>::sign(v.range()); }
+  static MpfiInterval to_mpfi(const FormIval& v) { return v.range().to_mpfi(); }
+  static bool less(const FormIval& a, const FormIval& b) { return FormIval(a - b).range().certainly_negative(); }
 };
 
 template <class NT>

@@ -611,12 +611,13 @@ class Classifier {
       // Cheap and trig-free first: a turn of less than 90 degrees either way
       // (u . w > 0) is inside limits that reach 90 degrees on both sides.
       if (lim.lo_deg <= -90 && lim.hi_deg >= 90 && dot(B(j), B(j + 1), B(j - 1)) == Sgn::Neg) continue;
-      // theta = atan2(cross(u, w), u . w), u = p_j - p_(j-1), w = p_(j+1) - p_j, in MPFI.
-      P2<MpfiInterval> p0{Arith<NT>::to_mpfi(pts_[std::size_t(B(j - 1))].x), Arith<NT>::to_mpfi(pts_[std::size_t(B(j - 1))].y)};
-      P2<MpfiInterval> p1{Arith<NT>::to_mpfi(pts_[std::size_t(B(j))].x), Arith<NT>::to_mpfi(pts_[std::size_t(B(j))].y)};
-      P2<MpfiInterval> p2{Arith<NT>::to_mpfi(pts_[std::size_t(B(j + 1))].x), Arith<NT>::to_mpfi(pts_[std::size_t(B(j + 1))].y)};
-      const MpfiInterval ux = p1.x - p0.x, uy = p1.y - p0.y, wx = p2.x - p1.x, wy = p2.y - p1.y;
-      const MpfiInterval theta = atan2(ux * wy - uy * wx, ux * wx + uy * wy);
+      // theta = atan2(cross(u, w), u . w), u = p_j - p_(j-1), w = p_(j+1) - p_j:
+      // the two components in NT (over a path piece's forms, their
+      // variation along the piece stays tied to s), then atan2 in MPFI.
+      const P2<NT>&p0 = pts_[std::size_t(B(j - 1))], &p1 = pts_[std::size_t(B(j))], &p2 = pts_[std::size_t(B(j + 1))];
+      const NT ux = NT(p1.x - p0.x), uy = NT(p1.y - p0.y), wx = NT(p2.x - p1.x), wy = NT(p2.y - p1.y);
+      const MpfiInterval theta = atan2(Arith<NT>::to_mpfi(NT(NT(ux * wy) - NT(uy * wx))),
+                                       Arith<NT>::to_mpfi(NT(NT(ux * wx) + NT(uy * wy))));
       const int bits = int(theta.precision());
       const MpfiInterval deg = MpfiInterval::pi(bits) / MpfiInterval(Rational(180), bits);
       const MpfiInterval lo = MpfiInterval(lim.lo_deg, bits) * deg, hi = MpfiInterval(lim.hi_deg, bits) * deg;

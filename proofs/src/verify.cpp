@@ -363,10 +363,38 @@ struct EndVelocity {
   }
 };
 
+// The classification over the tube's part for s in [a, b] with every
+// coordinate a first-order form in sigma = s - s_mid: c + sigma t +- r,
+// sigma in [a - s_mid, b - s_mid] (kernel/first_order_form.h). A predicate
+// that moves along the part keeps its variation tied to sigma, so this
+// decides much of what the part's hull leaves undecided.
+ClassificationResult classify_tube_forms(const Scene& scene, const Incidences& holds, const Tube& tube,
+                                         const Rational& a, const Rational& b, const MeanValueEnd<Ival>* mv) {
+  const Rational lo = a - tube.s_mid(), hi = b - tube.s_mid();
+  // sigma^2 over [lo, hi], exactly: 0 inside when the range holds 0.
+  const Rational lo2 = lo * lo, hi2 = hi * hi;
+  const Rational sq_hi = std::max(lo2, hi2), sq_lo = (lo <= 0 && hi >= 0) ? Rational(0) : std::min(lo2, hi2);
+  const FormParameter<Ival> sigma{Ival(lo, hi), Ival(sq_lo, sq_hi)};
+  std::vector<FormIval> coords;
+  for (std::size_t i = 0; i < tube.c.size(); ++i)
+    coords.emplace_back(Ival(tube.c[i]), Ival(tube.t[i]), Ival(Rational(-tube.r[i]), tube.r[i]), sigma);
+  std::optional<MeanValueEnd<FormIval>> form_mv;
+  if (mv) {
+    form_mv.emplace();
+    form_mv->end = mv->end;
+    form_mv->side = mv->side;
+    form_mv->exact = mv->exact;
+    for (const P2<Ival>& v : mv->chain_velocity)
+      form_mv->chain_velocity.push_back({FormIval::constant(v.x), FormIval::constant(v.y)});
+  }
+  return classify_configuration<FormIval>(scene, holds, coords, form_mv ? &*form_mv : nullptr);
+}
+
 // The classification over the tube's part for s in [a, b]: over its hull,
 // and where that is undecided (a long piece's hull is a coarse box of a
 // link that turns, so a predicate near zero somewhere on it cannot be
-// decided), over the hulls of the two halves in s, `splits` times at most.
+// decided), over the part's tube as first-order forms, and where that is
+// undecided too, over the two halves in s the same way, `splits` times at most.
 // The parts cover the piece, so each being the CF held and free is the
 // piece being so. The mean value form next to the changing end holds on
 // any part that reaches that end, with that part's q'(s) enclosure (where
@@ -394,6 +422,7 @@ ClassificationResult classify_tube(const Scene& scene, const Incidences& holds, 
     }
   }
   ClassificationResult c = classify_configuration<Ival>(scene, holds, hull_of(tube_hull(tube, a, b)), mv ? &*mv : nullptr);
+  if (!c.decided) c = classify_tube_forms(scene, holds, tube, a, b, mv ? &*mv : nullptr);
   if (c.decided || splits == 0) return c;
   return halves();
 }

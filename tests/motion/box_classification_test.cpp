@@ -60,6 +60,48 @@ TEST(BoxClassification, AnUndecidedLabelThatDecidesCoveringLeavesTheBoxUndecided
   EXPECT_EQ(c.undecided_at, "concavity of chain vertex v1");
 }
 
+TEST(TubeClassification, ALinkSlidingAlongAnEdgeIsDecidedOverItsTubeNotItsHull) {
+  // A = the triangle (0,0) (2,0) (0,2); its edge e1 from (2,0) to (0,2)
+  // lies on x + y = 2. One link slides along x + y = 2.2, parallel to e1
+  // at 0.2 / sqrt 2 = 0.14 from it: p0 = (0.6 + s', 1.6 - s'), p1 = (1.6 +
+  // s', 0.6 - s') for s' = s - 1/2 in [-1/2, 1/2] (a piece [0, 1] with
+  // tangent (1, -1, 1, -1)). Every configuration is free with no contact:
+  // e1's orientation with either end is 4 - 2 (x + y) = -0.4, and the
+  // link's with A's v1 = (2,0) is cross(p1 - p0, v1 - p0) = 2 - (x + y) of
+  // p0 = -0.2 (with v2 = (0,2) the same). Over the hull box, p0 in
+  // [0.1, 1.1] x [1.1, 2.1] reaches inside A ((0.5, 1.2): x + y < 2) and
+  // p1 - p0 has x in [0, 2]: undecided. The tube's first-order forms keep
+  // x + y = 2.2 and p1 - p0 = (1, -1): decided.
+  const Scene s = testing::make_scene({{Rational(0), Rational(0)}, {Rational(2), Rational(0)}, {Rational(0), Rational(2)}},
+                                      {Rational(14142, 10000)});
+  const ConstraintSystem sys(s, ContactFormation{});
+  TubePart part;
+  const double r = 1e-9;
+  part.centre = DoubleBox{{0.6, 1.6, 1.6, 0.6}, {0.6, 1.6, 1.6, 0.6}};
+  part.tangent = DoubleBox{{1, -1, 1, -1}, {1, -1, 1, -1}};
+  part.radius = {r, r, r, r};
+  part.sigma_lo = -0.5;
+  part.sigma_hi = 0.5;
+  const DoubleBox hull{{0.1 - r, 1.1 - r, 1.1 - r, 0.1 - r}, {1.1 + r, 2.1 + r, 2.1 + r, 1.1 + r}};
+  EXPECT_FALSE(classify_piece_box(s, sys.incidences(), hull).classification.decided);
+  const Classification c = classify_tube_part(s, sys.incidences(), part).classification;
+  ASSERT_TRUE(c.decided) << c.undecided_at;
+  EXPECT_TRUE(c.free);
+  EXPECT_TRUE(c.cf.empty());
+  // The link slid inside A instead, along x + y = 1.8: p0 = (0.4 + s',
+  // 1.4 - s'), p1 = (1.4 + s', 0.4 - s') for s' in [-0.3, 0.3], both ends
+  // strictly inside A (x, y > 0, x + y < 2) throughout: not free. The hull
+  // ([0.1, 0.7] x [1.1, 1.7] for p0, x + y up to 2.4) cannot say so.
+  part.centre = DoubleBox{{0.4, 1.4, 1.4, 0.4}, {0.4, 1.4, 1.4, 0.4}};
+  part.sigma_lo = -0.3;
+  part.sigma_hi = 0.3;
+  const DoubleBox inside_hull{{0.1 - r, 1.1 - r, 1.1 - r, 0.1 - r}, {0.7 + r, 1.7 + r, 1.7 + r, 0.7 + r}};
+  EXPECT_FALSE(classify_piece_box(s, sys.incidences(), inside_hull).classification.decided);
+  const Classification inside = classify_tube_part(s, sys.incidences(), part).classification;
+  ASSERT_TRUE(inside.decided) << inside.undecided_at;
+  EXPECT_FALSE(inside.free);
+}
+
 }  // namespace
 }  // namespace csgen
 

@@ -69,4 +69,23 @@ bool forces_with_strict_facts(const Scene& scene, const ContactFormation& forced
 // forced facts.
 BoxClassification classify_piece_box(const Scene& scene, const IncidenceStructure& incidences, const DoubleBox& box);
 
+// A part of a path piece as its tube: coordinate i is centre_i + sigma
+// tangent_i +- radius_i for sigma in [sigma_lo, sigma_hi] (sigma = s minus
+// the tube's middle; centre and tangent as double enclosures of their exact
+// values). Its classification takes every coordinate as a first-order form
+// in sigma (kernel/first_order_form.h): a predicate that moves along the
+// part keeps its variation tied to sigma, so it is decided where the part's
+// hull box, which the same coordinates span, leaves it undecided.
+struct TubePart {
+  DoubleBox centre, tangent;
+  std::vector<double> radius;
+  double sigma_lo = 0, sigma_hi = 0;
+};
+BoxClassification classify_tube_part(const Scene& scene, const IncidenceStructure& incidences, const TubePart& part);
+// The same next to a changing end (as classify_piece_near_end).
+BoxClassification classify_tube_part_near_end(const Scene& scene, const IncidenceStructure& incidences,
+                                              const TubePart& part, const IncidenceStructure& end,
+                                              const DoubleBox& velocity, int side,
+                                              const std::vector<ExactPoint>* exact_end = nullptr);
+
 }  // namespace csgen
