@@ -334,8 +334,36 @@ Rational power_of_ten(int e) {
 }
 }  // namespace
 
+namespace {
+// floor(|v| 10^p + 1/2) in integers where it fits: |v| = m 2^-k exactly
+// (m < 2^53, 0 < k < 128), so |v| 10^p + 1/2 = (m 10^p + 2^(k-1)) / 2^k,
+// whose floor is a right shift (m 10^p < 2^117: no overflow). The same
+// integer as the rational computation; nullopt where it does not apply.
+std::optional<long> nearest_digits_fast(double v, int places) {
+  if (places > 19 || v == 0) return std::nullopt;
+  int e = 0;
+  const double f = std::frexp(std::fabs(v), &e);  // |v| = f 2^e, f in [1/2, 1)
+  const auto m = static_cast<std::uint64_t>(std::ldexp(f, 53));  // exact
+  const int k = 53 - e;
+  if (k <= 0 || k >= 128) return std::nullopt;
+  std::uint64_t ten = 1;
+  for (int i = 0; i < places; ++i) ten *= 10;
+  const unsigned __int128 num = static_cast<unsigned __int128>(m) * ten;
+  const unsigned __int128 n = (num + (static_cast<unsigned __int128>(1) << (k - 1))) >> k;
+  if (n >= (static_cast<unsigned __int128>(1) << 62)) return std::nullopt;
+  return static_cast<long>(n);
+}
+}  // namespace
+
 Rational nearest_decimal(double v, int places) {
   if (!std::isfinite(v) || places < 0) throw std::invalid_argument("nearest_decimal: not a finite number or negative places");
+  if (const std::optional<long> n = nearest_digits_fast(v, places)) {
+    unsigned long ten = 1;
+    for (int i = 0; i < places; ++i) ten *= 10;
+    Rational out(mpz_class(v < 0 ? -*n : *n), mpz_class(ten));
+    out.canonicalize();
+    return out;
+  }
   const Rational scaled = rational_from_double(std::fabs(v)) * power_of_ten(places);
   // floor(scaled + 1/2) = floor((2 num + den) / (2 den))
   mpz_class n = 2 * scaled.get_num() + scaled.get_den(), d = 2 * scaled.get_den();

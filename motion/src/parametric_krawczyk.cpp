@@ -249,6 +249,20 @@ bool inside_tube_at(const DoubleBox& inner, const Tube& tb, double s) {
   return true;
 }
 
+bool box_inside_tube_at(const Box& inner, const Tube& tb, double s) {
+  if (inner.size() != tb.size()) return false;
+  DoubleBox outward;
+  for (std::size_t i = 0; i < inner.size(); ++i) {
+    outward.lo.push_back(to_interval(inner.lo[i]).inf());
+    outward.hi.push_back(to_interval(inner.hi[i]).sup());
+  }
+  if (inside_tube_at(outward, tb, s)) return true;  // (inner lies in `outward`)
+  const Box exact = tube_at_exact(tb, rational_from_double(s));
+  for (std::size_t i = 0; i < inner.size(); ++i)
+    if (inner.lo[i] < exact.lo[i] || inner.hi[i] > exact.hi[i]) return false;
+  return true;
+}
+
 // Rounds of the velocity enclosure's fixed-point iteration (the checker
 // runs its own, as many or more: a narrower enclosure only decides more).
 constexpr int kVelocityRounds = 8;

@@ -111,12 +111,11 @@ bool chains_into(const StartKnowledge& k, const Tube& tube, const DoubleBox& ima
     if (inside_tube_at(*k.enclosure, tube, tube.s_lo)) return true;
     return k.previous_tube && inside_tube_at(enclosure_at(tube, image, tube.s_lo), *k.previous_tube, tube.s_lo);
   }
-  const Box tube0 = tube_at_exact(tube, rational_from_double(tube.s_lo));
-  if (k.point) return tube0.contains(*k.point);
+  if (k.point) return tube_at_exact(tube, rational_from_double(tube.s_lo)).contains(*k.point);
   if (!k.box) return false;
   // The incoming box lies in the tube; or the tube's enclosure lies in a
   // box with a unique zero of the same system: the same conclusion.
-  if (box_inside(*k.box, tube0)) return true;
+  if (box_inside_tube_at(*k.box, tube, tube.s_lo)) return true;
   return k.box_has_unique_zero && box_inside(enclosure_at(tube, image, tube.s_lo).exact(), *k.box);
 }
 
@@ -303,12 +302,11 @@ bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<
   const SquareSystem g1 = at(seg, Rational(1));
   std::optional<RationalMatrix> Y = double_only_preconditioner(g1, p.q);
   if (!Y) return false;
-  const Box tube1 = tube_at_exact(last, Rational(1));
   std::vector<Rational> c;
   for (double rel : relative_radii) {
     // (Short decimals: half of a witness's end boxes' characters.)
     Box small = Box::short_around(p.q, rel * scale, &c);
-    if (box_inside(small, tube1) && krawczyk_test_double(g1, small, c, *Y).passed && accept(small)) {
+    if (box_inside_tube_at(small, last, 1.0) && krawczyk_test_double(g1, small, c, *Y).passed && accept(small)) {
       box = std::move(small);
       centre = c;
       return true;
@@ -321,7 +319,7 @@ bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<
 // Krawczyk test of G(., 1) about `centre` (preconditioner recomputed).
 bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& box, const std::vector<Rational>& centre) {
   if (box.size() != seg.size() || centre.size() != seg.size()) return false;
-  if (!box_inside(box, tube_at_exact(last, Rational(1)))) return false;
+  if (!box_inside_tube_at(box, last, 1.0)) return false;
   const SquareSystem g1 = at(seg, Rational(1));
   std::vector<double> c;
   for (const auto& v : centre) c.push_back(to_double(v));
@@ -441,6 +439,8 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
   const double h_min = std::ldexp(1.0, -depth);
   double end_span = 4.0;  // the span of the last attempt of a piece up to s = 1
   StartKnowledge incoming = start;
+  // Rough bounds of the incoming zero (sizing tubes), updated as it moves on.
+  std::optional<DoubleBox> before = incoming_bounds(incoming);
   // The parametric test on `tube` (the piece [a, b], middle m, after
   // `from`), widened once where it failed (epsilon-inflation); whether the
   // piece chains on. Where a test fails or does not chain, out.reason says
@@ -535,7 +535,6 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     // After a piece, the tube first tries to swallow the previous piece's
     // enclosure; where that makes it too fat, it is sized by the path alone
     // and chains the other way (chains_into).
-    const std::optional<DoubleBox> before = incoming_bounds(incoming);
     Tube tube;
     bool too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, before ? &*before : nullptr, scale, fat, tube);
     if (too_fat && before && incoming.previous_tube) too_fat = size_tube(pa.q, pb.q, mid.q, s_a, s_b, nullptr, scale, fat, tube);
@@ -603,6 +602,7 @@ SegmentCertification certify_segment(const Scene& scene, const PathStructures& s
     if (debug) std::fprintf(stderr, "piece [%.9g, %.9g] accepted\n", s_a, s_b);
     if (untested && !untested->from) untested->from = std::move(incoming);  // (what it chained from)
     incoming = after_piece(tube, pr.image);
+    before = incoming.enclosure;
     out.certified.pieces.push_back(std::move(piece));
     points.erase(points.begin(), points.lower_bound(s_b));
     s_a = s_b;

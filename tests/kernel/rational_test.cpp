@@ -177,6 +177,21 @@ TEST(ShortDecimal, NearestDecimalRoundsTheDoublesExactValue) {
   EXPECT_THROW(nearest_decimal(1.0, -1), std::invalid_argument);
 }
 
+// nearest_decimal(v, p) = sign(v) floor(|v| 10^p + 1/2) / 10^p, computed
+// here in rationals from the double's exact value, for doubles of every
+// magnitude and places up to 22 (integer shortcuts inside must agree).
+RC_GTEST_PROP(ShortDecimal, NearestDecimalIsTheExactRounding, ()) {
+  const double v = std::ldexp(static_cast<double>(*rc::gen::inRange<long>(-(1L << 53), 1L << 53)), *rc::gen::inRange(-140, 20));
+  const int places = *rc::gen::inRange(0, 23);
+  Rational ten(1);
+  for (int i = 0; i < places; ++i) ten *= 10;
+  const Rational scaled = abs(rational_from_double(v)) * ten + Rational(1, 2);
+  mpz_class n;
+  mpz_fdiv_q(n.get_mpz_t(), scaled.get_num_mpz_t(), scaled.get_den_mpz_t());
+  const Rational expected = Rational(v < 0 ? mpz_class(-n) : n) / ten;
+  RC_ASSERT(nearest_decimal(v, places) == expected);
+}
+
 TEST(ShortDecimal, OneDigitAtLeastTheRadius) {
   int e = 0;
   // 9.59e-10 lies in [9e-10, 1e-9]: ceil(9.59) = 10 carries to 1e-9.

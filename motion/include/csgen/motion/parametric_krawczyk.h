@@ -76,6 +76,10 @@ DoubleBox enclosure_at(const Tube& tube, const DoubleBox& image, double s);
 Box tube_at_exact(const Tube& tube, const Rational& s);
 // inner (outward bounds) lies in the tube's box at s (inward bounds).
 bool inside_tube_at(const DoubleBox& inner, const Tube& tube, double s);
+// The rational box `inner` inside the tube's box at s (a dyadic double),
+// exactly: decided in double intervals where they can (inner's bounds
+// rounded outwards, the tube's box inwards), else in rationals.
+bool box_inside_tube_at(const Box& inner, const Tube& tube, double s);
 
 // An enclosure of q'(s) = -G_q^-1 G_s over a box and an s-interval (interval
 // linear system solved by the Krawczyk contraction with preconditioner Y,
