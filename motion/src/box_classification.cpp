@@ -41,6 +41,7 @@ Classification classify_near_point(const Scene& scene, const IncidenceStructure&
                                    double radius) {
   RoundingGuard guard;  // rounding towards +inf: q + r rounds up, -((-q) + r) rounds down
   std::vector<Point2<Interval>> chain;
+  chain.reserve(q.size() / 2);
   for (std::size_t j = 0; 2 * j + 1 < q.size(); ++j) {
     chain.push_back({Interval(-((-q[2 * j]) + radius), q[2 * j] + radius),
                      Interval(-((-q[2 * j + 1]) + radius), q[2 * j + 1] + radius)});
@@ -52,6 +53,7 @@ Classification classify_near_point(const Scene& scene, const IncidenceStructure&
 namespace {
 std::vector<Point2<Interval>> chain_of(const DoubleBox& b) {
   std::vector<Point2<Interval>> chain;
+  chain.reserve(b.size() / 2);
   for (std::size_t j = 0; 2 * j + 1 < b.size(); ++j) {
     chain.push_back({Interval(b.lo[2 * j], b.hi[2 * j]), Interval(b.lo[2 * j + 1], b.hi[2 * j + 1])});
   }

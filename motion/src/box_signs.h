@@ -276,6 +276,7 @@ class BoxSigns {
  private:
   void set_a(int bits) {
     const Polygon& poly = scene_->polygon;
+    a_.reserve(poly.size());
     for (std::size_t i = 0; i < poly.size(); ++i) {
       if constexpr (NumberOps<NT>::kDouble) {
         const auto& b = poly.vertex_bounds(i);

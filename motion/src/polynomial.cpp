@@ -12,8 +12,8 @@ const std::vector<Term>& QuadraticPolynomial::no_terms() {
   return none;
 }
 
-void QuadraticPolynomial::add(int i, int j, const Rational& c) {
-  if (sgn(c) == 0) return;
+Term* QuadraticPolynomial::accumulate(int i, int j, const Rational& c) {
+  if (sgn(c) == 0) return nullptr;
   // Copy on write: this polynomial's own terms before changing them. (A
   // use count of 1 means no other polynomial holds them, and none can start
   // to while this one is being changed.)
@@ -30,15 +30,27 @@ void QuadraticPolynomial::add(int i, int j, const Rational& c) {
     it->c += c;
     if (sgn(it->c) == 0) {
       terms.erase(it);
-      return;
+      return nullptr;
     }
-  } else {
-    it = terms.insert(it, Term{i, j, c});
+    return &*it;
   }
-  Interval e = to_interval(it->c);
-  it->c_d = to_double(it->c);
-  it->c_lo = e.inf();
-  it->c_hi = e.sup();
+  return &*terms.insert(it, Term{i, j, c});
+}
+
+void QuadraticPolynomial::convert(Term& t) {
+  const Interval e = to_interval(t.c);
+  t.c_d = to_double(t.c);
+  t.c_lo = e.inf();
+  t.c_hi = e.sup();
+}
+
+void QuadraticPolynomial::convert_all() {
+  if (!terms_) return;
+  for (Term& t : *terms_) convert(t);  // (terms_ is this polynomial's own: accumulate made it so)
+}
+
+void QuadraticPolynomial::add(int i, int j, const Rational& c) {
+  if (Term* t = accumulate(i, j, c)) convert(*t);
 }
 
 bool QuadraticPolynomial::is_linear() const {
@@ -108,39 +120,40 @@ AffineForm AffineForm::operator*(const Rational& s) const {
 
 QuadraticPolynomial to_polynomial(const AffineForm& f) {
   QuadraticPolynomial p;
-  p.add_constant(f.c);
-  for (const auto& [v, k] : f.a) p.add_linear(v, k);
+  p.accumulate(-1, -1, f.c);
+  for (const auto& [v, k] : f.a) p.accumulate(v, -1, k);
+  p.convert_all();
   return p;
 }
 
 QuadraticPolynomial product(const AffineForm& f, const AffineForm& g) {
   QuadraticPolynomial p;
-  p.add_constant(f.c * g.c);
-  for (const auto& [v, k] : f.a) p.add_linear(v, k * g.c);
-  for (const auto& [v, k] : g.a) p.add_linear(v, k * f.c);
+  p.accumulate(-1, -1, f.c * g.c);
+  for (const auto& [v, k] : f.a) p.accumulate(v, -1, k * g.c);
+  for (const auto& [v, k] : g.a) p.accumulate(v, -1, k * f.c);
   for (const auto& [v, k] : f.a)
-    for (const auto& [w, m] : g.a) p.add_quadratic(v, w, k * m);
+    for (const auto& [w, m] : g.a) p.accumulate(std::min(v, w), std::max(v, w), k * m);
+  p.convert_all();
   return p;
 }
 
+// (Terms are stored with i <= j: q's are added as they are.)
 QuadraticPolynomial operator+(QuadraticPolynomial p, const QuadraticPolynomial& q) {
-  for (const Term& t : q.terms()) {
-    if (t.i < 0) p.add_constant(t.c);
-    else if (t.j < 0) p.add_linear(t.i, t.c);
-    else p.add_quadratic(t.i, t.j, t.c);
-  }
+  for (const Term& t : q.terms()) p.accumulate(t.i, t.j, t.c);
+  p.convert_all();
   return p;
 }
 
-QuadraticPolynomial operator-(QuadraticPolynomial p, const QuadraticPolynomial& q) { return p + scale(q, Rational(-1)); }
+QuadraticPolynomial operator-(QuadraticPolynomial p, const QuadraticPolynomial& q) {
+  for (const Term& t : q.terms()) p.accumulate(t.i, t.j, -t.c);
+  p.convert_all();
+  return p;
+}
 
 QuadraticPolynomial scale(QuadraticPolynomial p, const Rational& s) {
   QuadraticPolynomial r;
-  for (const Term& t : p.terms()) {
-    if (t.i < 0) r.add_constant(t.c * s);
-    else if (t.j < 0) r.add_linear(t.i, t.c * s);
-    else r.add_quadratic(t.i, t.j, t.c * s);
-  }
+  for (const Term& t : p.terms()) r.accumulate(t.i, t.j, t.c * s);
+  r.convert_all();
   return r;
 }
 

@@ -73,7 +73,19 @@ class QuadraticPolynomial {
   std::string to_string() const;  // "3/5*x1 - y0*x1 + 2", for people
 
  private:
+  // The builders below add many terms, several into the same monomial:
+  // they add without converting, then convert each term once.
+  friend QuadraticPolynomial to_polynomial(const struct AffineForm& f);
+  friend QuadraticPolynomial product(const struct AffineForm& f, const struct AffineForm& g);
+  friend QuadraticPolynomial operator+(QuadraticPolynomial p, const QuadraticPolynomial& q);
+  friend QuadraticPolynomial operator-(QuadraticPolynomial p, const QuadraticPolynomial& q);
+  friend QuadraticPolynomial scale(QuadraticPolynomial p, const Rational& s);
   void add(int i, int j, const Rational& c);
+  // The term (i, j) plus c, without its double values; nullptr when it
+  // cancels (or c is zero).
+  Term* accumulate(int i, int j, const Rational& c);
+  static void convert(Term& t);
+  void convert_all();
   static const std::vector<Term>& no_terms();
   // Sorted by (i, j), no zero coefficients; shared by copies until one of
   // them is changed (copy on write): systems, segments and candidates copy
