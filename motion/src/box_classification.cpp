@@ -3,6 +3,7 @@
 #include "box_signs.h"
 
 #include <algorithm>
+#include <stdexcept>
 
 namespace csgen {
 namespace {
@@ -89,6 +90,11 @@ namespace {
 BoxClassification run_tube(const Scene& scene, const IncidenceStructure& inc, const TubePart& part,
                            const detail::MeanValueEnd<detail::TubeForm>* end) {
   using detail::TubeForm;
+  const std::size_t n = 2 * scene.chain.vertex_count();
+  if (part.centre.size() != n || part.centre.hi.size() != n || part.tangent.size() != n ||
+      part.tangent.hi.size() != n || part.radius.size() != n || (end && end->velocity.size() != n / 2)) {
+    throw std::invalid_argument("classify_tube_part: the part's sizes do not match the chain's coordinates");
+  }
   const FormParameter<Interval> sigma{Interval(part.sigma_lo, part.sigma_hi),
                                       CGAL::square(Interval(part.sigma_lo, part.sigma_hi))};
   auto coordinate = [&](std::size_t i) {

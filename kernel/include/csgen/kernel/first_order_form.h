@@ -22,6 +22,8 @@
 // rounded), unary -. The caller supplies S and an enclosure of sigma^2 over
 // S (Parameter), each with its own number type's rounding.
 
+#include <cassert>
+
 namespace csgen {
 
 template <class I>
@@ -81,6 +83,7 @@ class FirstOrderForm {
   // each bracketed term enclosed over S (s^2 by the parameter's own bound).
   friend FirstOrderForm operator*(const FirstOrderForm& a, const FirstOrderForm& b) {
     if (a.is_constant() && b.is_constant()) return constant_product(a, b);
+    assert(a.is_constant() || b.is_constant() || a.p_ == b.p_);  // (forms of one piece only)
     const FormParameter<I>& p = a.p_ ? *a.p_ : *b.p_;
     FirstOrderForm r;
     r.p_ = &p;
