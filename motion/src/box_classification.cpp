@@ -52,17 +52,34 @@ Classification classify_near_point(const Scene& scene, const IncidenceStructure&
 }
 
 namespace {
-std::vector<Point2<Interval>> chain_of(const DoubleBox& b) {
-  std::vector<Point2<Interval>> chain;
+// A box's chain points (x0, y0, x1, ...) as constants of NT: the box's
+// points themselves, or a velocity enclosure's.
+template <class NT>
+std::vector<Point2<NT>> chain_of(const DoubleBox& b) {
+  std::vector<Point2<NT>> chain;
   chain.reserve(b.size() / 2);
   for (std::size_t j = 0; 2 * j + 1 < b.size(); ++j) {
-    chain.push_back({Interval(b.lo[2 * j], b.hi[2 * j]), Interval(b.lo[2 * j + 1], b.hi[2 * j + 1])});
+    chain.push_back({detail::NumberOps<NT>::from_interval(Interval(b.lo[2 * j], b.hi[2 * j])),
+                     detail::NumberOps<NT>::from_interval(Interval(b.lo[2 * j + 1], b.hi[2 * j + 1]))});
   }
   return chain;
 }
-BoxClassification run_piece(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box,
-                            const detail::MeanValueEnd<Interval>* end) {
-  detail::BoxSigns<Interval> signs(scene, inc, chain_of(box), false, end);
+// A path piece's changing end for the mean value form.
+template <class NT>
+detail::MeanValueEnd<NT> mean_value_end(const IncidenceStructure& end, const DoubleBox& velocity, int side,
+                                        const std::vector<ExactPoint>* exact_end) {
+  detail::MeanValueEnd<NT> mv;
+  mv.structure = &end;
+  mv.exact = exact_end;
+  mv.side = side;
+  mv.velocity = chain_of<NT>(velocity);
+  return mv;
+}
+// A path piece's (or part's) chain points classified (no joint states, no facts).
+template <class NT>
+BoxClassification classify_piece_points(const Scene& scene, const IncidenceStructure& inc, std::vector<Point2<NT>> chain,
+                                        const detail::MeanValueEnd<NT>* end) {
+  detail::BoxSigns<NT> signs(scene, inc, std::move(chain), false, end);
   BoxClassification out{classify(signs), {}, {}};  // (pieces need no joint states)
   out.tally = signs.tally();
   return out;
@@ -71,63 +88,58 @@ BoxClassification run_piece(const Scene& scene, const IncidenceStructure& inc, c
 
 BoxClassification classify_piece_box(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box) {
   RoundingGuard guard;
-  return run_piece(scene, inc, box, nullptr);
+  return classify_piece_points<Interval>(scene, inc, chain_of<Interval>(box), nullptr);
 }
 
 BoxClassification classify_piece_near_end(const Scene& scene, const IncidenceStructure& inc, const DoubleBox& box,
                                           const IncidenceStructure& end, const DoubleBox& velocity, int side,
                                           const std::vector<ExactPoint>* exact_end) {
   RoundingGuard guard;
-  detail::MeanValueEnd<Interval> mv;
-  mv.structure = &end;
-  mv.exact = exact_end;
-  mv.side = side;
-  mv.velocity = chain_of(velocity);
-  return run_piece(scene, inc, box, &mv);
+  const detail::MeanValueEnd<Interval> mv = mean_value_end<Interval>(end, velocity, side, exact_end);
+  return classify_piece_points<Interval>(scene, inc, chain_of<Interval>(box), &mv);
 }
 
 namespace {
-BoxClassification run_tube(const Scene& scene, const IncidenceStructure& inc, const TubePart& part,
-                           const detail::MeanValueEnd<detail::TubeForm>* end) {
+// The part's coordinates as first-order forms c + sigma t +- r.
+std::vector<Point2<detail::TubeForm>> tube_points(const Scene& scene, const TubePart& part,
+                                                  const FormParameter<Interval>& sigma) {
   using detail::TubeForm;
   const std::size_t n = 2 * scene.chain.vertex_count();
   if (part.centre.size() != n || part.centre.hi.size() != n || part.tangent.size() != n ||
-      part.tangent.hi.size() != n || part.radius.size() != n || (end && end->velocity.size() != n / 2)) {
+      part.tangent.hi.size() != n || part.radius.size() != n) {
     throw std::invalid_argument("classify_tube_part: the part's sizes do not match the chain's coordinates");
   }
-  const FormParameter<Interval> sigma{Interval(part.sigma_lo, part.sigma_hi),
-                                      CGAL::square(Interval(part.sigma_lo, part.sigma_hi))};
   auto coordinate = [&](std::size_t i) {
     return TubeForm(Interval(part.centre.lo[i], part.centre.hi[i]), Interval(part.tangent.lo[i], part.tangent.hi[i]),
                     Interval(-part.radius[i], part.radius[i]), sigma);
   };
   std::vector<Point2<TubeForm>> chain;
-  for (std::size_t j = 0; 2 * j + 1 < part.radius.size(); ++j) chain.push_back({coordinate(2 * j), coordinate(2 * j + 1)});
-  detail::BoxSigns<TubeForm> signs(scene, inc, std::move(chain), false, end);
-  BoxClassification out{classify(signs), {}, {}};
-  out.tally = signs.tally();
-  return out;
+  chain.reserve(n / 2);
+  for (std::size_t j = 0; 2 * j + 1 < n; ++j) chain.push_back({coordinate(2 * j), coordinate(2 * j + 1)});
+  return chain;
+}
+FormParameter<Interval> sigma_of(const TubePart& part) {
+  const Interval sigma(part.sigma_lo, part.sigma_hi);
+  return {sigma, CGAL::square(sigma)};
 }
 }  // namespace
 
 BoxClassification classify_tube_part(const Scene& scene, const IncidenceStructure& inc, const TubePart& part) {
   RoundingGuard guard;
-  return run_tube(scene, inc, part, nullptr);
+  const FormParameter<Interval> sigma = sigma_of(part);
+  return classify_piece_points<detail::TubeForm>(scene, inc, tube_points(scene, part, sigma), nullptr);
 }
 
 BoxClassification classify_tube_part_near_end(const Scene& scene, const IncidenceStructure& inc, const TubePart& part,
                                               const IncidenceStructure& end, const DoubleBox& velocity, int side,
                                               const std::vector<ExactPoint>* exact_end) {
   RoundingGuard guard;
-  detail::MeanValueEnd<detail::TubeForm> mv;
-  mv.structure = &end;
-  mv.exact = exact_end;
-  mv.side = side;
-  for (std::size_t j = 0; 2 * j + 1 < velocity.size(); ++j) {
-    mv.velocity.push_back({detail::TubeForm::constant(Interval(velocity.lo[2 * j], velocity.hi[2 * j])),
-                           detail::TubeForm::constant(Interval(velocity.lo[2 * j + 1], velocity.hi[2 * j + 1]))});
+  if (velocity.size() != part.radius.size()) {
+    throw std::invalid_argument("classify_tube_part_near_end: the velocity's size does not match the part's");
   }
-  return run_tube(scene, inc, part, &mv);
+  const FormParameter<Interval> sigma = sigma_of(part);
+  const detail::MeanValueEnd<detail::TubeForm> mv = mean_value_end<detail::TubeForm>(end, velocity, side, exact_end);
+  return classify_piece_points<detail::TubeForm>(scene, inc, tube_points(scene, part, sigma), &mv);
 }
 
 BoxClassification classify_box_mpfi(const Scene& scene, const IncidenceStructure& inc, const Box& box, int bits) {

@@ -75,16 +75,31 @@ TEST(TubeClassification, ALinkSlidingAlongAnEdgeIsDecidedOverItsTubeNotItsHull) 
   const Scene s = testing::make_scene({{Rational(0), Rational(0)}, {Rational(2), Rational(0)}, {Rational(0), Rational(2)}},
                                       {Rational(14142, 10000)});
   const ConstraintSystem sys(s, ContactFormation{});
-  TubePart part;
+  // The link from p0 = (x, y) + s' (1, -1) to p1 = p0 + (1, -1), s' in
+  // [-h, h]: its tube (radius 1e-9) and its hull (each coordinate +- h).
   const double r = 1e-9;
-  part.centre = DoubleBox{{0.6, 1.6, 1.6, 0.6}, {0.6, 1.6, 1.6, 0.6}};
-  part.tangent = DoubleBox{{1, -1, 1, -1}, {1, -1, 1, -1}};
-  part.radius = {r, r, r, r};
-  part.sigma_lo = -0.5;
-  part.sigma_hi = 0.5;
-  const DoubleBox hull{{0.1 - r, 1.1 - r, 1.1 - r, 0.1 - r}, {1.1 + r, 2.1 + r, 2.1 + r, 1.1 + r}};
-  EXPECT_FALSE(classify_piece_box(s, sys.incidences(), hull).classification.decided);
-  const Classification c = classify_tube_part(s, sys.incidences(), part).classification;
+  struct Classified {
+    bool hull_decided;
+    Classification tube;
+  };
+  auto classify_sliding = [&](double x, double y, double h) {
+    TubePart part;
+    part.centre = DoubleBox{{x, y, x + 1, y - 1}, {x, y, x + 1, y - 1}};
+    part.tangent = DoubleBox{{1, -1, 1, -1}, {1, -1, 1, -1}};
+    part.radius = {r, r, r, r};
+    part.sigma_lo = -h;
+    part.sigma_hi = h;
+    DoubleBox hull = part.centre;
+    for (std::size_t i = 0; i < 4; ++i) {
+      hull.lo[i] -= h + r;
+      hull.hi[i] += h + r;
+    }
+    return Classified{classify_piece_box(s, sys.incidences(), hull).classification.decided,
+                      classify_tube_part(s, sys.incidences(), part).classification};
+  };
+  const Classified sliding = classify_sliding(0.6, 1.6, 0.5);
+  EXPECT_FALSE(sliding.hull_decided);
+  const Classification& c = sliding.tube;
   ASSERT_TRUE(c.decided) << c.undecided_at;
   EXPECT_TRUE(c.free);
   EXPECT_TRUE(c.cf.empty());
@@ -92,12 +107,9 @@ TEST(TubeClassification, ALinkSlidingAlongAnEdgeIsDecidedOverItsTubeNotItsHull) 
   // 1.4 - s'), p1 = (1.4 + s', 0.4 - s') for s' in [-0.3, 0.3], both ends
   // strictly inside A (x, y > 0, x + y < 2) throughout: not free. The hull
   // ([0.1, 0.7] x [1.1, 1.7] for p0, x + y up to 2.4) cannot say so.
-  part.centre = DoubleBox{{0.4, 1.4, 1.4, 0.4}, {0.4, 1.4, 1.4, 0.4}};
-  part.sigma_lo = -0.3;
-  part.sigma_hi = 0.3;
-  const DoubleBox inside_hull{{0.1 - r, 1.1 - r, 1.1 - r, 0.1 - r}, {0.7 + r, 1.7 + r, 1.7 + r, 0.7 + r}};
-  EXPECT_FALSE(classify_piece_box(s, sys.incidences(), inside_hull).classification.decided);
-  const Classification inside = classify_tube_part(s, sys.incidences(), part).classification;
+  const Classified slid_inside = classify_sliding(0.4, 1.4, 0.3);
+  EXPECT_FALSE(slid_inside.hull_decided);
+  const Classification& inside = slid_inside.tube;
   ASSERT_TRUE(inside.decided) << inside.undecided_at;
   EXPECT_FALSE(inside.free);
 }
