@@ -3,6 +3,7 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
 #include <map>
 
 #include "csgen/kernel/scene_io.h"
@@ -66,6 +67,24 @@ void BM_BoxClassificationDouble(benchmark::State& state) {
   for (auto _ : state) benchmark::DoNotOptimize(classify_box_double(c.scene, sys.incidences(), c.cert.box));
 }
 BENCHMARK(BM_BoxClassificationDouble)->Arg(1)->Arg(3)->Arg(6);
+
+// The search's check of a float configuration (classify_near_point on a
+// 1e-10 box around it, as check_configuration does at every tracking and
+// seek step): the certified state's centre, and the same chain moved clear
+// of A (every pair apart: the bounding-box filters alone).
+void BM_ClassifyNearPoint(benchmark::State& state) {
+  const Case& c = case_for(int(state.range(0)));
+  ConstraintSystem sys(c.scene, c.cf);
+  std::vector<double> q;
+  for (std::size_t i = 0; i < c.cert.box.lo.size(); ++i) q.push_back(to_double((c.cert.box.lo[i] + c.cert.box.hi[i]) / 2));
+  if (state.range(1) != 0) {
+    for (std::size_t i = 0; i < q.size(); i += 2) q[i] += 100;  // (the classification then has no contacts)
+  }
+  double scale = 1;
+  for (double v : q) scale = std::max(scale, std::fabs(v));
+  for (auto _ : state) benchmark::DoNotOptimize(classify_near_point(c.scene, sys.incidences(), q, 1e-10 * scale));
+}
+BENCHMARK(BM_ClassifyNearPoint)->Args({1, 0})->Args({3, 0})->Args({6, 0})->Args({3, 1});
 
 void BM_CertifyPaperSeedFromGuess(benchmark::State& state) {
   const Scene& s = builtin_paper_scene();

@@ -125,12 +125,14 @@ class BoxSigns {
       b_.push_back({NumberOps<NT>::hull(box.lo[2 * j], box.hi[2 * j], bits),
                     NumberOps<NT>::hull(box.lo[2 * j + 1], box.hi[2 * j + 1], bits)});
     }
+    resolve_points();
   }
   // Chain vertices given directly as intervals (a float configuration's tiny box).
   BoxSigns(const Scene& scene, const IncidenceStructure& inc, std::vector<Point2<NT>> chain, bool record_facts,
            const MeanValueEnd<NT>* end = nullptr)
       : scene_(&scene), inc_(&inc), end_(end), record_facts_(record_facts), b_(std::move(chain)) {
     set_a(53);
+    resolve_points();
   }
 
   const Polygon& polygon() const { return scene_->polygon; }
@@ -210,6 +212,15 @@ class BoxSigns {
   // The closed segments [a, b] and [c, d] have bounding boxes certainly
   // apart along x or y.
   bool apart(PointRef a, PointRef b, PointRef c, PointRef d) const {
+    if constexpr (std::is_same_v<NT, Interval>) {
+      // (The same comparisons of the same bounds, read from one table: this
+      // filter runs for every pair of every classification.)
+      const PointBounds &A = bounds_[slot(a)], &B = bounds_[slot(b)], &C = bounds_[slot(c)], &D = bounds_[slot(d)];
+      auto below = [](int k, const PointBounds& a1, const PointBounds& a2, const PointBounds& b1, const PointBounds& b2) {
+        return a1[k + 1] < b1[k] && a1[k + 1] < b2[k] && a2[k + 1] < b1[k] && a2[k + 1] < b2[k];
+      };
+      return below(0, A, B, C, D) || below(0, C, D, A, B) || below(2, A, B, C, D) || below(2, C, D, A, B);
+    }
     const Point2<NT> &A = at(a), &B = at(b), &C = at(c), &D = at(d);
     auto below = [](const NT& a1, const NT& a2, const NT& b1, const NT& b2) {
       return NumberOps<NT>::certainly_less(a1, b1) && NumberOps<NT>::certainly_less(a1, b2) &&
@@ -315,14 +326,24 @@ class BoxSigns {
     return false;
   }
 
-  const Point2<NT>& at(PointRef p) const {
-    if (p.body == PointRef::Body::B) {
-      int pin = inc_->located_at(static_cast<std::size_t>(p.index));
-      if (pin >= 0) return a_[static_cast<std::size_t>(pin)];  // exact A point: tighter
-      return b_[static_cast<std::size_t>(p.index)];
+  // Every point's coordinates by slot: A's vertices, then the chain's, a
+  // chain vertex the equations pin to A's vertex taking that vertex's exact
+  // point (tighter). Built once; read by every predicate.
+  void resolve_points() {
+    points_ = a_;
+    for (std::size_t j = 0; j < b_.size(); ++j) {
+      const int pin = inc_->located_at(j);
+      points_.push_back(pin >= 0 ? a_[static_cast<std::size_t>(pin)] : b_[j]);
     }
-    return a_[static_cast<std::size_t>(p.index)];
+    if constexpr (std::is_same_v<NT, Interval>) {
+      bounds_.clear();
+      for (const auto& p : points_) bounds_.push_back({p.x.inf(), p.x.sup(), p.y.inf(), p.y.sup()});
+    }
   }
+  std::size_t slot(PointRef p) const {
+    return static_cast<std::size_t>(p.index) + (p.body == PointRef::Body::B ? a_.size() : 0);
+  }
+  const Point2<NT>& at(PointRef p) const { return points_[slot(p)]; }
   static int id(PointRef p) { return p.body == PointRef::Body::A ? p.index : -1 - p.index; }
   // d/ds of a point: zero for A's vertices and for chain vertices the
   // piece's own equations pin.
@@ -355,6 +376,9 @@ class BoxSigns {
   bool record_facts_ = true;
   Point2<NT> zero_{NT(0), NT(0)};
   std::vector<Point2<NT>> a_, b_;
+  std::vector<Point2<NT>> points_;  // by slot (resolve_points)
+  using PointBounds = std::array<double, 4>;  // lo x, hi x, lo y, hi y
+  std::vector<PointBounds> bounds_;  // NT = Interval: points_' bounds, for apart
   std::array<NT, 4> a_box_;  // A's extreme x (left, right) and y (below, above) coordinates
   mutable PredicateTally tally_;  // bookkeeping of how each query was decided
   mutable std::set<ForcedFact> facts_;

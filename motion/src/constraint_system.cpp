@@ -145,25 +145,10 @@ IncidenceStructure::IncidenceStructure(const Scene& scene, const ContactFormatio
         collinear_[(x * points_ + y) * points_ + z] = collinear_from_lines(ref(x), ref(y), ref(z)) ? 1 : 0;
 }
 
-PointRef IncidenceStructure::canonical(PointRef p) const {
-  if (p.body == PointRef::Body::B) {
-    const int at = located_at(static_cast<std::size_t>(p.index));
-    if (at >= 0) return PointRef::a(static_cast<std::size_t>(at));
-  }
-  return p;
-}
-
 bool IncidenceStructure::on_line(const Line& l, PointRef p) const {
   PointRef c = canonical(p);
   if (c.body == PointRef::Body::A) return contains(l.a_on, static_cast<std::size_t>(c.index));
   return contains(l.b_on, static_cast<std::size_t>(c.index));
-}
-
-bool IncidenceStructure::forces_coincident(PointRef p, PointRef q) const { return canonical(p) == canonical(q); }
-
-bool IncidenceStructure::forces_collinear(PointRef p, PointRef q, PointRef r) const {
-  if (collinear_.empty()) return collinear_from_lines(p, q, r);
-  return collinear_[(point_id(p) * points_ + point_id(q)) * points_ + point_id(r)] != 0;
 }
 
 bool IncidenceStructure::collinear_from_lines(PointRef p, PointRef q, PointRef r) const {

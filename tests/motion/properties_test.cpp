@@ -4,9 +4,12 @@
 #include <rapidcheck.h>
 #include <rapidcheck/gtest.h>
 
+#include <algorithm>
+#include <cmath>
 #include <random>
 
 #include "csgen/testing/construct.h"
+#include "csgen/motion/box_classification.h"
 #include "csgen/motion/state_certificate.h"
 
 namespace csgen {
@@ -47,6 +50,34 @@ RC_GTEST_PROP(StateCertificates, MpfiNewtonFromTheBoxCentreConvergesInsideTheBox
     RC_ASSERT(e.cf == cl.cf);
     RC_ASSERT(e.free);
   }
+}
+
+// The search's check of a float configuration (classify_near_point: a box
+// of radius 1e-10 * scale around it, with the CF's forced facts) is sound:
+// the exact configuration the doubles round lies in that box (rounding
+// moves it by about 1e-16 * scale) and satisfies its own CF's equations, so
+// wherever the box source decides, it must say what the exact
+// classification says there: the same CF and the same freeness. Touching
+// pairs are the constructions' point (vertices on edges, at corners,
+// straight joints), so a bounding-box filter that called a touching pair
+// apart, or a pinned point read from the wrong slot, drops a contact here.
+RC_GTEST_PROP(BoxClassification, NearPointAgreesWithTheExactClassificationWhereDecided, ()) {
+  const auto recipe = *rc::gen::container<std::vector<int>>(rc::gen::inRange(0, 1000));
+  const testing::Constructed c = testing::build_from_recipe(recipe);
+  const Classification exact = classify_exact(c.scene, Configuration::from_vertices(c.scene.chain, c.vertices));
+  const IncidenceStructure inc(c.scene, exact.cf);
+  const std::vector<double> q = float_view(c.vertices);
+  double scale = 1;
+  for (double v : q) scale = std::max(scale, std::fabs(v));
+  const Classification near = classify_near_point(c.scene, inc, q, 1e-10 * scale);
+  RC_CLASSIFY(near.decided, "decided");
+  RC_CLASSIFY(!exact.cf.empty(), "in contact");
+  if (!near.decided) return;
+  RC_ASSERT(near.cf == exact.cf);
+  RC_ASSERT(near.free == exact.free);
+  // Its touching pairs are certain ones; a pair it leaves undecided must be
+  // covered by a certain line contact (so the CF cannot depend on it).
+  for (const auto& pc : near.touching) RC_ASSERT(std::binary_search(exact.touching.begin(), exact.touching.end(), pc));
 }
 
 }  // namespace

@@ -50,15 +50,25 @@ class IncidenceStructure {
   const std::vector<std::string>& contradictions() const { return contradictions_; }
 
   // The equations force these to vanish at every solution.
-  bool forces_coincident(PointRef p, PointRef q) const;
-  bool forces_collinear(PointRef p, PointRef q, PointRef r) const;
+  // (Inline: every predicate of every classification asks them first.)
+  bool forces_coincident(PointRef p, PointRef q) const { return canonical(p) == canonical(q); }
+  bool forces_collinear(PointRef p, PointRef q, PointRef r) const {
+    if (collinear_.empty()) return collinear_from_lines(p, q, r);
+    return collinear_[(point_id(p) * points_ + point_id(q)) * points_ + point_id(r)] != 0;
+  }
   // x (a chain vertex) lies, by the equations, on a line through exactly one
   // of A's vertices a and b: then x is in the open segment (a, b) only if it
   // is the lines' common point, that vertex, which the open segment excludes.
   bool forces_outside_open_segment(PointRef x, PointRef a, PointRef b) const;
 
  private:
-  PointRef canonical(PointRef p) const;
+  PointRef canonical(PointRef p) const {
+    if (p.body == PointRef::Body::B) {
+      const int at = located_at(static_cast<std::size_t>(p.index));
+      if (at >= 0) return PointRef::a(static_cast<std::size_t>(at));
+    }
+    return p;
+  }
   bool on_line(const Line& l, PointRef p) const;
   bool collinear_from_lines(PointRef p, PointRef q, PointRef r) const;
   std::size_t point_id(PointRef p) const {
