@@ -13,6 +13,8 @@
 
 #include <mpfr.h>
 
+#include <CGAL/FPU.h>
+
 namespace csgen {
 namespace {
 
@@ -304,9 +306,28 @@ std::string to_decimal_string(const Rational& q, int digits) {
   return (sgn(q) < 0 && !zero) ? "-" + s : s;
 }
 
+namespace detail {
+bool exact_double_ratio(const Rational& q, double& numerator, double& denominator) {
+  const mpz_srcptr num = q.get_num_mpz_t(), den = q.get_den_mpz_t();
+  constexpr mp_limb_t kExact = mp_limb_t(1) << 53;  // every integer up to 2^53 is a double
+  if (mpz_size(num) > 1 || mpz_size(den) != 1) return false;
+  const mp_limb_t n = mpz_getlimbn(num, 0), d = mpz_getlimbn(den, 0);
+  if (n > kExact || d > kExact) return false;
+  numerator = mpz_sgn(num) < 0 ? -double(n) : double(n);
+  denominator = double(d);
+  return true;
+}
+}  // namespace detail
+
 double to_double(const Rational& q) {
   // Correctly rounded (mpq_get_d truncates, which would make text -> double
-  // -> text round trips drift).
+  // -> text round trips drift). Where numerator and denominator are doubles,
+  // IEEE division rounds to nearest (ties to even) as MPFR_RNDN does, when
+  // the rounding mode is to nearest (not inside an interval RoundingGuard).
+  double num, den;
+  // (CGAL's own reading of the mode: its guards set the SSE unit's, which
+  // fegetround, reading the x87 unit's, does not see.)
+  if (detail::exact_double_ratio(q, num, den) && CGAL::FPU_get_cw() == CGAL_FE_TONEAREST) return num / den;
   mpfr_t f;
   mpfr_init2(f, 53);
   mpfr_set_q(f, q.get_mpq_t(), MPFR_RNDN);

@@ -696,6 +696,12 @@ std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, con
       reason = "a departure progress row has no gradient";
       return std::nullopt;
     }
+    const double step = ctx.options.departure_step * ctx.size * p.gradient;
+    for (int dir : {-1, 1}) {
+      if (p.direction == 0 || p.direction == dir) {
+        p.moved_to[dir > 0] = p.start + approximate_rational(dir * step, 1e-3 * step);
+      }
+    }
   }
   prep.equations = constant_rows(sys_j);
   for (std::size_t m = 0; m < current.size(); ++m) {
@@ -715,8 +721,7 @@ PathSegment departure_segment(const SearchContext& ctx, const PreparedDeparture&
   for (const auto& p : prep.progress) {
     int dir = p.direction;
     if (dir == 0) dir = signs[sign_index++ % std::max<std::size_t>(1, signs.size())];
-    const double step = ctx.options.departure_step * ctx.size * p.gradient;
-    seg.rows.push_back(moving_row(p.phi, p.start, p.phi, p.start + approximate_rational(dir * step, 1e-3 * step), p.label));
+    seg.rows.push_back(moving_row(p.phi, p.start, p.phi, p.moved_to[dir > 0], p.label));
   }
   seg.rows.insert(seg.rows.end(), prep.slices.begin(), prep.slices.end());
   return seg;

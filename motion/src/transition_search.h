@@ -7,6 +7,7 @@
 // CF-compliant approaches). Not installed; include only from motion/src
 // (and its white-box tests).
 
+#include <array>
 #include <cstddef>
 #include <functional>
 #include <optional>
@@ -101,6 +102,9 @@ struct PreparedDeparture {
     int direction;  // 0: either way (a free sign row)
     std::string label;
     double gradient;  // |grad phi| at the junction
+    // Where the row moves to, start + the departure step (rational), going
+    // down ([0]) and up ([1]): computed once, read by every sign choice.
+    std::array<Rational, 2> moved_to;
   };
   std::vector<Progress> progress;
 };

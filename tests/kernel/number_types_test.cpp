@@ -2,6 +2,10 @@
 // run the same expectations for every number type csgen computes with.
 
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
+
+#include <CGAL/gmpxx.h>
+#include <mpfr.h>
 
 #include <cmath>
 #include <thread>
@@ -93,6 +97,71 @@ TEST(Intervals, ToIntervalEnclosesTheRationalTightly) {
   EXPECT_EQ(std::nextafter(i.inf(), 1.0), i.sup());  // one ulp wide: 1/10 is not a double
   Interval exact = to_interval(ratio(3, 4));      // 3/4 is a double
   EXPECT_EQ(exact.inf(), exact.sup());
+}
+
+// to_interval and to_double take a double-only path when the numerator and
+// denominator are doubles (at most 2^53). It must give what the MPFR path
+// gives: CGAL's tightest enclosure [round down, round up], and the nearest
+// double (ties to even) - inside an interval RoundingGuard (rounding up) as
+// well as outside it. Numerators and denominators are drawn on both sides
+// of 2^53 (so both paths run), with powers of two (exact quotients) mixed in.
+namespace {
+Rational drawn_rational() {
+  auto part = [](bool denominator) {
+    const int chunks = *rc::gen::inRange(1, 6);  // 16 to 80 bits
+    mpz_class v = 0;
+    for (int c = 0; c < chunks; ++c) v = v * 65536 + *rc::gen::inRange(0, 65536);
+    if (*rc::gen::inRange(0, 4) == 0) v = mpz_class(1) << *rc::gen::inRange(0, 60);  // a power of two
+    if (denominator && v == 0) v = 1;
+    return v;
+  };
+  mpz_class n = part(false), d = part(true);
+  if (*rc::gen::arbitrary<bool>()) n = -n;
+  Rational q(n, d);
+  q.canonicalize();
+  return q;
+}
+double mpfr_nearest(const Rational& q) {
+  mpfr_t f;
+  mpfr_init2(f, 53);
+  mpfr_set_q(f, q.get_mpq_t(), MPFR_RNDN);
+  const double d = mpfr_get_d(f, MPFR_RNDN);
+  mpfr_clear(f);
+  return d;
+}
+}  // namespace
+
+RC_GTEST_PROP(Intervals, ToIntervalIsCgalsTightestEnclosureOnEveryPath, ()) {
+  const Rational q = drawn_rational();
+  double n, d;
+  RC_CLASSIFY(detail::exact_double_ratio(q, n, d), "double ratio");
+  const std::pair<double, double> reference = CGAL::to_interval(q);  // (MPFR)
+  const Interval outside = to_interval(q);
+  RC_ASSERT(outside.inf() == reference.first);
+  RC_ASSERT(outside.sup() == reference.second);
+  RoundingGuard guard;  // rounding towards +inf, as inside every interval computation
+  const Interval inside = to_interval(q);
+  RC_ASSERT(inside.inf() == reference.first);
+  RC_ASSERT(inside.sup() == reference.second);
+}
+
+RC_GTEST_PROP(Rationals, ToDoubleIsTheNearestDoubleOnEveryPath, ()) {
+  const Rational q = drawn_rational();
+  const double reference = mpfr_nearest(q);
+  RC_ASSERT(to_double(q) == reference);
+  RoundingGuard guard;  // the double-only path must not round up here
+  RC_ASSERT(to_double(q) == reference);
+}
+
+TEST(Rationals, ToDoubleRoundsTiesToEven) {
+  // (2^53 + 1) / 1 lies halfway between the doubles 2^53 and 2^53 + 2: ties
+  // to even gives 2^53. Its numerator is past 2^53, so MPFR decides; 1/3 and
+  // 2/3 have exact parts and round to nearest: 1/3 = 0x1.5555555555555p-2
+  // (the next digit 5 < 8: down), 2/3 = 0x1.5555555555555p-1 (down likewise).
+  EXPECT_EQ(to_double(Rational((mpz_class(1) << 53) + 1)), std::ldexp(1.0, 53));
+  EXPECT_EQ(to_double(ratio(1, 3)), 0x1.5555555555555p-2);
+  EXPECT_EQ(to_double(ratio(2, 3)), 0x1.5555555555555p-1);
+  EXPECT_EQ(to_double(ratio(-7, 4)), -1.75);
 }
 
 TEST(Mpfi, EnclosuresAndSigns) {

@@ -54,6 +54,13 @@ Rational ratio(long numerator, long denominator);
 // Nearest double (for drawing and numeric guesses only, never for decisions).
 double to_double(const Rational& q);
 
+namespace detail {
+// q's numerator and denominator as doubles, when both are exact there
+// (|numerator| and denominator at most 2^53): then one IEEE division gives
+// q correctly rounded in the current rounding mode, with no MPFR detour.
+bool exact_double_ratio(const Rational& q, double& numerator, double& denominator);
+}  // namespace detail
+
 // Exact rational value of a finite double (every double is a dyadic rational).
 Rational rational_from_double(double d);
 
