@@ -169,4 +169,15 @@ QuadraticPolynomial squared_distance_polynomial(const AffinePoint& p, const Affi
   return dot_polynomial(p, q, q);
 }
 
+QuadraticPolynomial direction_cross_polynomial(const Rational& ux, const Rational& uy, std::size_t from, std::size_t to) {
+  // ux (y_to - y_from) - uy (x_to - x_from); add() merges and drops zeros,
+  // so the terms are the canonical ones whatever the order.
+  QuadraticPolynomial p;
+  p.add_linear(y_var(to), ux);
+  p.add_linear(y_var(from), -ux);
+  p.add_linear(x_var(to), -uy);
+  p.add_linear(x_var(from), uy);
+  return p;
+}
+
 }  // namespace csgen

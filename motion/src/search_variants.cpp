@@ -68,10 +68,7 @@ struct SeekStage {
 std::vector<QuadraticPolynomial> link_directions(const std::vector<double>& q) {
   std::vector<QuadraticPolynomial> rows;
   for (std::size_t k = 0; 2 * k + 3 < q.size(); ++k) {
-    const AffinePoint pk = AffinePoint::chain_vertex(k);
-    const AffinePoint tip{pk.x + AffineForm::constant(exact(q[2 * k + 2] - q[2 * k])),
-                          pk.y + AffineForm::constant(exact(q[2 * k + 3] - q[2 * k + 1]))};
-    rows.push_back(orientation_polynomial(pk, tip, AffinePoint::chain_vertex(k + 1)));
+    rows.push_back(direction_cross_polynomial(exact(q[2 * k + 2] - q[2 * k]), exact(q[2 * k + 3] - q[2 * k + 1]), k, k + 1));
   }
   return rows;
 }
@@ -79,7 +76,11 @@ std::vector<QuadraticPolynomial> link_directions(const std::vector<double>& q) {
 // Every joint's turn held, cross(p(k+1) - pk, p(k+2) - p(k+1)) (with the
 // lengths fixed, the joint angle): the chain moves as one rigid body.
 std::vector<QuadraticPolynomial> joint_turns(std::size_t links) {
-  std::vector<QuadraticPolynomial> rows;
+  // The same rows for every try with this many links: built once per
+  // thread (copies share their terms).
+  thread_local std::map<std::size_t, std::vector<QuadraticPolynomial>> built;
+  if (auto it = built.find(links); it != built.end()) return it->second;
+  std::vector<QuadraticPolynomial>& rows = built[links];
   for (std::size_t k = 0; k + 1 < links; ++k) {
     rows.push_back(orientation_polynomial(AffinePoint::chain_vertex(k + 1),
                                           AffinePoint{AffineForm::variable(x_var(k + 1)) * Rational(2) - AffineForm::variable(x_var(k)),

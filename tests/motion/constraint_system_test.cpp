@@ -1,10 +1,12 @@
 // Constraint systems: equations, exact redundancy normalisation, dimensions.
 
 #include <gtest/gtest.h>
+#include <rapidcheck/gtest.h>
 
 #include "csgen/testing/construct.h"
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/constraint_system.h"
+#include "csgen/motion/polynomial.h"
 
 namespace csgen {
 namespace {
@@ -16,6 +18,30 @@ std::vector<std::string> labels(const ConstraintSystem& sys) {
   std::vector<std::string> out;
   for (const auto& e : sys.equations()) out.push_back(e.label);
   return out;
+}
+
+// The term-by-term cross with a constant direction is the polynomial the
+// general builder makes: cross(u, p1 - p0) for u = (3/2, -2) is
+// 3/2 y1 - 3/2 y0 + 2 x1 - 2 x0 (by hand), and for any rational u, zero
+// components included (their terms vanish), the same terms as
+// orientation_polynomial(p_j, p_j + u, p_k).
+TEST(Polynomials, DirectionCrossHasTheHandDerivedTerms) {
+  const QuadraticPolynomial p = direction_cross_polynomial(ratio(3, 2), Rational(-2), 0, 1);
+  EXPECT_EQ(p.terms().size(), 4u);
+  EXPECT_EQ(p.evaluate_exact({Rational(0), Rational(0), Rational(1), Rational(0)}), Rational(2));      // x1 = 1: 2 x1
+  EXPECT_EQ(p.evaluate_exact({Rational(0), Rational(1), Rational(0), Rational(0)}), ratio(-3, 2));     // y0 = 1: -3/2 y0
+  EXPECT_EQ(p.evaluate_exact({Rational(1), Rational(1), Rational(1), Rational(1)}), Rational(0));      // p1 = p0
+  EXPECT_TRUE(direction_cross_polynomial(Rational(0), Rational(1), 2, 3).is_linear());
+  EXPECT_EQ(direction_cross_polynomial(Rational(0), Rational(1), 2, 3).terms().size(), 2u);  // -(x3 - x2)
+}
+
+RC_GTEST_PROP(Polynomials, DirectionCrossEqualsTheGeneralBuilder, ()) {
+  auto coordinate = [] { return *rc::gen::element(0, 0, 1) == 0 ? Rational(0) : ratio(*rc::gen::inRange(-50, 50), *rc::gen::inRange(1, 9)); };
+  const Rational ux = coordinate(), uy = coordinate();
+  const std::size_t j = *rc::gen::inRange<std::size_t>(0, 4), k = j + 1;
+  const AffinePoint pj = AffinePoint::chain_vertex(j);
+  const AffinePoint tip{pj.x + AffineForm::constant(ux), pj.y + AffineForm::constant(uy)};
+  RC_ASSERT(direction_cross_polynomial(ux, uy, j, k) == orientation_polynomial(pj, tip, AffinePoint::chain_vertex(k)));
 }
 
 TEST(ConstraintSystem, ThePapersSeedHasDimensionTwo) {

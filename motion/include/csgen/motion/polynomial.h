@@ -127,5 +127,11 @@ struct AffinePoint {
 QuadraticPolynomial orientation_polynomial(const AffinePoint& p, const AffinePoint& q, const AffinePoint& r);
 QuadraticPolynomial dot_polynomial(const AffinePoint& apex, const AffinePoint& q, const AffinePoint& r);
 QuadraticPolynomial squared_distance_polynomial(const AffinePoint& p, const AffinePoint& q);
+// cross(u, p_to - p_from) for a constant direction u = (ux, uy) and chain
+// vertices p_from, p_to: the linear polynomial orientation_polynomial builds
+// for (p_from, p_from + u, p_to), term by term (the search holds link
+// directions with it at every try; the general builder costs some 10^4
+// instructions a row).
+QuadraticPolynomial direction_cross_polynomial(const Rational& ux, const Rational& uy, std::size_t from, std::size_t to);
 
 }  // namespace csgen
