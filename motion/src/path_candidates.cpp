@@ -609,6 +609,11 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
 
 // ---- departure: every change loses a constraint (or a PC is removed), at s = 0.
 
+DepartureProgress departure_rows_of(const SearchContext& ctx, std::size_t change) {
+  if (ctx.departure_rows.size() == ctx.assignment.changes.size()) return ctx.departure_rows[change];
+  return departure_progress(ctx.scene, ctx.assignment.changes[change]);  // (a context built without them)
+}
+
 // The rank of the gradients of `rows` at q (numeric: it guides the search;
 // the certificate is checked exactly).
 int gradient_rank(const std::vector<QuadraticPolynomial>& rows, const std::vector<double>& q) {
@@ -629,9 +634,10 @@ std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, con
   // reads directly (a link parallel to an edge through a common point lies
   // on it), where a removal's coordinates would need two points known apart.
   for (bool removals : {false, true}) {
-    for (const auto& c : ctx.assignment.changes) {
+    for (std::size_t k = 0; k < ctx.assignment.changes.size(); ++k) {
+      const PcChange& c = ctx.assignment.changes[k];
       if (!c.down() || (c.action == PcChange::Action::Remove) != removals) continue;
-      const DepartureProgress d = departure_progress(ctx.scene, c);
+      const DepartureProgress d = departure_rows_of(ctx, k);
       for (std::size_t k = 0; k < d.phi.size(); ++k) progress.push_back({d.phi[k], d.start[k], d.direction[k], d.label, 0});
     }
   }
@@ -774,11 +780,11 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
   return true;
 }
 
-int free_sign_rows(const ChangeAssignment& a, const Scene& scene) {
+int free_sign_rows(const SearchContext& ctx) {
   int free_rows = 0;
-  for (const auto& c : a.changes) {
-    if (!c.down()) continue;
-    for (int dir : departure_progress(scene, c).direction) free_rows += dir == 0;
+  for (std::size_t k = 0; k < ctx.assignment.changes.size(); ++k) {
+    if (!ctx.assignment.changes[k].down()) continue;
+    for (int dir : departure_rows_of(ctx, k).direction) free_rows += dir == 0;
   }
   return free_rows;
 }

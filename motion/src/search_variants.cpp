@@ -348,7 +348,7 @@ std::vector<Attempt> departure_attempts(const SearchContext& ctx) {
     }
   }
   // Rows that may move either way: every combination of signs (up to 8).
-  const int free_rows = free_sign_rows(ctx.assignment, ctx.scene);
+  const int free_rows = free_sign_rows(ctx);
   const int combos = 1 << std::min(free_rows, 3);
   auto signs_of = [free_rows](int combo) {
     std::vector<int> signs;

@@ -45,6 +45,10 @@ struct SearchContext {
   std::vector<std::size_t> driving = {};
   // When not every change drives: the CF the driving changes alone give.
   std::optional<ContactFormation> driven_cf = {};
+  // Departures: each change's progress rows (departure_progress; empty for
+  // the changes that gain a constraint), by change index, built once per
+  // search: every variant family's prepared departure reads them.
+  std::vector<DepartureProgress> departure_rows = {};
 
   // The incidence structure of CF_i or CF_j (segments hold one of them).
   const IncidenceStructure& incidences(const ContactFormation& cf) const {
@@ -114,7 +118,9 @@ std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, con
 bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const std::vector<int>& signs, PathCandidate& out,
                      std::string& reason);
 // how many departure rows may move either way;
-int free_sign_rows(const ChangeAssignment& a, const Scene& scene);
+int free_sign_rows(const SearchContext& ctx);
+// change's departure rows: the context's, or built now when it has none.
+DepartureProgress departure_rows_of(const SearchContext& ctx, std::size_t change);
 // a float as the exact rational it is;
 Rational exact(double v);
 // the coordinate q_v as a polynomial.
