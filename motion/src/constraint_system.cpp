@@ -137,12 +137,39 @@ IncidenceStructure::IncidenceStructure(const Scene& scene, const ContactFormatio
   a_count_ = poly.size();
   points_ = a_count_ + pinned_.size();
   if (points_ > 40) return;  // large scenes: no table, each query walks the lines
-  collinear_.assign(points_ * points_ * points_, 0);
+  // The triples collinear_from_lines accepts, marked from its three cases
+  // instead of asking it points^3 times: two of the points one point by
+  // the equations (the same id, or both canonical to one A vertex); all
+  // three on one forced line; all three on one link line.
+  collinear_.assign((points_ * points_ * points_ + 63) / 64, 0);
   auto ref = [&](std::size_t id) { return id < a_count_ ? PointRef::a(id) : PointRef::b(id - a_count_); };
+  std::vector<PointRef> canon;
+  for (std::size_t x = 0; x < points_; ++x) canon.push_back(canonical(ref(x)));
   for (std::size_t x = 0; x < points_; ++x)
-    for (std::size_t y = 0; y < points_; ++y)
-      for (std::size_t z = 0; z < points_; ++z)
-        collinear_[(x * points_ + y) * points_ + z] = collinear_from_lines(ref(x), ref(y), ref(z)) ? 1 : 0;
+    for (std::size_t y = 0; y < points_; ++y) {
+      if (!(canon[x] == canon[y])) continue;
+      for (std::size_t z = 0; z < points_; ++z) {
+        set_collinear(x, y, z);
+        set_collinear(x, z, y);
+        set_collinear(z, x, y);
+      }
+    }
+  auto mark_triples = [&](auto&& on) {
+    std::vector<std::size_t> ids;
+    for (std::size_t x = 0; x < points_; ++x)
+      if (on(ref(x))) ids.push_back(x);
+    for (std::size_t x : ids)
+      for (std::size_t y : ids)
+        for (std::size_t z : ids) set_collinear(x, y, z);
+  };
+  for (const auto& l : lines_) mark_triples([&](PointRef p) { return on_line(l, p); });
+  for (const auto& ll : link_lines_) {
+    const PointRef end0 = canonical(PointRef::b(ll.link)), end1 = canonical(PointRef::b(ll.link + 1));
+    mark_triples([&](PointRef p) {
+      const PointRef c = canonical(p);
+      return c == end0 || c == end1 || c == PointRef::a(ll.a_vertex);
+    });
+  }
 }
 
 bool IncidenceStructure::on_line(const Line& l, PointRef p) const {

@@ -1,5 +1,6 @@
 // Constraint systems: equations, exact redundancy normalisation, dimensions.
 
+#include <algorithm>
 #include <gtest/gtest.h>
 #include <rapidcheck/gtest.h>
 
@@ -7,6 +8,7 @@
 #include "csgen/kernel/scene_io.h"
 #include "csgen/motion/constraint_system.h"
 #include "csgen/motion/polynomial.h"
+#include "csgen/topology/classify.h"
 
 namespace csgen {
 namespace {
@@ -42,6 +44,67 @@ RC_GTEST_PROP(Polynomials, DirectionCrossEqualsTheGeneralBuilder, ()) {
   const AffinePoint pj = AffinePoint::chain_vertex(j);
   const AffinePoint tip{pj.x + AffineForm::constant(ux), pj.y + AffineForm::constant(uy)};
   RC_ASSERT(direction_cross_polynomial(ux, uy, j, k) == orientation_polynomial(pj, tip, AffinePoint::chain_vertex(k)));
+}
+
+// The incidence structure's collinearity table is filled from its three
+// cases (two points one by the equations, three on a forced line, three on
+// a link line) instead of asking each triple. It must answer, for every
+// ordered triple, what those cases say read from its public description
+// (located_at, lines, link_lines) - here the CFs of constructed
+// configurations: vertices pinned at corners, links along edges, straight
+// joints.
+// Every ordered triple of points whose answer differs from the three cases
+// read from the structure's public description (0: the table agrees).
+int collinearity_disagreements(const Scene& scene, const IncidenceStructure& inc) {
+  const std::size_t m = scene.polygon.size(), points = m + scene.chain.vertex_count();
+  auto ref = [&](std::size_t id) { return id < m ? PointRef::a(id) : PointRef::b(id - m); };
+  auto canonical = [&](PointRef p) {
+    const int at = p.body == PointRef::Body::B ? inc.located_at(std::size_t(p.index)) : -1;
+    return at >= 0 ? PointRef::a(std::size_t(at)) : p;
+  };
+  auto on_line = [&](const IncidenceStructure::Line& l, PointRef p) {
+    const PointRef q = canonical(p);
+    const auto& on = q.body == PointRef::Body::A ? l.a_on : l.b_on;
+    return std::find(on.begin(), on.end(), std::size_t(q.index)) != on.end();
+  };
+  auto on_link_line = [&](const IncidenceStructure::LinkLine& ll, PointRef p) {
+    const PointRef q = canonical(p);
+    return q == canonical(PointRef::b(ll.link)) || q == canonical(PointRef::b(ll.link + 1)) || q == PointRef::a(ll.a_vertex);
+  };
+  int wrong = 0;
+  for (std::size_t x = 0; x < points; ++x)
+    for (std::size_t y = 0; y < points; ++y)
+      for (std::size_t z = 0; z < points; ++z) {
+        const PointRef p = ref(x), q = ref(y), r = ref(z);
+        bool forced = canonical(p) == canonical(q) || canonical(q) == canonical(r) || canonical(p) == canonical(r);
+        for (const auto& l : inc.lines()) forced = forced || (on_line(l, p) && on_line(l, q) && on_line(l, r));
+        for (const auto& ll : inc.link_lines())
+          forced = forced || (on_link_line(ll, p) && on_link_line(ll, q) && on_link_line(ll, r));
+        wrong += inc.forces_collinear(p, q, r) != forced;
+      }
+  return wrong;
+}
+
+RC_GTEST_PROP(IncidenceStructure, CollinearityTableHoldsEveryTripleTheIncidencesForce, ()) {
+  const auto recipe = *rc::gen::container<std::vector<int>>(rc::gen::inRange(0, 1000));
+  const testing::Constructed c = testing::build_from_recipe(recipe);
+  const ContactFormation cf = classify_exact(c.scene, Configuration::from_vertices(c.scene.chain, c.vertices)).cf;
+  const IncidenceStructure inc(c.scene, cf);
+  RC_CLASSIFY(!inc.lines().empty(), "a forced line");
+  RC_ASSERT(collinearity_disagreements(c.scene, inc) == 0);
+}
+
+// The paper's seed {v0-e0, v1-e1, v2-e2}: each link carries one vertex of A
+// and nothing else fixes its line, so each is a link line (three of them),
+// the case the constructions above rarely reach. Its triples: (v0, p0, p1)
+// collinear by the first, (v0, p1, p2) not.
+TEST(IncidenceStructure, LinkLinesOfThePapersSeedAreInTheTable) {
+  const Scene& s = builtin_paper_scene();
+  const IncidenceStructure inc(s, parse_contact_formation("{v0-e0, v1-e1, v2-e2}", s, "", ""));
+  ASSERT_EQ(inc.link_lines().size(), 3u);
+  EXPECT_TRUE(inc.forces_collinear(PointRef::a(0), PointRef::b(0), PointRef::b(1)));
+  EXPECT_FALSE(inc.forces_collinear(PointRef::a(0), PointRef::b(1), PointRef::b(2)));
+  EXPECT_EQ(collinearity_disagreements(s, inc), 0);
 }
 
 TEST(ConstraintSystem, ThePapersSeedHasDimensionTwo) {

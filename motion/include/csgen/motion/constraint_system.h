@@ -11,6 +11,7 @@
 // vertex's edge line). The same structure tells the box sign source which
 // predicates the equations force to zero.
 
+#include <cstdint>
 #include <cstddef>
 #include <string>
 #include <vector>
@@ -54,7 +55,8 @@ class IncidenceStructure {
   bool forces_coincident(PointRef p, PointRef q) const { return canonical(p) == canonical(q); }
   bool forces_collinear(PointRef p, PointRef q, PointRef r) const {
     if (collinear_.empty()) return collinear_from_lines(p, q, r);
-    return collinear_[(point_id(p) * points_ + point_id(q)) * points_ + point_id(r)] != 0;
+    const std::size_t bit = (point_id(p) * points_ + point_id(q)) * points_ + point_id(r);
+    return (collinear_[bit >> 6] >> (bit & 63)) & 1;
   }
   // x (a chain vertex) lies, by the equations, on a line through exactly one
   // of A's vertices a and b: then x is in the open segment (a, b) only if it
@@ -75,7 +77,13 @@ class IncidenceStructure {
     return p.body == PointRef::Body::A ? static_cast<std::size_t>(p.index) : a_count_ + static_cast<std::size_t>(p.index);
   }
   std::size_t a_count_ = 0, points_ = 0;
-  std::vector<unsigned char> collinear_;  // forces_collinear for every triple of point ids (a lookup table)
+  // forces_collinear for every ordered triple of point ids, one bit each (a
+  // lookup table: a search keeps one structure per hypothesized CF).
+  std::vector<std::uint64_t> collinear_;
+  void set_collinear(std::size_t x, std::size_t y, std::size_t z) {
+    const std::size_t bit = (x * points_ + y) * points_ + z;
+    collinear_[bit >> 6] |= std::uint64_t(1) << (bit & 63);
+  }
   std::size_t line_through(const Polygon& polygon, std::size_t a, std::size_t b);  // finds or adds
 
   std::vector<int> pinned_;
