@@ -451,17 +451,23 @@ Rational decimal_value(double d, int places) {
 void decimal_bounds(double d, int places, double& lo, double& hi) {
   const std::int64_t digits = decimal_digits(d, places);
   if (std::llabs(digits) >= (std::int64_t(1) << 53)) throw std::logic_error("decimal_bounds: more digits than a double holds exactly");
-  const double m = static_cast<double>(digits);  // exact
-  // The double q nearest D = M / 10^p (within an ulp of it in any rounding
-  // mode; d itself when d came from round_to_decimal, but any d whose
-  // decimal is D gives the same q): then sign(q 10^p - M) = sign(q - D),
-  // exactly: the fma rounds once, and a nonzero q 10^p - M (a multiple of
-  // q's ulp times 10^p, never tiny) keeps its sign.
-  const double q = m / kPowersOfTen[places];
-  const double e = std::fma(q, kPowersOfTen[places], -m);
+  // (Any d whose decimal is D = M / 10^p gives the same bounds.)
+  detail::quotient_bounds(static_cast<double>(digits), kPowersOfTen[places], lo, hi);
+}
+
+namespace detail {
+void quotient_bounds(double numerator, double denominator, double& lo, double& hi) {
+  // q = N / D rounded in whatever mode is set is within an ulp of the
+  // quotient, on one side or the other: sign(q D - N) = sign(q - N / D)
+  // exactly, since the fma rounds once and a nonzero q D - N (a multiple of
+  // q's ulp, never tiny) keeps its sign. The neighbour on the other side
+  // is the other bound; a zero residual: the quotient is q.
+  const double q = numerator / denominator;
+  const double e = std::fma(q, denominator, -numerator);
   lo = e > 0 ? std::nextafter(q, -INFINITY) : q;
   hi = e < 0 ? std::nextafter(q, INFINITY) : q;
 }
+}  // namespace detail
 
 void append_decimal(std::string& out, double d, int places) {
   const std::int64_t m = decimal_digits(d, places);

@@ -17,6 +17,7 @@
 #include <cstdlib>
 #include <functional>
 #include <map>
+#include <stdexcept>
 
 #include "csgen/motion/box_classification.h"
 #include "csgen/motion/newton.h"
@@ -609,9 +610,11 @@ std::optional<PathCandidate> arrival_candidate(const SearchContext& ctx, const s
 
 // ---- departure: every change loses a constraint (or a PC is removed), at s = 0.
 
-DepartureProgress departure_rows_of(const SearchContext& ctx, std::size_t change) {
-  if (ctx.departure_rows.size() == ctx.assignment.changes.size()) return ctx.departure_rows[change];
-  return departure_progress(ctx.scene, ctx.assignment.changes[change]);  // (a context built without them)
+const DepartureProgress& departure_rows_of(const SearchContext& ctx, std::size_t change) {
+  if (ctx.departure_rows.size() != ctx.assignment.changes.size()) {
+    throw std::logic_error("departure_rows_of: the search context was built without its changes' departure rows");
+  }
+  return ctx.departure_rows[change];
 }
 
 // The rank of the gradients of `rows` at q (numeric: it guides the search;
@@ -637,7 +640,7 @@ std::optional<PreparedDeparture> prepare_departure(const SearchContext& ctx, con
     for (std::size_t k = 0; k < ctx.assignment.changes.size(); ++k) {
       const PcChange& c = ctx.assignment.changes[k];
       if (!c.down() || (c.action == PcChange::Action::Remove) != removals) continue;
-      const DepartureProgress d = departure_rows_of(ctx, k);
+      const DepartureProgress& d = departure_rows_of(ctx, k);
       for (std::size_t k = 0; k < d.phi.size(); ++k) progress.push_back({d.phi[k], d.start[k], d.direction[k], d.label, 0});
     }
   }

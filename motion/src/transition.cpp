@@ -264,9 +264,7 @@ TransitionOutcome find_transition(const Scene& scene, const StateAnchor& from, c
       continue;
     }
     SearchContext ctx{scene, from, cf_i, to_cf, a, options, sys_j, scene_size(scene), start_configuration(from)};
-    if (a.direction == ChangeAssignment::Direction::Departure) {
-      for (const auto& c : a.changes) ctx.departure_rows.push_back(c.down() ? departure_progress(scene, c) : DepartureProgress{});
-    }
+    for (const auto& c : a.changes) ctx.departure_rows.push_back(c.down() ? departure_progress(scene, c) : DepartureProgress{});
     if (a.direction == ChangeAssignment::Direction::Arrival) {
       std::string why;
       std::optional<std::vector<std::size_t>> driving = driving_changes(scene, *from.system, sys_j, a, why);

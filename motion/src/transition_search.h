@@ -45,9 +45,9 @@ struct SearchContext {
   std::vector<std::size_t> driving = {};
   // When not every change drives: the CF the driving changes alone give.
   std::optional<ContactFormation> driven_cf = {};
-  // Departures: each change's progress rows (departure_progress; empty for
-  // the changes that gain a constraint), by change index, built once per
-  // search: every variant family's prepared departure reads them.
+  // Each change's departure rows (departure_progress; empty for the changes
+  // that gain a constraint), by change index, built with the context: every
+  // variant family's prepared departure reads them.
   std::vector<DepartureProgress> departure_rows = {};
 
   // The incidence structure of CF_i or CF_j (segments hold one of them).
@@ -119,8 +119,8 @@ bool track_departure(const SearchContext& ctx, PreparedDeparture& prep, const st
                      std::string& reason);
 // how many departure rows may move either way;
 int free_sign_rows(const SearchContext& ctx);
-// change's departure rows: the context's, or built now when it has none.
-DepartureProgress departure_rows_of(const SearchContext& ctx, std::size_t change);
+// a change's departure rows, from the context (built with it).
+const DepartureProgress& departure_rows_of(const SearchContext& ctx, std::size_t change);
 // a float as the exact rational it is;
 Rational exact(double v);
 // the coordinate q_v as a polynomial.

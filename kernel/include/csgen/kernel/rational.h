@@ -59,6 +59,11 @@ namespace detail {
 // (|numerator| and denominator at most 2^53): then one IEEE division gives
 // q correctly rounded in the current rounding mode, with no MPFR detour.
 bool exact_double_ratio(const Rational& q, double& numerator, double& denominator);
+// The tightest double enclosure [lo, hi] of numerator / denominator, both
+// integers that are doubles exactly (at most 2^53, or a power of ten up to
+// 10^22), denominator > 0: one division in any rounding mode and the sign
+// of an exact residual.
+void quotient_bounds(double numerator, double denominator, double& lo, double& hi);
 }  // namespace detail
 
 // Exact rational value of a finite double (every double is a dyadic rational).
