@@ -5,6 +5,7 @@
 #include <atomic>
 #include <cstdio>
 #include <fstream>
+#include <functional>
 #include <map>
 #include <thread>
 #include <sstream>
@@ -384,6 +385,10 @@ bool append_transition_witness(std::string& out, const ContactStateGraph& graph,
   return true;
 }
 
+json state_json(const ContactStateGraph& g, const ContactState& s, bool with_witnesses);
+json transition_json(const ContactStateGraph& g, const Transition& t, bool with_witnesses);
+json graph_head_json(const ContactStateGraph& g);
+
 // Each transition's line: its JSON with the witness spliced in as text.
 std::string transition_line(const ContactStateGraph& graph, const json& item_json, std::size_t i) {
   std::string item = item_json.dump();
@@ -421,14 +426,30 @@ std::string state_line(const ContactStateGraph& graph, const json& item_json, st
 
 // The JSON of graph_to_json without the witnesses, which are spliced in as
 // text (one transition per line), written to `out` as it is made: the
-// transitions' lines in chunks built on several threads (the witnesses are
-// most of the file, 200 MB for the paper example), so that neither the whole
-// text nor all its lines are ever held at once.
+// states' and transitions' lines in chunks built on several threads, each
+// item's JSON made, written and freed within its chunk (the witnesses are
+// most of the file, 200 MB for the paper example, and a whole graph's JSON
+// tree is several times its transitions' size in memory), so that neither
+// the whole text, nor all its lines, nor the whole tree is ever held at once.
 void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads) {
-  // (Not const: each state's and transition's JSON is freed on the thread
-  // that wrote its line; freeing the whole tree at the end ran on one
-  // thread, 0.04 s of the paper example's 0.23 s of writing at 2 threads.)
-  json g = graph_to_json(graph, /*with_witnesses=*/false, threads);
+  auto write_items = [&](std::size_t count, const std::function<std::string(std::size_t)>& line) {
+    out << "[";
+    const std::size_t chunk = 256;
+    std::vector<std::string> lines(chunk);
+    for (std::size_t begin = 0; begin < count; begin += chunk) {
+      const std::size_t n = std::min(chunk, count - begin);
+      parallel_for(n, std::max(1, threads), [&](std::size_t k) { lines[k] = line(begin + k); });
+      for (std::size_t k = 0; k < n; ++k) {
+        out << (begin + k ? ",\n  " : "\n  ") << lines[k];
+        std::string().swap(lines[k]);
+      }
+    }
+    out << (count == 0 ? "]" : "\n ]");
+  };
+  // The keys in graph_to_json's (sorted) order, the two lists in their places.
+  json g = graph_head_json(graph);
+  g["states"] = nullptr;
+  g["transitions"] = nullptr;
   out << "{\n";
   bool first_key = true;
   for (auto it = g.begin(); it != g.end(); ++it) {
@@ -436,32 +457,13 @@ void write_graph(std::ostream& out, const ContactStateGraph& graph, int threads)
     first_key = false;
     out << " " << json(it.key()).dump() << ": ";
     if (it.key() == "transitions") {
-      out << "[";
-      const std::size_t count = it->size(), chunk = 256;
-      std::vector<std::string> lines(chunk);
-      for (std::size_t begin = 0; begin < count; begin += chunk) {
-        const std::size_t n = std::min(chunk, count - begin);
-        parallel_for(n, std::max(1, threads), [&](std::size_t k) {
-          json& item = (*it)[begin + k];
-          lines[k] = transition_line(graph, item, begin + k);
-          item = nullptr;
-        });
-        for (std::size_t k = 0; k < n; ++k) {
-          out << (begin + k ? ",\n  " : "\n  ") << lines[k];
-          std::string().swap(lines[k]);
-        }
-      }
-      out << (count == 0 ? "]" : "\n ]");
-    } else if (it.key() == "states") {
-      out << "[";
-      std::vector<std::string> lines(it->size());  // (the states with their joins' witnesses: a few MB)
-      parallel_for(lines.size(), std::max(1, threads), [&](std::size_t i) {
-        json& item = (*it)[i];
-        lines[i] = state_line(graph, item, i);
-        item = nullptr;
+      write_items(graph.transitions.size(), [&](std::size_t i) {
+        return transition_line(graph, transition_json(graph, graph.transitions[i], /*with_witnesses=*/false), i);
       });
-      for (std::size_t i = 0; i < lines.size(); ++i) out << (i ? ",\n  " : "\n  ") << lines[i];
-      out << (it->empty() ? "]" : "\n ]");
+    } else if (it.key() == "states") {
+      write_items(graph.states.size(), [&](std::size_t i) {
+        return state_line(graph, state_json(graph, graph.states[i], /*with_witnesses=*/false), i);
+      });
     } else {
       std::string block = it->dump(1);
       // Indent the nested block by one more space so it sits under its key.
@@ -565,11 +567,20 @@ json transition_json(const ContactStateGraph& g, const Transition& t, bool with_
 }
 }  // namespace
 
-json graph_to_json(const ContactStateGraph& g, bool with_witnesses, int threads) {
+namespace {
+// Everything of the graph's JSON but its states and transitions.
+json graph_head_json(const ContactStateGraph& g) {
   json j;
   j["format"] = "csgen-graph/1";
   j["generator"] = {{"name", "csgen"}, {"version", "0.1.0"}, {"mode", g.certified ? "certified" : "float-only"}};
   j["scene"] = scene_to_json(g.scene);
+  j["stats"] = stats_to_json(g);
+  return j;
+}
+}  // namespace
+
+json graph_to_json(const ContactStateGraph& g, bool with_witnesses, int threads) {
+  json j = graph_head_json(g);
   // Each state's and transition's JSON on its own (in parallel), then in order.
   std::vector<json> states(g.states.size()), transitions(g.transitions.size());
   parallel_for(states.size(), std::max(1, threads),
@@ -578,7 +589,6 @@ json graph_to_json(const ContactStateGraph& g, bool with_witnesses, int threads)
                [&](std::size_t i) { transitions[i] = transition_json(g, g.transitions[i], with_witnesses); });
   j["states"] = json(std::move(states));
   j["transitions"] = json(std::move(transitions));
-  j["stats"] = stats_to_json(g);
   return j;
 }
 
