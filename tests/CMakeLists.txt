@@ -36,6 +36,8 @@ csgen_test(motion_tests
 csgen_test(graph_tests
   SOURCES graph/graph_test.cpp graph/render_test.cpp graph/completeness_test.cpp graph/validate_test.cpp graph/farm_test.cpp
   LIBS csgen_graph csgen_proofs csgen_testing nlohmann_json::nlohmann_json)
+# farm_test.cpp tests the farm's outcome codec (graph/src/farm_codec.h).
+target_include_directories(graph_tests PRIVATE ${PROJECT_SOURCE_DIR}/graph/src)
 
 csgen_test(proofs_tests
   SOURCES proofs/verify_test.cpp proofs/form_test.cpp

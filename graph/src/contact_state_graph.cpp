@@ -140,9 +140,11 @@ class GraphBuilder {
     int node, rep;
   };
   // A witness as its graph-file text (one zstd frame) and drawing samples:
-  // how it arrives from a farm's process.
+  // the frame written to the witness spool where it was found (on_disk), or
+  // held until the merge writes it (a farm's process sends it to rank 0).
   struct SpooledWitness {
     std::string frame;
+    std::optional<TextSpool::Handle> on_disk;  // (then `frame` is empty)
     std::vector<std::vector<double>> samples;
   };
   // A witness turned into its spooled form where it was found: on the
@@ -150,14 +152,20 @@ class GraphBuilder {
   static SpooledWitness spool_form(const WitnessPath& path) {
     std::string text;
     append_witness_text(text, path);
-    return SpooledWitness{zstd_compress(text), path.samples};
+    return SpooledWitness{zstd_compress(text), std::nullopt, path.samples};
+  }
+  static std::unique_ptr<Rep> on_heap(std::optional<Rep> rep) {
+    return rep ? std::make_unique<Rep>(std::move(*rep)) : nullptr;
   }
   // The result of checking one hypothesis (possibly on a worker thread).
   struct HypothesisResult {
     ContactFormation to;
     TransitionOutcome outcome;
     std::optional<SpooledWitness> witness;  // (farm: the outcome has no path, rank 0 this)
-    std::optional<Rep> new_state;       // the reached CF's first representative, when it is no state yet
+    // The reached CF's first representative, when it is no state yet (on
+    // the heap: a batch holds a result for each of its hypotheses, and
+    // most have none).
+    std::unique_ptr<Rep> new_state;
     std::string new_state_failure;
     std::vector<double> typical;        // where the motion ended, walked into the CF
     bool joined = false;                // typical joins a representative the reached state had ...
@@ -181,6 +189,8 @@ class GraphBuilder {
   void parallel_for(std::size_t count, F&& f);
   std::shared_ptr<const ConstraintSystem> system_for(const ContactFormation& cf);
   void prepare_systems(std::vector<ContactFormation> cfs);
+  // A system prepare_systems built, read on any thread (logic_error when it did not).
+  const std::shared_ptr<const ConstraintSystem>& prepared_system(const ContactFormation& cf) const;
   int add_node(const ContactFormation& cf, Rep rep, int seed_index, bool is_seed);
   bool add_representative(int id, const std::vector<double>& q);
   bool joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const;
@@ -216,7 +226,9 @@ class GraphBuilder {
   std::map<ContactFormation, int> index_;
   // Every CF's constraint system, built once (serially, or in parallel by
   // prepare_systems before a parallel phase reads it) and shared by the
-  // states and every hypothesis into the CF: immutable once built.
+  // states and every hypothesis into the CF: immutable once built. (Kept for
+  // the whole run: a failed hypothesis is retried from a state's further
+  // representatives rounds later, and the reverse pass retries them all.)
   std::map<ContactFormation, std::shared_ptr<const ConstraintSystem>> systems_;
   std::deque<WorkItem> frontier_;
   std::mutex stats_mutex_;
@@ -259,6 +271,12 @@ void GraphBuilder::parallel_for(std::size_t count, F&& f) {
 std::shared_ptr<const ConstraintSystem> GraphBuilder::system_for(const ContactFormation& cf) {
   auto it = systems_.find(cf);
   if (it == systems_.end()) it = systems_.emplace(cf, std::make_shared<const ConstraintSystem>(scene_, cf)).first;
+  return it->second;
+}
+
+const std::shared_ptr<const ConstraintSystem>& GraphBuilder::prepared_system(const ContactFormation& cf) const {
+  auto it = systems_.find(cf);
+  if (it == systems_.end()) throw std::logic_error("no system prepared for " + to_string(cf));
   return it->second;
 }
 
@@ -345,7 +363,7 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
   // the path's end).
   t.samples = farm::drawing_subset(o.samples);
   if (spooled) {
-    t.witness_spooled = spool().append_frame(spooled->frame);
+    t.witness_spooled = spooled->on_disk ? *spooled->on_disk : spool().append_frame(spooled->frame);
     t.witness_samples = std::move(spooled->samples);
   }
   graph_.transitions.push_back(std::move(t));
@@ -572,7 +590,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     TransitionOptions o = options_for(item);
     if (!walks[task.item].empty()) o.approach_walks = &walks[task.item];
     return find_transition(scene_, anchor(nodes_[std::size_t(item.node)], item.rep, float_cert), task.to, o,
-                           systems_.at(task.to).get());
+                           prepared_system(task.to).get());
   };
   if (options_.farm) {
     search_on_farm(tasks, results, samples, [&](const Task& task, std::vector<std::vector<double>>* sampled) {
@@ -583,6 +601,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       return search(task);
     });
   } else {
+    TextSpool* const spooled = options_.compact_witnesses ? &spool() : nullptr;  // (made before the threads share it)
     parallel_for(tasks.size(), [&](std::size_t k) {
       const Task& task = tasks[k];
       if (task.sampling) {
@@ -595,9 +614,16 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       // compaction pass after the batch, which scaled 1.46x on 2 threads,
       // and no copy of it in the serial merge.)
       if (options_.compact_witnesses && results[k].outcome.path) {
-        results[k].witness = spool_form(*results[k].outcome.path);
+        SpooledWitness w = spool_form(*results[k].outcome.path);
+        w.on_disk = spooled->append_frame(w.frame);
+        w.frame = std::string();
+        results[k].witness = std::move(w);
         results[k].outcome.path.reset();
       }
+      // Only the drawing subset of the numeric path is kept (add_transition's;
+      // the subset of a subset is itself): a batch holds every result of the
+      // frontier until the merge.
+      results[k].outcome.samples = farm::drawing_subset(results[k].outcome.samples);
     });
   }
   st_.seconds_transitions += since(t_t);
@@ -621,11 +647,11 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     HypothesisResult& res = results[k];
     const WorkItem& item = batch[tasks[k].item];
     const int target = find_node(res.to);
-    const ConstraintSystem& sys_j = *systems_.at(res.to);
+    const ConstraintSystem& sys_j = *prepared_system(res.to);
     res.typical = random_walk(scene_, sys_j, res.outcome.endpoint_float, size_, 6, 0.03,
                               unsigned(options_.seed) * 104729u + unsigned(k) + 7919u * unsigned(item.node) + 7u * unsigned(item.rep));
     if (role[k] == Role::Creates) {
-      res.new_state = certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure);
+      res.new_state = on_heap(certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure));
     } else if (role[k] == Role::Existing) {
       const Node& t = nodes_[std::size_t(target)];
       res.reps_seen = t.reps.size();
@@ -684,7 +710,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       // earlier one's certification failed: certified here, in order).
       if (role[k] != Role::Creates && options_.certify) {
         const ConstraintSystem& sys_j = *system_for(res.to);
-        res.new_state = certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure);
+        res.new_state = on_heap(certified_rep(sys_j, res.typical, &res.outcome.endpoint_float, &res.new_state_failure));
       }
       if (options_.certify && !res.new_state) {
         ++st_.state_certificate_failed;
@@ -847,7 +873,7 @@ bool GraphBuilder::reverse_arrivals() {
   const auto t_r = Clock::now();
   parallel_for(attempts.size(), [&](std::size_t k) {
     Attempt& a = attempts[k];
-    const ConstraintSystem& sys_j = *systems_.at(a.to);
+    const ConstraintSystem& sys_j = *prepared_system(a.to);
     if (!sys_j.incidences().contradictions().empty() || sys_j.dimension() < 0) return;
     if (a.failure.unrealizable) return;  // (no certificate can exist; k, and so the seeds, unchanged)
     std::vector<double> guess = a.failure.endpoint;
@@ -863,7 +889,7 @@ bool GraphBuilder::reverse_arrivals() {
     a.rep = certified_rep(sys_j, typical, &guess, nullptr);
     if (!a.rep) return;
     StateCertificate float_cert;
-    Node tmp{ContactState{}, systems_.at(a.to), {*a.rep}, std::nullopt, {}};
+    Node tmp{ContactState{}, prepared_system(a.to), {*a.rep}, std::nullopt, {}};
     tmp.state.cf = a.to;
     TransitionOptions to_opts;
     to_opts.certify = options_.certify;

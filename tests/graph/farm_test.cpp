@@ -21,6 +21,7 @@
 #include "csgen/graph/graph_io.h"
 #include "csgen/graph/work_farm.h"
 #include "csgen/kernel/scene_io.h"
+#include "farm_codec.h"  // (graph/src: the outcome codec and its drawing subset)
 
 namespace csgen {
 namespace {
@@ -198,6 +199,26 @@ TEST(Farm, TheOtherProcessesCountersAreAddedToRankZeros) {
   const nlohmann::json farmed = without_timing(nlohmann::json::parse(file0));
   EXPECT_EQ(farmed["transitions"], one["transitions"]);
   EXPECT_LT(farmed["stats"]["krawczyk"]["double_tests"].get<long>(), one["stats"]["krawczyk"]["double_tests"].get<long>());
+}
+
+// The drawing subset of a numeric path is taken twice: where the search
+// finds the motion (the batch keeps only it until the merge) and in the
+// graph (add_transition, and the farm's codec). That is the same only if a
+// subset's subset is itself. By hand: the subset of n > 0 samples is those
+// at k (n - 1) / 11 for k = 0..11, so it always has 12 (repeating samples
+// when n < 12), the first and the last among them; of 12 samples those are
+// k * 11 / 11 = k, all of them in order. No samples give none.
+TEST(DrawingSubset, IsItsOwnSubsetAndKeepsBothEnds) {
+  for (std::size_t n = 0; n <= 40; ++n) {
+    std::vector<std::vector<double>> path;
+    for (std::size_t i = 0; i < n; ++i) path.push_back({double(i), -double(i)});
+    const auto once = farm::drawing_subset(path);
+    ASSERT_EQ(once.size(), n == 0 ? 0u : 12u) << n;
+    if (n == 0) continue;
+    EXPECT_EQ(once.front(), path.front()) << n;
+    EXPECT_EQ(once.back(), path.back()) << n;
+    EXPECT_EQ(farm::drawing_subset(once), once) << n;
+  }
 }
 
 }  // namespace
