@@ -196,7 +196,7 @@ class GraphBuilder {
   bool joins_any(const Node& n, const std::vector<double>& q, std::size_t from_rep) const;
   std::optional<Rep> certified_rep(const ConstraintSystem& sys, const std::vector<double>& q,
                                    const std::vector<double>* fallback, std::string* failure) const;
-  void add_transition(int from, int to, int from_rep, const TransitionOutcome& o,
+  void add_transition(int from, int to, int from_rep, TransitionOutcome&& o,
                       std::optional<SpooledWitness> spooled = std::nullopt);
   TextSpool& spool();
   void compact_witnesses();
@@ -344,7 +344,7 @@ bool GraphBuilder::add_representative(int id, const std::vector<double>& q) {
   return true;
 }
 
-void GraphBuilder::add_transition(int from, int to, int from_rep, const TransitionOutcome& o,
+void GraphBuilder::add_transition(int from, int to, int from_rep, TransitionOutcome&& o,
                                   std::optional<SpooledWitness> spooled) {
   if (o.status == TransitionOutcome::Status::Valid) {
     ++st_.geometrically_valid;
@@ -356,12 +356,13 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, const Transiti
   t.to = to;
   t.assignment = *o.assignment;
   t.variant = o.variant;
-  t.witness = o.path;
+  t.witness = std::move(o.path);
   t.from_representative = from_rep;
   t.certified = options_.certify && o.status == TransitionOutcome::Status::Valid;
   // A handful of configurations along the path for drawing (the last is
-  // the path's end).
-  t.samples = farm::drawing_subset(o.samples);
+  // the path's end). The subset of 12 samples is themselves, so the
+  // batch's subsets (expand_batch) move in.
+  t.samples = o.samples.empty() || o.samples.size() == 12 ? std::move(o.samples) : farm::drawing_subset(o.samples);
   if (spooled) {
     t.witness_spooled = spooled->on_disk ? *spooled->on_disk : spool().append_frame(spooled->frame);
     t.witness_samples = std::move(spooled->samples);
@@ -616,7 +617,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       if (options_.compact_witnesses && results[k].outcome.path) {
         SpooledWitness w = spool_form(*results[k].outcome.path);
         w.on_disk = spooled->append_frame(w.frame);
-        w.frame = std::string();
+        std::string().swap(w.frame);  // (its memory freed: assigning an empty string keeps it)
         results[k].witness = std::move(w);
         results[k].outcome.path.reset();
       }
@@ -725,7 +726,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
     } else if (role[k] == Role::Joins || !res.joined) {
       candidates.push_back({to, res.typical, role[k] == Role::Joins ? 0 : res.reps_seen});
     }
-    add_transition(id, to, item.rep, o, std::move(res.witness));
+    add_transition(id, to, item.rep, std::move(res.outcome), std::move(res.witness));
   }
   // Candidates for further representatives: whether a route joins each to
   // the representatives its state had (in parallel), then, in order, the
@@ -839,7 +840,7 @@ void GraphBuilder::reverse_pass() {
     else --st_.uncertified;
     failed_.erase({r.from, to_cf});
     ++st_.found_by_reverse_end;
-    add_transition(r.from, r.to, 0, r.outcome);
+    add_transition(r.from, r.to, 0, TransitionOutcome(r.outcome));
   }
 }
 
@@ -910,8 +911,7 @@ bool GraphBuilder::reverse_arrivals() {
     // j -> i, a departure found from j's representative (counted as valid
     // when j's hypotheses are counted at its expansion); and i -> j, the
     // hypothesis that failed, now valid as its reverse.
-    TransitionOutcome departure = a.outcome;
-    add_transition(j, a.from, 0, departure);
+    add_transition(j, a.from, 0, TransitionOutcome(a.outcome));
     --st_.geometrically_valid;  // (see expand: counted with j's hypotheses)
     const int departure_id = int(graph_.transitions.size()) - 1;
     if (a.failure.status == TransitionOutcome::Status::Rejected) --st_.rejected;

@@ -208,6 +208,22 @@ bool IncidenceStructure::forces_outside_open_segment(PointRef x, PointRef a, Poi
   return false;
 }
 
+namespace {
+// |p(k+1) - pk|^2 - l^2: the same row in every system of the chain, built
+// once per thread and link (copies share their terms: a search keeps a
+// system for every CF it hypothesizes, and these rows were half of their
+// memory). The cache is bounded, for processes that build many scenes.
+QuadraticPolynomial link_length_polynomial(std::size_t k, const Rational& length_squared) {
+  thread_local std::map<std::pair<std::size_t, Rational>, QuadraticPolynomial> built;
+  auto key = std::make_pair(k, length_squared);
+  if (auto it = built.find(key); it != built.end()) return it->second;
+  if (built.size() >= 256) built.clear();
+  QuadraticPolynomial p = squared_distance_polynomial(AffinePoint::chain_vertex(k), AffinePoint::chain_vertex(k + 1));
+  p.add_constant(-length_squared);
+  return built.emplace(std::move(key), std::move(p)).first->second;
+}
+}  // namespace
+
 ConstraintSystem::ConstraintSystem(const Scene& scene, const ContactFormation& cf)
     : cf_(cf), incidences_(scene, cf), variables_(2 * scene.chain.vertex_count()) {
   const Polygon& poly = scene.polygon;
@@ -220,9 +236,7 @@ ConstraintSystem::ConstraintSystem(const Scene& scene, const ContactFormation& c
         squared_distance(poly.vertex(std::size_t(pk)), poly.vertex(std::size_t(pk1))) == chain.length_squared(k)) {
       continue;  // both ends pinned, length already right: the equation is implied
     }
-    QuadraticPolynomial p = squared_distance_polynomial(AffinePoint::chain_vertex(k), AffinePoint::chain_vertex(k + 1));
-    p.add_constant(-chain.length_squared(k));
-    equations_.push_back({std::move(p), "length e" + std::to_string(k)});
+    equations_.push_back({link_length_polynomial(k, chain.length_squared(k)), "length e" + std::to_string(k)});
   }
   // Pins: two linear equations each.
   for (std::size_t j = 0; j < chain.vertex_count(); ++j) {

@@ -133,6 +133,23 @@ TEST(ConstraintSystem, EquationsAreTheIncidencePolynomials) {
   EXPECT_EQ(ev.dimension(), 4);
 }
 
+TEST(ConstraintSystem, LengthRowsAreEachChainsOwn) {
+  // The link-length rows are built once per thread and (link, length^2)
+  // and shared: systems of two chains built one after another on this
+  // thread must each get their own. Link e0 of length 1 and of length 3:
+  // (x1 - x0)^2 + (y1 - y0)^2 - l^2 with l^2 = 1 and 9; and the paper's
+  // e0 (4.8^2 = 23.04) again after both, and after a system that changed
+  // nothing of it.
+  Scene one = testing::make_scene({{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {Rational(1), Rational(1)});
+  Scene three = testing::make_scene({{0, 0}, {2, 0}, {2, 2}, {0, 2}}, {Rational(3), Rational(1)});
+  const std::string rest = " + x0*x0 - 2*x0*x1 + y0*y0 - 2*y0*y1 + x1*x1 + y1*y1";
+  EXPECT_EQ(system_of(builtin_paper_scene(), "{v0-e0}").equations()[0].poly.to_string(), "-23.04" + rest);
+  EXPECT_EQ(system_of(one, "{v0-e0}").equations()[0].poly.to_string(), "-1" + rest);
+  EXPECT_EQ(system_of(three, "{v0-e0}").equations()[0].poly.to_string(), "-9" + rest);
+  EXPECT_EQ(system_of(one, "{e1-v2}").equations()[0].poly.to_string(), "-1" + rest);
+  EXPECT_EQ(system_of(builtin_paper_scene(), "{v1-v0}").equations()[0].poly.to_string(), "-23.04" + rest);
+}
+
 TEST(ConstraintSystem, CornerWrapDropsTheImpliedLineEquations) {
   // Square A, two links of length 1 wrapped around the corner v1 = (2,0):
   // {e0-e0, e1-e1, v1-v1}. Naively 2 + 2 + 2 incidence equations, but the pin
