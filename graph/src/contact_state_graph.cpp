@@ -66,6 +66,13 @@ std::vector<int> Transition::categories() const {
   return out;
 }
 
+std::vector<std::vector<double>> witness_samples(const ContactStateGraph& graph, const Transition& t) {
+  if (t.witness) return t.witness->samples;
+  if (!t.witness_samples_spooled) return {};
+  if (!graph.witness_spool) throw std::logic_error("spooled witness samples without the graph's spool");
+  return farm::decode_samples(graph.witness_spool->read(*t.witness_samples_spooled), "witness samples");
+}
+
 int ContactStateGraph::find(const ContactFormation& cf) const {
   for (const auto& s : states)
     if (s.cf == cf) return s.id;
@@ -140,19 +147,26 @@ class GraphBuilder {
     int node, rep;
   };
   // A witness as its graph-file text (one zstd frame) and drawing samples:
-  // the frame written to the witness spool where it was found (on_disk), or
-  // held until the merge writes it (a farm's process sends it to rank 0).
+  // held until the merge writes them to the witness spool (a farm's process
+  // sends them to rank 0), or written there where they were found
+  // (to_disk: then only the handles are held).
   struct SpooledWitness {
     std::string frame;
-    std::optional<TextSpool::Handle> on_disk;  // (then `frame` is empty)
     std::vector<std::vector<double>> samples;
+    std::optional<TextSpool::Handle> on_disk, samples_on_disk;
   };
+  static void to_disk(SpooledWitness& w, TextSpool& spool) {
+    if (!w.on_disk) w.on_disk = spool.append_frame(w.frame);
+    if (!w.samples_on_disk) w.samples_on_disk = spool.append(farm::encode_samples(w.samples));
+    std::string().swap(w.frame);  // (assigning an empty string would keep the memory)
+    std::vector<std::vector<double>>().swap(w.samples);
+  }
   // A witness turned into its spooled form where it was found: on the
   // thread (or process) that certified it, while the others search.
   static SpooledWitness spool_form(const WitnessPath& path) {
     std::string text;
     append_witness_text(text, path);
-    return SpooledWitness{zstd_compress(text), std::nullopt, path.samples};
+    return SpooledWitness{zstd_compress(text), path.samples, std::nullopt, std::nullopt};
   }
   static std::unique_ptr<Rep> on_heap(std::optional<Rep> rep) {
     return rep ? std::make_unique<Rep>(std::move(*rep)) : nullptr;
@@ -364,8 +378,9 @@ void GraphBuilder::add_transition(int from, int to, int from_rep, TransitionOutc
   // batch's subsets (expand_batch) move in.
   t.samples = o.samples.empty() || o.samples.size() == 12 ? std::move(o.samples) : farm::drawing_subset(o.samples);
   if (spooled) {
-    t.witness_spooled = spooled->on_disk ? *spooled->on_disk : spool().append_frame(spooled->frame);
-    t.witness_samples = std::move(spooled->samples);
+    to_disk(*spooled, spool());
+    t.witness_spooled = spooled->on_disk;
+    t.witness_samples_spooled = spooled->samples_on_disk;
   }
   graph_.transitions.push_back(std::move(t));
   nodes_[std::size_t(from)].reached.insert(nodes_[std::size_t(to)].state.cf);
@@ -387,8 +402,9 @@ void GraphBuilder::compact_witnesses() {
     Transition& t = ts[compacted_ + k];
     if (!t.witness) return;
     SpooledWitness w = spool_form(*t.witness);
-    t.witness_spooled = out.append_frame(w.frame);
-    t.witness_samples = std::move(w.samples);
+    to_disk(w, out);
+    t.witness_spooled = w.on_disk;
+    t.witness_samples_spooled = w.samples_on_disk;
     t.witness.reset();
   });
   compacted_ = ts.size();
@@ -616,8 +632,7 @@ void GraphBuilder::expand_batch(const std::vector<WorkItem>& batch) {
       // and no copy of it in the serial merge.)
       if (options_.compact_witnesses && results[k].outcome.path) {
         SpooledWitness w = spool_form(*results[k].outcome.path);
-        w.on_disk = spooled->append_frame(w.frame);
-        std::string().swap(w.frame);  // (its memory freed: assigning an empty string keeps it)
+        to_disk(w, *spooled);
         results[k].witness = std::move(w);
         results[k].outcome.path.reset();
       }

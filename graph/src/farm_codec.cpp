@@ -30,6 +30,20 @@ std::vector<std::vector<double>> drawing_subset(const std::vector<std::vector<do
   return out;
 }
 
+std::string encode_samples(const std::vector<std::vector<double>>& samples) {
+  ByteWriter w;
+  w.u64(samples.size());
+  for (const auto& q : samples) w.doubles(q);
+  return w.take();
+}
+
+std::vector<std::vector<double>> decode_samples(std::string_view bytes, const char* what) {
+  ByteReader r(bytes, what);
+  std::vector<std::vector<double>> out;
+  for (std::uint64_t n = r.u64(); n > 0; --n) out.push_back(r.doubles());
+  return out;
+}
+
 std::string encode_outcome(const TransitionOutcome& o) {
   ByteWriter w;
   w.u64(std::uint64_t(o.status));

@@ -26,4 +26,9 @@ void decode_counters(std::string_view bytes, KrawczykStats& k, TransitionStats& 
 // The 12 drawing samples a transition keeps of an outcome's samples.
 std::vector<std::vector<double>> drawing_subset(const std::vector<std::vector<double>>& samples);
 
+// Configurations as bytes (doubles as their bits) and back; decode_samples
+// throws std::runtime_error on bytes that are not such a list.
+std::string encode_samples(const std::vector<std::vector<double>>& samples);
+std::vector<std::vector<double>> decode_samples(std::string_view bytes, const char* what);
+
 }  // namespace csgen::farm

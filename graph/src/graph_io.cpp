@@ -492,12 +492,13 @@ namespace {
 // certified as another's reverse the reverse's samples backwards, and a
 // float-only one the numeric path's.
 std::vector<std::vector<double>> drawn_samples(const ContactStateGraph& g, const Transition& t) {
-  if (t.witness) return t.witness->samples;
-  if (t.witness_spooled) return t.witness_samples;
+  if (t.witness || t.witness_spooled) return witness_samples(g, t);
   if (t.reverse_of >= 0) {
     const Transition& r = g.transitions[std::size_t(t.reverse_of)];
-    if (r.witness) return {r.witness->samples.rbegin(), r.witness->samples.rend()};
-    if (r.witness_spooled) return {r.witness_samples.rbegin(), r.witness_samples.rend()};
+    if (r.witness || r.witness_spooled) {
+      std::vector<std::vector<double>> s = witness_samples(g, r);
+      return {s.rbegin(), s.rend()};
+    }
   }
   return t.samples;
 }

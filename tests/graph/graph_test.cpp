@@ -345,27 +345,37 @@ TEST(Graph, CompactWitnessesWriteTheSameFile) {
   // Issue 16: with compact_witnesses (what `csgen generate` uses) each
   // witness is kept only as its graph-file text, compressed into the
   // graph's witness spool (a temporary file), once its BFS
-  // round is merged. The file must not change: the same JSON, timings
-  // aside, witnesses and their drawing samples included (the channel
-  // scene, 140 transitions).
+  // round is merged, and its drawing samples in another frame. The file
+  // must not change: the same JSON, timings aside, witnesses and their
+  // drawing samples included (the channel scene, 140 transitions); nor
+  // what witness_samples() reads for each transition.
   const Scene s = scene("channel.json");
-  auto text = [&s](bool compact) {
+  std::vector<std::vector<std::vector<double>>> drawn[2];
+  auto text = [&s, &drawn](bool compact) {
     GenerateOptions o;
     o.compact_witnesses = compact;
     const ContactStateGraph g = generate_graph(s, o);
-    std::size_t kept = 0, packed = 0;
+    std::size_t kept = 0, packed = 0, samples_packed = 0;
     for (const auto& t : g.transitions) {
       kept += t.witness.has_value();
       packed += t.witness_spooled.has_value();
+      samples_packed += t.witness_samples_spooled.has_value();
+      drawn[compact].push_back(witness_samples(g, t));
     }
     // Every certified transition's witness is in the one form asked for.
     EXPECT_EQ(compact ? kept : packed, 0u);
     EXPECT_GT(compact ? packed : kept, 0u);
+    EXPECT_EQ(samples_packed, packed);
     return without_seconds(nlohmann::json::parse(graph_file_text(g, 2)));
   };
   const nlohmann::json full = text(false);
   EXPECT_EQ(full.at("transitions").size(), 140u);
   EXPECT_EQ(text(true), full);
+  EXPECT_EQ(drawn[1], drawn[0]);
+  // (A witness's 12 samples are drawn inside its tubes: none is empty.)
+  for (std::size_t i = 0; i < drawn[0].size(); ++i)
+    if (full["transitions"][i]["certified"].get<bool>() && !full["transitions"][i].contains("reverse_of"))
+      EXPECT_FALSE(drawn[0][i].empty()) << i;
 }
 
 TEST(Graph, WitnessTextHoldsTheSegmentsAsTheirJsonForms) {

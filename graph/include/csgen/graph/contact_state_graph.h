@@ -66,10 +66,10 @@ struct Transition {
   std::optional<WitnessPath> witness;     // certified mode
   // GenerateOptions::compact_witnesses: the witness kept only as the graph
   // file's text of it, one zstd frame in the graph's witness spool (on
-  // disk: ContactStateGraph::witness_spool), and its drawing samples;
-  // `witness` is then empty.
+  // disk: ContactStateGraph::witness_spool), and its drawing samples in
+  // another (read by witness_samples()); `witness` is then empty.
   std::optional<TextSpool::Handle> witness_spooled;
-  std::vector<std::vector<double>> witness_samples;
+  std::optional<TextSpool::Handle> witness_samples_spooled;
   std::vector<std::vector<double>> samples;  // a few configurations along the path, for drawing
   bool certified = false;                 // false: float-only, or kept uncertified on request
   int from_representative = 0;            // the representative of `from` its witness starts at (-1: reverse_of)
@@ -135,6 +135,10 @@ struct ContactStateGraph {
   // Undirected adjacency: neighbours of each state.
   std::vector<std::vector<int>> adjacency() const;
 };
+
+// The drawing samples of t's own witness (points inside its tubes), from
+// memory or from the graph's spool; none when t has no witness of its own.
+std::vector<std::vector<double>> witness_samples(const ContactStateGraph& graph, const Transition& t);
 
 struct GenerateProgress {
   std::size_t states = 0, frontier = 0, hypotheses_checked = 0;
