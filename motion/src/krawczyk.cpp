@@ -135,14 +135,15 @@ KrawczykResult krawczyk_test_double(const SquareSystem& sys, const Box& box, con
 KrawczykResult krawczyk_test_mpfi(const SquareSystem& sys, const Box& box, const std::vector<Rational>& centre,
                                   const RationalMatrix& Ym, int bits) {
   const std::size_t n = sys.size();
-  if (box.size() != n || centre.size() != n || Ym.a.size() != n * n) return KrawczykResult{};  // (a double-only Y: no test)
+  if (box.size() != n || centre.size() != n || (Ym.doubles.size() != n * n && Ym.a.size() != n * n))
+    return KrawczykResult{};  // sizes that do not match the system prove nothing
   MpfiPrecisionScope scope(bits);
   std::vector<MpfiInterval> X, xt, Y;
   for (std::size_t i = 0; i < n; ++i) {
     X.emplace_back(box.lo[i], box.hi[i], bits);
     xt.emplace_back(centre[i], bits);
   }
-  for (std::size_t k = 0; k < n * n; ++k) Y.emplace_back(Ym.a[k], bits);
+  for (std::size_t k = 0; k < n * n; ++k) Y.emplace_back(Ym.a.empty() ? Rational(Ym.doubles[k]) : Ym.a[k], bits);
   KrawczykResult r = krawczyk_core(
       sys, X, xt, Y, [bits](const Term& t) { return MpfiInterval(t.c, bits); },
       [&](const MpfiInterval& k, std::size_t i) { return k.lower_exact() > box.lo[i] && k.upper_exact() < box.hi[i]; },
@@ -191,19 +192,10 @@ std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, s
   return out;
 }
 
-std::optional<RationalMatrix> double_only_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
+std::optional<RationalMatrix> double_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
   std::optional<std::vector<double>> inv = float_inverse(jacobian(sys, q), sys.size());
   if (!inv) return std::nullopt;
   return RationalMatrix{sys.size(), {}, std::move(*inv)};
-}
-
-std::optional<RationalMatrix> double_preconditioner(const SquareSystem& sys, const std::vector<double>& q) {
-  const std::size_t n = sys.size();
-  std::optional<std::vector<double>> inv = float_inverse(jacobian(sys, q), n);
-  if (!inv) return std::nullopt;
-  RationalMatrix Y{n, {}, std::move(*inv)};
-  for (double y : Y.doubles) Y.a.push_back(rational_from_double(y));
-  return Y;
 }
 
 namespace {

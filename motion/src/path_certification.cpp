@@ -300,7 +300,7 @@ bool tighten_at_one(const PathSegment& seg, const Tube& last, const std::vector<
   PointOnPath p = point_on(seg, guess, 1.0);
   if (!p.ok) return false;
   const SquareSystem g1 = at(seg, Rational(1));
-  std::optional<RationalMatrix> Y = double_only_preconditioner(g1, p.q);
+  std::optional<RationalMatrix> Y = double_preconditioner(g1, p.q);
   if (!Y) return false;
   std::vector<Rational> c;
   for (double rel : relative_radii) {
@@ -323,7 +323,7 @@ bool point_krawczyk_at_one(const PathSegment& seg, const Tube& last, const Box& 
   const SquareSystem g1 = at(seg, Rational(1));
   std::vector<double> c;
   for (const auto& v : centre) c.push_back(to_double(v));
-  std::optional<RationalMatrix> Y = double_only_preconditioner(g1, c);
+  std::optional<RationalMatrix> Y = double_preconditioner(g1, c);
   return Y && krawczyk_test_double(g1, box, centre, *Y).passed;
 }
 

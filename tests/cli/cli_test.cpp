@@ -207,15 +207,17 @@ TEST(Cli, GenerateFromAnUnrealizableSeedIsABadInput) {
 TEST(Cli, AnExhaustedResourceIsExitThree) {
   // DESIGN §6: exit 3 for an internal error or an exhausted resource, never
   // 1 (which verify uses for a refutation). 60 MB of address space is far
-  // below what the paper example needs (about 400 MB), so an allocation
-  // fails within seconds; the command must say so in one line and exit 3,
-  // writing nothing.
+  // below what comb_five_links needs (its resident size passes 60 MB within
+  // 5 s and grows to hundreds; the paper example now fits in it, issue 16),
+  // so an allocation fails within seconds; the command must say so in one
+  // line and exit 3, writing nothing.
 #ifdef __SANITIZE_ADDRESS__
   GTEST_SKIP() << "AddressSanitizer reserves terabytes of address space for its shadow: ulimit -v cannot run an "
                   "instrumented csgen at all (it crashes at start; make sanitize, 2026-12-20)";
 #endif
   const std::string out = ::testing::TempDir() + "/csgen_oom_" + std::to_string(getpid()) + ".json";
-  const std::string cmd = "ulimit -v 60000; " + std::string(CSGEN_BINARY) + " generate -q -o " + out;
+  const std::string cmd =
+      "ulimit -v 60000; " + std::string(CSGEN_BINARY) + " generate " + scene("comb_five_links.json") + " -q -o " + out;
   CommandResult limited = run_shell(cmd);
   EXPECT_EQ(limited.code, 3) << limited.err;
   EXPECT_EQ(limited.err, "csgen: internal error: out of memory\n");

@@ -148,6 +148,17 @@ TEST(CertifySoundness, ABoxThatMissesTheZeroIsRejected) {
   ConstraintSystem sys(s, seed);
   SquareSystem square = make_square(sys, c.slices);
   EXPECT_TRUE(krawczyk_test_double(square, c.box, c.centre, c.preconditioner).passed);
+  // Its preconditioner is the float inverse's doubles only (each double is
+  // its entry's exact value: the run keeps every state's certificate, and
+  // n^2 rationals were most of one); the MPFI test reads them exactly and
+  // decides as with the rationals filled in.
+  EXPECT_TRUE(c.preconditioner.a.empty());
+  ASSERT_EQ(c.preconditioner.doubles.size(), square.size() * square.size());
+  RationalMatrix with_rationals = c.preconditioner;
+  for (double y : c.preconditioner.doubles) with_rationals.a.push_back(Rational(y));
+  EXPECT_TRUE(krawczyk_test_mpfi(square, c.box, c.centre, c.preconditioner, 128).passed);
+  EXPECT_TRUE(krawczyk_test_mpfi(square, c.box, c.centre, with_rationals, 128).passed);
+  EXPECT_EQ(c.preconditioner.at(0, 1), with_rationals.a[1]);
   // Shift the box by three radii in x0: it no longer contains the zero.
   Box shifted = c.box;
   Rational shift = 3 * c.box.max_radius();

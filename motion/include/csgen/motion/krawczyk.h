@@ -47,12 +47,14 @@ struct DoubleBox {
 
 // A dense n x n matrix of exact rationals (row major). When every entry is a
 // double (a preconditioner computed in floating point), `doubles` holds them
-// so that double-interval tests need no conversions.
+// and `a` is empty: each double is the entry's exact value, so no test
+// needs the rationals (a state keeps its certificate's matrix for the whole
+// run, and n^2 rationals were most of it).
 struct RationalMatrix {
   std::size_t n = 0;
-  std::vector<Rational> a;
-  std::vector<double> doubles;  // empty, or exactly a
-  const Rational& at(std::size_t i, std::size_t j) const { return a[i * n + j]; }
+  std::vector<Rational> a;      // the entries, or empty when `doubles` holds them
+  std::vector<double> doubles;  // empty, or exactly the entries
+  Rational at(std::size_t i, std::size_t j) const { return a.empty() ? Rational(doubles[i * n + j]) : a[i * n + j]; }
 };
 
 struct KrawczykResult {
@@ -75,11 +77,9 @@ std::vector<double> jacobian(const SquareSystem& system, const std::vector<doubl
 // The inverse of a row-major n x n float matrix; nullopt when it is
 // numerically singular (rcond < 1e-14) or not finite.
 std::optional<std::vector<double>> float_inverse(const std::vector<double>& J, std::size_t n);
-// Y ~ J(q)^-1 in double; nullopt when J is numerically singular.
+// Y ~ J(q)^-1 in double (its doubles only); nullopt when J is numerically
+// singular.
 std::optional<RationalMatrix> double_preconditioner(const SquareSystem& system, const std::vector<double>& q);
-// The same Y with its doubles only (no rationals): enough for
-// krawczyk_test_double, which reads only those.
-std::optional<RationalMatrix> double_only_preconditioner(const SquareSystem& system, const std::vector<double>& q);
 // Newton refinement of a centre and Y ~ J^-1 at `bits` precision (MPFR),
 // iterated until the step is below 2^-(bits - 8) relative to the centre's
 // scale (at most `iterations` steps; near-singular systems converge slowly).
