@@ -114,7 +114,16 @@ std::string read_file_head(const std::string& path, std::size_t n) {
 bool wants_zstd(const std::string& path) { return path.size() >= 4 && path.compare(path.size() - 4, 4, ".zst") == 0; }
 
 std::string zstd_compress(std::string_view text, int level) {
-  const Compressor cctx = new_compressor(level);
+  // One context per thread and level, reused: a generation compresses two
+  // small frames a transition (its witness and its drawing samples), and a
+  // fresh context's set-up cost more than compressing them. (ZSTD_compress2
+  // starts a new frame with the context's parameters: the same bytes.)
+  thread_local Compressor cctx(nullptr, ZSTD_freeCCtx);
+  thread_local int cctx_level = 0;
+  if (!cctx || cctx_level != level) {
+    cctx = new_compressor(level);
+    cctx_level = level;
+  }
   std::string out(ZSTD_compressBound(text.size()), '\0');
   const std::size_t n = ZSTD_compress2(cctx.get(), out.data(), out.size(), text.data(), text.size());
   check_zstd(n);
