@@ -473,11 +473,8 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
     std::vector<std::vector<double>> sampled;
     TransitionOutcome o = search(tasks[k], &sampled);
     FarmItem item;
-    ByteWriter shared;
     if (tasks[k].sampling) {
-      shared.u64(sampled.size());
-      for (const auto& q : sampled) shared.doubles(q);
-      item.shared = shared.take();
+      item.shared = farm::encode_samples(sampled);
       return item;
     }
     item.shared = farm::encode_outcome(o);
@@ -485,8 +482,7 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
       const SpooledWitness w = spool_form(*o.path);
       ByteWriter owner;
       owner.str(w.frame);
-      owner.u64(w.samples.size());
-      for (const auto& q : w.samples) owner.doubles(q);
+      owner.str(farm::encode_samples(w.samples));
       item.owner = owner.take();
     }
     return item;
@@ -510,9 +506,7 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
   if (items.size() != tasks.size()) throw std::logic_error("work farm: wrong number of results");
   for (std::size_t k = 0; k < tasks.size(); ++k) {
     if (tasks[k].sampling) {
-      ByteReader r(items[k].shared, "farm message");
-      auto& out = samples[tasks[k].item];
-      for (std::uint64_t n = r.u64(); n > 0; --n) out.push_back(r.doubles());
+      for (auto& q : farm::decode_samples(items[k].shared, "farm message")) samples[tasks[k].item].push_back(std::move(q));
       continue;
     }
     results[k].to = tasks[k].to;
@@ -521,7 +515,7 @@ void GraphBuilder::search_on_farm(const std::vector<Task>& tasks, std::vector<Hy
       ByteReader r(items[k].owner, "farm message");
       SpooledWitness w;
       w.frame = r.str();
-      for (std::uint64_t n = r.u64(); n > 0; --n) w.samples.push_back(r.doubles());
+      w.samples = farm::decode_samples(r.str(), "farm message");
       results[k].witness = std::move(w);
     }
   }
