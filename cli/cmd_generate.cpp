@@ -1,6 +1,6 @@
 // csgen generate [SCENE] [-o graph.json] [--float-only] [--threads N] [--auto-seeds]
 //                [--graphml FILE] [--dot FILE] [--keep-uncertified] [--seed N] [--quiet]
-//                [--representatives N] [--no-reversal] [--max-states N]
+//                [--representatives N] [--no-reversal] [--max-states N] [--progress]
 
 #include <nlohmann/json.hpp>
 
@@ -23,7 +23,7 @@ namespace {
 struct GenerateCliOptions {
   std::string scene;
   std::string output, graphml, dot, log;
-  bool float_only = false, auto_seeds = false, keep_uncertified = false, quiet = false;
+  bool float_only = false, auto_seeds = false, keep_uncertified = false, quiet = false, progress = false;
   int threads = 1;
   int representatives = 4;
   std::size_t max_states = GenerateOptions{}.max_states;
@@ -108,11 +108,27 @@ int run_generate(const GenerateCliOptions& o, WorkFarm* farm) {
   go.reverse_arrivals = !o.no_reversal;
   go.compact_witnesses = true;  // the command only writes the witnesses: about half the peak memory
   go.farm = farm;
+  // Progress after each BFS round: on a terminal one line rewritten in
+  // place; elsewhere (a log file, a batch job) a line of its own, after
+  // every round with --progress, else once a run has taken 10 s and then at
+  // most every 10 s (so that short runs print nothing but their summary).
   const bool tty = owner && isatty(STDERR_FILENO) && !o.quiet;
-  if (tty) {
-    go.progress = [](const GenerateProgress& p) {
-      std::fprintf(stderr, "\r  states %zu, frontier %zu, hypotheses checked %zu (%.0f/s)   ", p.states, p.frontier,
-                   p.hypotheses_checked, p.seconds > 0 ? double(p.hypotheses_checked) / p.seconds : 0.0);
+  auto progress_text = [](const GenerateProgress& p) {
+    char line[160];
+    std::snprintf(line, sizeof line, "states %zu, frontier %zu, hypotheses checked %zu (%.0f/s)", p.states, p.frontier,
+                  p.hypotheses_checked, p.seconds > 0 ? double(p.hypotheses_checked) / p.seconds : 0.0);
+    return std::string(line);
+  };
+  if (tty && !o.progress) {
+    go.progress = [progress_text](const GenerateProgress& p) {
+      std::fprintf(stderr, "\r  %s   ", progress_text(p).c_str());
+      std::fflush(stderr);
+    };
+  } else if (owner && !o.quiet) {
+    go.progress = [progress_text, every = o.progress, last = -1.0](const GenerateProgress& p) mutable {
+      if (!every && (p.seconds < 10 || (last >= 0 && p.seconds - last < 10))) return;
+      last = p.seconds;
+      std::fprintf(stderr, "csgen: %.1f s: %s\n", p.seconds, progress_text(p).c_str());
       std::fflush(stderr);
     };
   }
@@ -124,7 +140,7 @@ int run_generate(const GenerateCliOptions& o, WorkFarm* farm) {
   }
   ContactStateGraph g = generate_graph(scene, go);
   if (!owner) return 0;  // (rank 0 has the graph with its witnesses)
-  if (tty) std::fprintf(stderr, "\r%80s\r", "");
+  if (tty && !o.progress) std::fprintf(stderr, "\r%80s\r", "");
   // A seed that cannot be certified: a warning when others made states, and
   // bad input (nothing written) when no state came of any seed.
   const std::string file = o.scene.empty() ? "paper" : o.scene;
@@ -167,6 +183,9 @@ Runner add_generate(CLI::App& app) {
                  "stop adding states at N (default 100000); the summary says INCOMPLETE and how many motions were left out");
   app.add_flag("--no-reversal", o->no_reversal, "do not try failed arrivals as the opposite departure run backwards");
   app.add_flag("-q,--quiet", o->quiet, "print nothing");
+  app.add_flag("--progress", o->progress,
+               "a progress line of its own on stderr after every BFS round (without it: rewritten in place on a terminal; "
+               "elsewhere once a run passes 10 s, then every 10 s or more)");
   app.add_flag("--mpi", o->mpi,
                "spread the hypotheses over MPI ranks (csgen-mpi under mpirun; --threads per rank): the same graph file");
   return [o] { return run_generate(*o); };

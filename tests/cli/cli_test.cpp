@@ -6,6 +6,8 @@
 #include <array>
 #include <cstdio>
 #include <fstream>
+#include <regex>
+#include <sstream>
 #include <string>
 
 #include <unistd.h>
@@ -180,6 +182,40 @@ std::string slurp(const std::string& path) {
   return out;
 }
 bool exists(const std::string& path) { return access(path.c_str(), F_OK) == 0; }
+
+TEST(Cli, GenerateProgressIsALineARoundWhenAsked) {
+  // Not on a terminal (the test captures stderr): a short run prints no
+  // progress unless asked (lines start after 10 s); with --progress a line
+  // of its own after every BFS round. The BFS ends when its frontier is
+  // empty, so the last line says frontier 0 and the states of the summary
+  // (the segment-against-triangle scene: 18 states, README); the states
+  // and the hypotheses checked never fall from one round to the next.
+  const std::string out = ::testing::TempDir() + "/csgen_progress_" + std::to_string(getpid()) + ".json";
+  CommandResult plain = run("generate " + scene("segment_triangle.json") + " -o " + out);
+  EXPECT_EQ(plain.code, 0) << plain.err;
+  EXPECT_EQ(plain.err, "");
+  CommandResult r = run("generate " + scene("segment_triangle.json") + " --progress -o " + out);
+  ASSERT_EQ(r.code, 0) << r.err;
+  std::istringstream in(r.err);
+  std::string line;
+  std::size_t rounds = 0, states = 0, frontier = 1, checked = 0;
+  const std::regex form(R"(csgen: [0-9]+\.[0-9] s: states ([0-9]+), frontier ([0-9]+), hypotheses checked ([0-9]+) \([0-9]+/s\))");
+  while (std::getline(in, line)) {
+    std::smatch m;
+    ASSERT_TRUE(std::regex_match(line, m, form)) << line;
+    EXPECT_GE(std::stoul(m[1]), states) << line;
+    EXPECT_GE(std::stoul(m[3]), checked) << line;
+    states = std::stoul(m[1]);
+    frontier = std::stoul(m[2]);
+    checked = std::stoul(m[3]);
+    ++rounds;
+  }
+  EXPECT_GE(rounds, 2u);
+  EXPECT_EQ(frontier, 0u);
+  EXPECT_EQ(states, 18u);
+  EXPECT_NE(r.out.find("states                             18"), std::string::npos) << r.out;
+  std::remove(out.c_str());
+}
 
 TEST(Cli, GenerateFromAnUnrealizableSeedIsABadInput) {
   // The one-link chain with its ends on e0 and e1 of the triangle: every such
