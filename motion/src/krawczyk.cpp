@@ -121,7 +121,8 @@ KrawczykResult krawczyk_test_double(const SquareSystem& sys, const Box& box, con
     hi_inf[i] = hi.inf();
     xt[i] = to_interval(centre[i]);
   }
-  for (std::size_t k = 0; k < n * n; ++k) Y[k] = Ym.doubles.empty() ? to_interval(Ym.a[k]) : Interval(Ym.doubles[k]);
+  const bool from_doubles = Ym.doubles.size() == n * n;  // (the checked sizes: never read past either)
+  for (std::size_t k = 0; k < n * n; ++k) Y[k] = from_doubles ? Interval(Ym.doubles[k]) : to_interval(Ym.a[k]);
   KrawczykResult r = krawczyk_core(
       sys, X, xt, Y, [](const Term& t) { return Interval(t.c_lo, t.c_hi); },
       [&](const Interval& k, std::size_t i) { return k.inf() > lo_sup[i] && k.sup() < hi_inf[i]; },
@@ -143,7 +144,8 @@ KrawczykResult krawczyk_test_mpfi(const SquareSystem& sys, const Box& box, const
     X.emplace_back(box.lo[i], box.hi[i], bits);
     xt.emplace_back(centre[i], bits);
   }
-  for (std::size_t k = 0; k < n * n; ++k) Y.emplace_back(Ym.a.empty() ? Rational(Ym.doubles[k]) : Ym.a[k], bits);
+  const bool from_rationals = Ym.a.size() == n * n;  // (the checked sizes: never read past either)
+  for (std::size_t k = 0; k < n * n; ++k) Y.emplace_back(from_rationals ? Ym.a[k] : Rational(Ym.doubles[k]), bits);
   KrawczykResult r = krawczyk_core(
       sys, X, xt, Y, [bits](const Term& t) { return MpfiInterval(t.c, bits); },
       [&](const MpfiInterval& k, std::size_t i) { return k.lower_exact() > box.lo[i] && k.upper_exact() < box.hi[i]; },
